@@ -11,3 +11,31 @@ beatsync_add_test(live_integration_tests SOURCES live_test.cpp DEPS beatsync_com
 add_dependencies(live_integration_tests beatsync-live beatsync-launch beatsync-robot beatsync-simulator beatsync-imaging
   beatsync-ecg-detector beatsync-motion-predictor beatsync-controller beatsync-haptic-master beatsync-safety-monitor
   beatsync-recorder)
+
+# Every shipped node config in config/components/ loads and validates in its program.
+set(node_configs
+  "simulator|simulator|--scenario,bowthorpe2016-us"
+  "imaging|imaging|"
+  "ecg-detector|ecg_detector|"
+  "ecg-source|ecg_source|--record,unused"
+  "motion-predictor|motion_predictor|--scenario,bowthorpe2016-us"
+  "controller|controller|--scenario,bowthorpe2016-us"
+  "haptic-master|haptic_master|"
+  "robot|robot|"
+  "safety-monitor|safety_monitor|"
+  "recorder|recorder|--output,unused.db")
+foreach(entry IN LISTS node_configs)
+  string(REPLACE "," ";" entry "${entry}")
+  string(REPLACE "|" ";" fields "${entry}")
+  list(GET fields 0 program)
+  list(GET fields 1 file)
+  list(LENGTH fields n)
+  set(extra "")
+  if(n GREATER 2)
+    list(SUBLIST fields 2 -1 extra)
+  endif()
+  add_test(NAME node_config.${file}
+    COMMAND beatsync-${program} ${extra} --config ${CMAKE_SOURCE_DIR}/config/components/${file}.yaml --print-config)
+  set_tests_properties(node_config.${file} PROPERTIES LABELS unit
+    ENVIRONMENT "BEATSYNC_CONFIG_DIR=${CMAKE_SOURCE_DIR}/config")
+endforeach()

@@ -54,6 +54,7 @@ void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& defa
   } catch (const std::exception&) {
     throw CLI::ValidationError("BEATSYNC_RT_PRIORITY", "'" + rt_env + "' is not an integer");
   }
+  app.add_flag("--print-config", options.print_config, "Print the resolved parameters (YAML, with descriptions) and exit");
   app.add_option("--rt-priority", options.rt_priority, "SCHED_FIFO priority 1-99 for every thread (0: normal)")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cstdlib>
+#include <iostream>
 #include <functional>
 #include <string>
 #include <vector>
@@ -26,6 +28,7 @@ struct NodeOptions {
   int domain = 0;                  // --domain: DDS domain id
   std::string log_level = "info";  // --log-level
   int rt_priority = 0;             // --rt-priority: SCHED_FIFO priority (0: normal scheduling)
+  bool print_config = false;       // --print-config: print the resolved parameters as YAML and exit
 
   std::string DdsProfilesDir() const { return config_dir + "/dds"; }
 };
@@ -45,11 +48,17 @@ void StartNode(const NodeOptions& options);
 void UseNormalScheduling();
 
 // Loads T from --config (if given) over T's defaults, then applies every --set.
+// With --print-config, prints them (every key with its description) and exits 0.
 template <typename T>
 T LoadNodeConfig(const NodeOptions& options) {
   T value = options.config_file.empty() ? T{} : config::LoadFile<T>(options.config_file);
   if (options.config_file.empty()) config::Validate(value, "<defaults>");
   for (const auto& s : options.sets) config::ApplyOverride(value, s);
+  if (options.print_config) {
+    std::cout << config::ToYaml(value);
+    std::cout.flush();
+    std::exit(0);
+  }
   return value;
 }
 
