@@ -8,12 +8,14 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/health.hpp"
 #include "beatsync/common/dds/participant.hpp"
 #include "beatsync/common/dds/reader.hpp"
+#include "beatsync/common/host_stall_probe.hpp"
 #include "beatsync/common/logging.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/run_clock.hpp"
@@ -26,6 +28,9 @@ namespace {
 struct RecorderConfig {
   std::vector<std::string> topics;   // topics to record (empty: every topic but ping)
   std::vector<std::string> exclude;  // topics not to record
+  bool host_probe = true;            // record the host's stalls (HostStallProbe) into host_stalls
+  int host_probe_priority = 90;      // the probe thread's SCHED_FIFO priority, above every node's
+  double host_stall_ms = 5.0;        // a probe wake-up this late is a host stall, ms
 
   static void Describe(config::Schema<RecorderConfig>& s) {
     auto known = [](const std::vector<std::string>& list) -> std::string {
@@ -38,6 +43,11 @@ struct RecorderConfig {
     s.Check("topics", [known](const RecorderConfig& c) { return known(c.topics); });
     s.Field("exclude", &RecorderConfig::exclude, "topics not to record");
     s.Check("exclude", [known](const RecorderConfig& c) { return known(c.exclude); });
+    s.Field("host_probe", &RecorderConfig::host_probe, "record the host's stalls into the host_stalls table");
+    s.Field("host_probe_priority", &RecorderConfig::host_probe_priority,
+            "SCHED_FIFO priority of the stall probe (0: the recorder's scheduling)", config::InRange(0, 99));
+    s.Field("host_stall_ms", &RecorderConfig::host_stall_ms, "a probe wake-up this late is a host stall, ms",
+            config::InRange(1.0, 1000.0));
   }
 };
 
@@ -65,6 +75,7 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   const int stats_table = store.AddTable("topic_stats", {{"topic", ColumnType::kText}, {"source_id", ColumnType::kText},
                                                          {"received", ColumnType::kInteger}, {"first_seq", ColumnType::kInteger},
                                                          {"last_seq", ColumnType::kInteger}, {"lost", ColumnType::kInteger}});
+  const int stalls_table = store.AddTable("host_stalls", {{"due_system_ns", ColumnType::kInteger}, {"late_ms", ColumnType::kReal}});
   auto put = [&](const std::string& k, const std::string& v) { store.Enqueue({run_table, {k, v}}); };
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
@@ -126,7 +137,19 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   }());
   spdlog::info("recording {} topics into {}", recorded.size(), output);
   health.Set(dds::NodeStatus::kOk, "recording " + output);
+  std::optional<HostStallProbe> probe;
+  if (cfg.host_probe) {
+    probe.emplace(clock, HostStallProbeOptions{.period_s = 0.001, .threshold_s = cfg.host_stall_ms / 1e3,
+                                               .priority = cfg.host_probe_priority},
+                  [&](const HostStall& st) { store.Enqueue({stalls_table, {st.due_system_ns, st.late_ms}}); });
+    put("host_probe", probe->description());
+    spdlog::info("host stall probe: {}", probe->description());
+  }
   while (!Shutdown::Requested()) Shutdown::WaitFor(std::chrono::milliseconds(100));
+  if (probe) {
+    probe->Stop();
+    put("host_probe_max_late_ms", fmt::format("{:.3f}", probe->max_late_ms()));
+  }
 
   // Stop taking samples first, then write what is queued, then the summary.
   const std::int64_t stopped = clock.SystemNowNs();

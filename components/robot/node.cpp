@@ -105,11 +105,14 @@ class SimRobot {
 
   void OnSafetyMode(double t, idl::SafetyModeKind mode, const std::string& reason) {
     AdvanceTo(t);
+    const bool was_tracking = safety_tracking_;
     safety_tracking_ = mode == idl::MODE_TRACKING;
     if (phase_ == Phase::kFollowing && cfg_.follow_safety_mode && !safety_tracking_)
       Enter(Phase::kRetracting, t, "safety mode: " + reason);
-    // After a retraction, TRACKING re-arms the robot (a new TRACKING means the monitor reset).
-    if (phase_ == Phase::kRetracting && safety_tracking_ && retract_reason_is_safety_) Enter(Phase::kIdle, t, "safety mode TRACKING again");
+    // After a retraction (the monitor's or the watchdog's), a new TRACKING re-arms the robot:
+    // the monitor has seen every stream clean again since it last said otherwise.
+    if (phase_ == Phase::kRetracting && safety_tracking_ && (retract_reason_is_safety_ || !was_tracking))
+      Enter(Phase::kIdle, t, "safety mode TRACKING again");
   }
 
   // One control tick at t: watchdog, local loop, and the state to publish.

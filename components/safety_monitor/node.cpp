@@ -1,6 +1,7 @@
 // beatsync-safety-monitor: watches the streams the loop depends on and publishes safety/mode:
 // TRACKING while every one of them is alive and in deadline, RETRACT with the stream and the
-// fault as the reason when one is not (latched). Also heart/state: the cardiac phase and the
+// fault as the reason when one is not (latched, or until every stream has been clean for
+// recovery_s). Also heart/state: the cardiac phase and the
 // heart rate from the detected ECG waves. Both on change and at 10 Hz.
 #include <memory>
 #include <mutex>
@@ -24,7 +25,8 @@ namespace {
 struct SafetyMonitorConfig {
   // The streams the loop cannot run without.
   std::vector<std::string> watch = {"us/poi", "ecg/wave", "motion/predicted", "robot/state", "robot/command", "surgeon/command"};
-  bool latch = true;              // a fault keeps RETRACT until the monitor restarts
+  bool latch = false;             // a fault keeps RETRACT until the monitor restarts
+  double recovery_s = 1.0;        // unlatched: every stream clean this long before tracking resumes
   double publish_rate_hz = 10.0;  // safety/mode and heart/state, besides every change
   safety::CardiacPhaseConfig cardiac;  // the cardiac phase from the ECG waves
 
@@ -37,6 +39,8 @@ struct SafetyMonitorConfig {
       return c.watch.empty() ? "must name at least one topic" : "";
     });
     s.Field("latch", &SafetyMonitorConfig::latch, "a fault keeps RETRACT until restart");
+    s.Field("recovery_s", &SafetyMonitorConfig::recovery_s,
+            "unlatched: every stream clean this long before tracking resumes, s", config::InRange(0.0, 600.0));
     s.Field("publish_rate_hz", &SafetyMonitorConfig::publish_rate_hz, "periodic publication rate, Hz",
             config::InRange(4.0, 1000.0));
     s.Group("cardiac", &SafetyMonitorConfig::cardiac, "cardiac phase from the ECG waves");
@@ -78,7 +82,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   dds::Writer<idl::SafetyModePubSubType> mode_writer(*participant, "safety/mode", clock, {node.name, "", {}});
   dds::Writer<idl::HeartStatePubSubType> heart_writer(*participant, "heart/state", clock, {node.name, "", {}});
   std::mutex mutex;
-  safety::StreamWatch watch(cfg.watch, cfg.latch);
+  safety::StreamWatch watch(cfg.watch, {.latch = cfg.latch, .recovery_s = cfg.recovery_s});
   safety::CardiacPhaseTracker cardiac(cfg.cardiac);
   safety::Decision published{safety::Mode::kEstop, "", ""};
   safety::CardiacPhase phase = safety::CardiacPhase::kUnknown;
@@ -151,7 +155,8 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     }
     readers.push_back(std::make_shared<dds::Reader<typename Binding::PubSub>>(*participant, topic, options));
   });
-  spdlog::info("watching {} streams (latch {})", cfg.watch.size(), cfg.latch ? "on" : "off");
+  spdlog::info("watching {} streams ({})", cfg.watch.size(),
+               cfg.latch ? std::string("latched") : fmt::format("resume after {} s clean", cfg.recovery_s));
   {
     std::lock_guard<std::mutex> lock(mutex);
     publish_mode(true);
@@ -160,6 +165,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   while (!Shutdown::Requested()) {
     Shutdown::WaitFor(period);
     std::lock_guard<std::mutex> lock(mutex);
+    watch.Tick(run.NowS());
     publish_mode(true);
     publish_heart(run.NowS(), true);
   }

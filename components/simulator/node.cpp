@@ -224,12 +224,15 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
 
   long truth_k = 0;
   std::uint64_t frames = 0, dropped = 0, late = 0;
+  bool frame_retry = false;  // the due frame was not rendered yet
+  double frame_retry_s = 0;  // when to look again
   health.Set(dds::NodeStatus::kOk, "waiting for the run epoch");
   while (!Shutdown::Requested()) {
     const double t_truth = static_cast<double>(truth_k) * truth_dt;
     const double t_ecg = ecg.SampleTime(ecg.next_index() + block);  // the block's end
     const double t_acq = scanner.AcquisitionTime(scanner.next_frame());
-    const double t_release = renderer ? renderer->NextRelease() : (direct.empty() ? 1e300 : direct.front().t_available_s);
+    double t_release = renderer ? renderer->NextRelease() : (direct.empty() ? 1e300 : direct.front().t_available_s);
+    if (frame_retry) t_release = std::max(t_release, frame_retry_s);  // a due frame still rendering
     double next = t_truth;
     if (cfg.publish_ecg) next = std::min(next, t_ecg);
     next = std::min({next, t_acq, t_release});
@@ -297,17 +300,13 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
       if (auto job = renderer->TakeDue(run.NowS(), &waiting)) {
         frame_writer->Write(job->frame);
         ++frames;
+        frame_retry = false;
       } else if (waiting) {
-        // Not rendered yet at its release time: publish it as soon as it is (and count it late).
-        ++late;
-        while (!Shutdown::Requested()) {
-          run.SleepUntil(run.NowS() + 0.0005);
-          if (auto j = renderer->TakeDue(run.NowS(), &waiting)) {
-            frame_writer->Write(j->frame);
-            ++frames;
-            break;
-          }
-        }
+        // Not rendered yet at its release time: publish it as soon as it is (and count it
+        // late), looking again every 0.5 ms without holding up the truth and the ECG.
+        if (!frame_retry) ++late;
+        frame_retry = true;
+        frame_retry_s = run.NowS() + 0.0005;
       }
     }
   }

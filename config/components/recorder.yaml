@@ -2,3 +2,6 @@
 # Every key optional; these are the defaults (beatsync-recorder --print-config). `beatsync-recorder --help` for the options.
 topics: []  # topics to record (empty: all but ping)
 exclude: []  # topics not to record
+host_probe: true  # record the host's stalls into the host_stalls table
+host_probe_priority: 90  # SCHED_FIFO priority of the stall probe (0: the recorder's scheduling)
+host_stall_ms: 5.0  # a probe wake-up this late is a host stall, ms

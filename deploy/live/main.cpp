@@ -142,8 +142,10 @@ int Run(const LiveOptions& o) {
                          {"n", h.ms.count}, {"spans", h.measures}});
   j["deadline_misses"] = nlohmann::json::object();
   j["topics"] = nlohmann::json::array();
+  j["deadline_misses_in_host_stalls"] = nlohmann::json::object();
   for (const auto& t : report.topics) {
     j["deadline_misses"][t.topic] = t.deadline_misses;
+    j["deadline_misses_in_host_stalls"][t.topic] = t.deadline_misses_in_host_stalls;
     j["topics"].push_back({{"topic", t.topic}, {"samples", t.samples}, {"rate_hz", t.rate_hz}, {"lost", t.lost},
                            {"transport_p50_ms", t.transport_ms.p50}, {"transport_p99_ms", t.transport_ms.p99}});
   }
@@ -154,6 +156,12 @@ int Run(const LiveOptions& o) {
   for (const auto& n : launched.nodes) j["nodes"].push_back({{"name", n.name}, {"ended", n.ended}, {"clean", n.clean}});
   j["samples_lost"] = report.samples_lost;
   j["retracting_states"] = report.retracting_states;
+  j["deadline_misses_unexplained"] = report.deadline_misses_unexplained();
+  j["host_probe"] = report.host_probe;
+  j["host_stalls"] = nlohmann::json::array();
+  for (const auto& st : report.host_stalls) j["host_stalls"].push_back({{"t_s", st.t_s}, {"ms", st.ms}});
+  j["tracking_following"] = {{"mae_mm", report.tracking_following.mae}, {"rms_mm", report.tracking_following.rms},
+                             {"peak_mm", report.tracking_following.peak}, {"samples", report.tracking_following.count}};
   j["recording"] = recording;
   j["plots"] = plots;
   j["launch_exit_code"] = launched.exit_code;

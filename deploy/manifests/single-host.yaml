@@ -36,7 +36,7 @@ nodes:
     executable: beatsync-simulator
     args: [--scenario, "${SCENARIO}", --seed, "${SEED}", --scenario-duration, "${SIM_DURATION}", --set, "poi_source=${POI_SOURCE}", --set, "truth_rate_hz=${TRUTH_RATE_HZ}"]
     role: imaging-cart
-    rt_priority: 30
+    rt_priority: 39
   - name: imaging
     executable: beatsync-imaging
     args: [--scenario, "${SCENARIO}", --seed, "${SEED}", --scenario-duration, "${SIM_DURATION}"]

@@ -71,7 +71,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
   r.last_s = states.back().t;
   r.window_start_s = options.tracking_start_s;
   r.window_end_s = options.end_s > 0 ? options.end_s : std::min(r.last_s, truth_t.back());
-  std::vector<double> errors;
+  std::vector<double> errors, errors_following;
   std::size_t ti = 0, si = 0;
   for (const State& s : states) {
     if (s.t < r.window_start_s || s.t > r.window_end_s) continue;
@@ -81,6 +81,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     const double poi = truth_poi[ti] + f * (truth_poi[ti + 1] - truth_poi[ti]);
     const double e_mm = 1e3 * ((s.y - poi) - surgeon_off[si]);
     errors.push_back(e_mm);
+    if (!s.retracting) errors_following.push_back(e_mm);
     r.error_t_s.push_back(s.t);
     r.error_mm.push_back(e_mm);
     r.retracting_states += s.retracting;
@@ -89,6 +90,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     throw InputError(path + ": no robot state between t = " + std::to_string(r.window_start_s) + " s and " +
                      std::to_string(r.window_end_s) + " s (a run shorter than the warm-up?)");
   r.tracking = ComputeErrorMetrics(errors);
+  if (!errors_following.empty()) r.tracking_following = ComputeErrorMetrics(errors_following);
 
   // The pipeline's stages, from the stamps.
   auto hop = [&](std::string name, std::string what, std::vector<double> v) {
@@ -143,12 +145,27 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
   }
 
   // Per topic: samples, rate, loss by sequence number, deadline misses, transport latency.
-  std::map<std::string, std::int64_t> lost, misses;
+  std::map<std::string, std::int64_t> lost, misses, misses_in_stalls;
   if (db.HasTable("topic_stats"))
     db.Query("SELECT topic, sum(lost) FROM topic_stats GROUP BY topic", [&](const std::vector<Value>& v) { lost[S(v[0])] = I(v[1]); });
+  // The host's stalls, as the recorder's probe saw them (a thread above every node's priority
+  // waking late: the machine froze), and the deadline misses they explain.
+  r.host_probe = r.run.count("host_probe") ? r.run.at("host_probe") : "";
+  r.stall_margin_s = options.stall_margin_s;
+  if (db.HasTable("host_stalls"))
+    db.Query("SELECT due_system_ns, late_ms FROM host_stalls ORDER BY due_system_ns",
+             [&](const std::vector<Value>& v) { r.host_stalls.push_back({run_s(I(v[0])), D(v[1])}); });
+  auto in_stall = [&](double t) {
+    for (const auto& st : r.host_stalls)
+      if (t >= st.t_s - options.stall_margin_s && t <= st.t_s + st.ms / 1e3 + options.stall_margin_s) return true;
+    return false;
+  };
   if (db.HasTable("events"))
-    db.Query("SELECT topic, sum(count_change) FROM events WHERE kind = 'deadline_missed' AND side = 'reader' GROUP BY topic",
-             [&](const std::vector<Value>& v) { misses[S(v[0])] = I(v[1]); });
+    db.Query("SELECT topic, system_ns, count_change FROM events WHERE kind = 'deadline_missed' AND side = 'reader'",
+             [&](const std::vector<Value>& v) {
+               misses[S(v[0])] += I(v[2]);
+               if (in_stall(run_s(I(v[1])))) misses_in_stalls[S(v[0])] += I(v[2]);
+             });
   std::string topics = r.run.count("topics") ? r.run["topics"] : "";
   std::size_t pos = 0;
   while (!topics.empty() && pos != std::string::npos) {
@@ -174,6 +191,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     // gaps are the times it did not own the topic, not losses.
     t.lost = topic == "robot/command" ? -1 : lost[topic];
     t.deadline_misses = misses[topic];
+    t.deadline_misses_in_host_stalls = misses_in_stalls[topic];
     t.transport_ms = Summarize(tr);
     if (t.lost > 0) r.samples_lost += t.lost;
     r.topics.push_back(t);
@@ -205,7 +223,11 @@ std::string FormatReport(const RunReport& r) {
       get("scenario").c_str(), get("seed").c_str(), get("method").c_str(), r.window_start_s, r.window_end_s);
   add("  %8s %8s %8s %8s %8s\n", "MAE", "ISE", "peak", "RMS", "samples");
   add("  %8.3f %8.3f %8.3f %8.3f %8zu\n", r.tracking.mae, r.tracking.ise, r.tracking.peak, r.tracking.rms, r.tracking.count);
-  if (r.retracting_states > 0) add("  (the robot was retracting in %d of those states)\n", r.retracting_states);
+  if (r.retracting_states > 0) {
+    add("  (the robot was retracting in %d of those states; the others:)\n", r.retracting_states);
+    const ErrorMetrics& f = r.tracking_following;
+    add("  %8.3f %8.3f %8.3f %8.3f %8zu  while following\n", f.mae, f.ise, f.peak, f.rms, f.count);
+  }
   add("\nPipeline stages, ms (from the samples' stamps)\n");
   add("  %-11s %7s %7s %7s %7s  %s\n", "hop", "p50", "p99", "max", "n", "spans");
   for (const auto& h : r.hops)
@@ -220,6 +242,25 @@ std::string FormatReport(const RunReport& r) {
         t.transport_ms.p50, t.transport_ms.p99, static_cast<long long>(t.deadline_misses), lost);
   }
   add("  (* robot/command has exclusive ownership: the recorder sees only the owner's samples)\n");
+  if (!r.host_probe.empty()) {
+    std::int64_t total = 0, in_stalls = 0;
+    for (const auto& t : r.topics) {
+      total += t.deadline_misses;
+      in_stalls += t.deadline_misses_in_host_stalls;
+    }
+    double worst = 0;
+    for (const auto& st : r.host_stalls) worst = std::max(worst, st.ms);
+    add("\nHost stalls (the recorder's probe: %s): %zu", r.host_probe.c_str(), r.host_stalls.size());
+    if (!r.host_stalls.empty()) {
+      add(", worst %.1f ms; at t =", worst);
+      std::size_t shown = 0;
+      for (const auto& st : r.host_stalls)
+        if (shown++ < 12) add(" %.2f s (%.0f ms)", st.t_s, st.ms);
+      if (r.host_stalls.size() > 12) add(" ...");
+    }
+    add("\n  deadline misses: %lld, of which %lld within %.0f ms of a host stall, %lld not\n", static_cast<long long>(total),
+        static_cast<long long>(in_stalls), r.stall_margin_s * 1e3, static_cast<long long>(total - in_stalls));
+  }
   if (!r.cpu.empty()) {
     add("\nCPU per node, %% of one core (2 Hz health samples)\n");
     for (const auto& c : r.cpu)

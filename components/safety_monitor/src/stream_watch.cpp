@@ -26,7 +26,8 @@ const char* Describe(StreamFault f) {
 }
 }  // namespace
 
-StreamWatch::StreamWatch(std::vector<std::string> topics, bool latch) : topics_(std::move(topics)), latch_(latch) {
+StreamWatch::StreamWatch(std::vector<std::string> topics, StreamWatchOptions options)
+    : topics_(std::move(topics)), options_(options) {
   for (const auto& t : topics_) streams_[t];
   Decide(0.0);
 }
@@ -34,10 +35,18 @@ StreamWatch::StreamWatch(std::vector<std::string> topics, bool latch) : topics_(
 void StreamWatch::OnSample(const std::string& topic, double t_s) {
   auto it = streams_.find(topic);
   if (it == streams_.end()) return;
-  it->second.started = true;
-  it->second.fault = StreamFault::kNone;  // a sample: alive and in deadline again
+  Stream& s = it->second;
+  s.started = true;
+  if (s.fault != StreamFault::kNone) {  // a sample: alive and in deadline again
+    s.last_fault = s.fault;
+    s.last_fault_t = s.fault_t;
+    s.clean_since = t_s;
+    s.fault = StreamFault::kNone;
+  }
   Decide(t_s);
 }
+
+void StreamWatch::Tick(double t_s) { Decide(t_s); }
 
 void StreamWatch::OnFault(const std::string& topic, StreamFault fault, double t_s) {
   auto it = streams_.find(topic);
@@ -59,16 +68,26 @@ void StreamWatch::Decide(double t_s) {
       char when[32];
       std::snprintf(when, sizeof when, " at t = %.3f s", s.fault_t);
       decision_ = {Mode::kRetract, t + ": " + Describe(s.fault) + when, t};
-      if (tracked_ && latch_) latched_ = decision_;
+      if (tracked_ && options_.latch) latched_ = decision_;
       return;
     }
     if (!s.started) waiting += (waiting.empty() ? "" : ", ") + t;
+  }
+  {
+    for (const auto& t : topics_) {
+      const Stream& s = streams_.at(t);
+      if (t_s - s.clean_since < options_.recovery_s) {
+        char what[96];
+        std::snprintf(what, sizeof what, " at t = %.3f s; clean since t = %.3f s", s.last_fault_t, s.clean_since);
+        decision_ = {Mode::kRetract, "recovering: " + t + ": " + Describe(s.last_fault) + what, t};
+        return;
+      }
+    }
   }
   if (!waiting.empty()) {
     decision_ = {Mode::kRetract, "waiting for " + waiting, ""};
     return;
   }
-  (void)t_s;
   decision_ = {Mode::kTracking, "every stream alive and in deadline", ""};
   tracked_ = true;
 }

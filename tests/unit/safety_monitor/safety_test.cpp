@@ -7,7 +7,7 @@ namespace beatsync::safety {
 namespace {
 
 TEST(StreamWatch, WaitsForEveryStreamThenTracks) {
-  StreamWatch w({"us/poi", "robot/state"}, true);
+  StreamWatch w({"us/poi", "robot/state"}, {});
   EXPECT_EQ(w.decision().mode, Mode::kRetract);
   EXPECT_EQ(w.decision().reason, "waiting for us/poi, robot/state");
   w.OnSample("robot/state", 0.1);
@@ -18,7 +18,7 @@ TEST(StreamWatch, WaitsForEveryStreamThenTracks) {
 }
 
 TEST(StreamWatch, AFaultRetractsNamingTheStreamAndLatches) {
-  StreamWatch w({"us/poi", "robot/state"}, true);
+  StreamWatch w({"us/poi", "robot/state"}, {.latch = true});
   w.OnSample("us/poi", 0);
   w.OnSample("robot/state", 0);
   w.OnFault("us/poi", StreamFault::kDeadlineMissed, 1.25);
@@ -26,20 +26,43 @@ TEST(StreamWatch, AFaultRetractsNamingTheStreamAndLatches) {
   EXPECT_EQ(w.decision().trigger, "us/poi");
   EXPECT_NE(w.decision().reason.find("us/poi: deadline missed at t = 1.250 s"), std::string::npos);
   w.OnSample("us/poi", 1.3);  // the stream is back, but the fault is latched
+  w.OnSample("robot/state", 100);
+  w.Tick(100);
   EXPECT_EQ(w.decision().mode, Mode::kRetract);
 }
 
-TEST(StreamWatch, UnlatchedResumesWhenTheStreamIsBack) {
-  StreamWatch w({"robot/state"}, false);
+TEST(StreamWatch, UnlatchedResumesOnceTheStreamHasBeenCleanForTheRecoveryTime) {
+  StreamWatch w({"robot/state", "us/poi"}, {.latch = false, .recovery_s = 0.5});
   w.OnSample("robot/state", 0);
+  w.OnSample("us/poi", 0);
   w.OnFault("robot/state", StreamFault::kLivelinessLost, 1);
   EXPECT_EQ(w.decision().mode, Mode::kRetract);
-  w.OnSample("robot/state", 2);
+  w.OnSample("robot/state", 2);  // back, but not yet clean for 0.5 s
+  EXPECT_EQ(w.decision().mode, Mode::kRetract);
+  EXPECT_EQ(w.decision().trigger, "robot/state");
+  EXPECT_NE(w.decision().reason.find("recovering: robot/state: writer not alive at t = 1.000 s; clean since t = 2.000 s"),
+            std::string::npos);
+  w.Tick(2.49);
+  EXPECT_EQ(w.decision().mode, Mode::kRetract);
+  w.OnFault("robot/state", StreamFault::kDeadlineMissed, 2.3);  // a new fault restarts the hold
+  w.OnSample("robot/state", 2.4);
+  w.Tick(2.6);
+  EXPECT_EQ(w.decision().mode, Mode::kRetract);
+  w.Tick(2.9);
+  EXPECT_EQ(w.decision().mode, Mode::kTracking);
+}
+
+TEST(StreamWatch, ZeroRecoveryResumesWithTheFirstSample) {
+  StreamWatch w({"robot/state"}, {.latch = false, .recovery_s = 0.0});
+  w.OnSample("robot/state", 0);
+  w.OnFault("robot/state", StreamFault::kDeadlineMissed, 1);
+  EXPECT_EQ(w.decision().mode, Mode::kRetract);
+  w.OnSample("robot/state", 1.01);
   EXPECT_EQ(w.decision().mode, Mode::kTracking);
 }
 
 TEST(StreamWatch, FaultsBeforeAStreamStartedAndUnwatchedTopicsAreIgnored) {
-  StreamWatch w({"robot/state"}, true);
+  StreamWatch w({"robot/state"}, {});
   w.OnFault("robot/state", StreamFault::kDeadlineMissed, 0.5);  // not started: still waiting
   EXPECT_EQ(w.decision().reason, "waiting for robot/state");
   w.OnSample("robot/state", 1);

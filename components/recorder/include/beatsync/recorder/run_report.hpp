@@ -16,6 +16,7 @@ namespace beatsync::recorder {
 struct ReportOptions {
   double tracking_start_s = 5.0;  // tracking error from this run time (the bench's warm-up)
   double end_s = 0.0;             // ... to this run time (0: the end of the recording)
+  double stall_margin_s = 0.1;    // a deadline miss this close to a host stall is the stall's
 };
 
 struct HopLatency {
@@ -30,6 +31,7 @@ struct TopicSummary {
   double rate_hz = 0;
   std::int64_t lost = 0;             // by sequence number, per writer (-1: not countable)
   std::int64_t deadline_misses = 0;  // the recorder's reader
+  std::int64_t deadline_misses_in_host_stalls = 0;  // of those, within stall_margin_s of a host stall
   Summary transport_ms;              // recorder reception - writer's stamp_published
 };
 
@@ -44,6 +46,11 @@ struct SafetyChange {
   std::string mode, reason;
 };
 
+struct HostStallSeen {
+  double t_s = 0;   // when the probe's wake-up was due, run time
+  double ms = 0;    // how late it came
+};
+
 struct RunReport {
   std::string path;
   std::map<std::string, std::string> run;  // the run table (epoch_ns, scenario, seed, ...)
@@ -51,6 +58,7 @@ struct RunReport {
   double first_s = 0, last_s = 0;          // the robot's first and last state, run time
   double window_start_s = 0, window_end_s = 0;
   ErrorMetrics tracking;                   // mm
+  ErrorMetrics tracking_following;         // mm, the states in which the robot was not retracting
   std::vector<double> error_t_s, error_mm; // the trace the metrics come from
   std::vector<HopLatency> hops;
   std::vector<TopicSummary> topics;
@@ -58,6 +66,15 @@ struct RunReport {
   std::vector<NodeCpu> cpu;
   std::vector<SafetyChange> safety;
   int retracting_states = 0;               // robot/state samples with retracting set in the window
+  std::string host_probe;                  // how the recorder's stall probe ran ("": no probe)
+  std::vector<HostStallSeen> host_stalls;  // the whole recording
+  double stall_margin_s = 0;               // ReportOptions::stall_margin_s
+  // Deadline misses (all topics) not within stall_margin_s of a host stall.
+  std::int64_t deadline_misses_unexplained() const {
+    std::int64_t n = 0;
+    for (const auto& t : topics) n += t.deadline_misses - t.deadline_misses_in_host_stalls;
+    return n;
+  }
 };
 
 // Throws InputError naming the file and the table if the recording lacks what it needs.

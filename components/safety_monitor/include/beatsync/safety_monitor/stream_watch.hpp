@@ -1,8 +1,9 @@
 // What the safety monitor decides from the streams it watches (no DDS, explicit time): the
 // system may track only while every watched stream has started, is alive and in deadline.
-// Before all have started the mode is RETRACT "waiting for ..."; the first fault after
-// tracking began retracts with the stream and the fault as the reason, and (latched, the
-// default) stays there until the monitor is restarted.
+// Before all have started the mode is RETRACT "waiting for ..."; a fault after tracking began
+// retracts with the stream and the fault as the reason. Latched, it stays there until the
+// monitor is restarted; otherwise tracking resumes once every stream has been clean again for
+// StreamWatchOptions::recovery_s (a transient stall of the host retracts, then re-engages).
 #pragma once
 
 #include <cstdint>
@@ -24,9 +25,16 @@ struct Decision {
   std::string trigger;  // the stream that caused it ("" when none)
 };
 
+struct StreamWatchOptions {
+  bool latch = false;       // a fault keeps RETRACT until restart
+  double recovery_s = 1.0;  // unlatched: every stream clean this long before tracking resumes, s
+};
+
 class StreamWatch {
  public:
-  StreamWatch(std::vector<std::string> topics, bool latch);
+  StreamWatch(std::vector<std::string> topics, StreamWatchOptions options);
+  // Time passes (s): a recovery may complete.
+  void Tick(double t_s);
   // A sample arrived on topic at time t (s).
   void OnSample(const std::string& topic, double t_s);
   // A QoS fault on topic at time t.
@@ -42,11 +50,14 @@ class StreamWatch {
     bool started = false;
     StreamFault fault = StreamFault::kNone;
     double fault_t = 0;
+    StreamFault last_fault = StreamFault::kNone;  // the fault it recovered from
+    double last_fault_t = 0;
+    double clean_since = -1e300;  // first sample after the last fault, s
   };
   void Decide(double t_s);
 
   std::vector<std::string> topics_;
-  bool latch_;
+  StreamWatchOptions options_;
   std::map<std::string, Stream> streams_;
   Decision decision_;
   bool tracked_ = false;

@@ -1,0 +1,65 @@
+#include "beatsync/common/host_stall_probe.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace beatsync {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+TEST(StallDetector, OnTimeWakeupsAreNotStalls) {
+  StallDetector d(1 * kMs, 5 * kMs);
+  d.Start(10 * kMs);
+  for (int i = 0; i < 100; ++i) {
+    const std::int64_t due = d.due_ns();
+    EXPECT_FALSE(d.OnWake(due + 200'000).has_value());  // 0.2 ms late
+    EXPECT_EQ(d.due_ns(), due + 1 * kMs);
+  }
+  EXPECT_EQ(d.wakeups(), 100u);
+  EXPECT_EQ(d.max_late_ns(), 200'000);
+}
+
+TEST(StallDetector, AStallIsReportedOnceAndTheSlotsItSwallowedAreSkipped) {
+  StallDetector d(1 * kMs, 5 * kMs);
+  d.Start(10 * kMs);
+  const auto stall = d.OnWake(25 * kMs);  // due at 10 ms, woke at 25 ms
+  ASSERT_TRUE(stall.has_value());
+  EXPECT_EQ(*stall, 15 * kMs);
+  EXPECT_EQ(d.due_ns(), 26 * kMs);  // not 11 ms: no train of 14, 13, 12 ... ms "stalls"
+  EXPECT_FALSE(d.OnWake(26 * kMs + 100).has_value());
+  EXPECT_EQ(d.max_late_ns(), 15 * kMs);
+}
+
+TEST(StallDetector, TheThresholdIsExclusive) {
+  StallDetector d(1 * kMs, 5 * kMs);
+  d.Start(0);
+  EXPECT_FALSE(d.OnWake(5 * kMs).has_value());
+  d.Start(0);
+  EXPECT_TRUE(d.OnWake(5 * kMs + 1).has_value());
+}
+
+TEST(HostStallProbe, RunsAndStopsPromptly) {
+  RealClock clock;
+  std::mutex m;
+  std::vector<HostStall> stalls;
+  HostStallProbe probe(clock, {.period_s = 0.001, .threshold_s = 0.005, .priority = 0}, [&](const HostStall& s) {
+    std::lock_guard<std::mutex> lock(m);
+    stalls.push_back(s);
+  });
+  EXPECT_NE(probe.description().find("every 1 ms, stall > 5 ms"), std::string::npos) << probe.description();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const auto t0 = std::chrono::steady_clock::now();
+  probe.Stop();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(500));
+  EXPECT_GT(probe.wakeups(), 10u);
+  std::lock_guard<std::mutex> lock(m);
+  for (const auto& s : stalls) EXPECT_GT(s.late_ms, 5.0);  // only what passed the threshold
+}
+
+}  // namespace
+}  // namespace beatsync
