@@ -1,6 +1,7 @@
 // beatsync-imaging: us/frame (or a video file, or a V4L2 capture device) -> the POI tracker
 // (paper 000 sec. IV-A) -> us/poi: the POI in the robot frame (registered, Approach 1), the
 // tool tip, and the tool-POI distance (Approach 2), stamped with the frame's acquisition time.
+#include <opencv2/core/utility.hpp>
 #include <cmath>
 
 #include "beatsync/common/clock.hpp"
@@ -156,6 +157,10 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-imaging", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
+    // OpenCV's worker pool spins while it waits for work: under SCHED_FIFO on a small host the
+    // spinning workers starve the threads they wait for (the first tracked frame took 350 ms).
+    // One thread: a frame is a few ms of work, done in sequence.
+    cv::setNumThreads(0);
     auto cfg = LoadNodeConfig<ImagingConfig>(node);
     if (scenario.given()) {
       const sim::Scenario sc = scenario.Load(node.config_dir);

@@ -75,7 +75,8 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   const int stats_table = store.AddTable("topic_stats", {{"topic", ColumnType::kText}, {"source_id", ColumnType::kText},
                                                          {"received", ColumnType::kInteger}, {"first_seq", ColumnType::kInteger},
                                                          {"last_seq", ColumnType::kInteger}, {"lost", ColumnType::kInteger}});
-  const int stalls_table = store.AddTable("host_stalls", {{"due_system_ns", ColumnType::kInteger}, {"late_ms", ColumnType::kReal}});
+  const int stalls_table = store.AddTable("host_stalls", {{"due_system_ns", ColumnType::kInteger}, {"late_ms", ColumnType::kReal},
+                                                          {"cpu", ColumnType::kInteger}});
   auto put = [&](const std::string& k, const std::string& v) { store.Enqueue({run_table, {k, v}}); };
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
@@ -137,19 +138,30 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   }());
   spdlog::info("recording {} topics into {}", recorded.size(), output);
   health.Set(dds::NodeStatus::kOk, "recording " + output);
-  std::optional<HostStallProbe> probe;
+  // One probe per CPU: a VM can freeze one vCPU while the other runs on.
+  std::vector<std::unique_ptr<HostStallProbe>> probes;
   if (cfg.host_probe) {
-    probe.emplace(clock, HostStallProbeOptions{.period_s = 0.001, .threshold_s = cfg.host_stall_ms / 1e3,
-                                               .priority = cfg.host_probe_priority},
-                  [&](const HostStall& st) { store.Enqueue({stalls_table, {st.due_system_ns, st.late_ms}}); });
-    put("host_probe", probe->description());
-    spdlog::info("host stall probe: {}", probe->description());
+    std::string described;
+    for (int cpu : AllowedCpus()) {
+      probes.push_back(std::make_unique<HostStallProbe>(
+          clock,
+          HostStallProbeOptions{.period_s = 0.001, .threshold_s = cfg.host_stall_ms / 1e3,
+                                .priority = cfg.host_probe_priority, .cpu = cpu},
+          [&store, stalls_table](const HostStall& st) {
+            store.Enqueue({stalls_table, {st.due_system_ns, st.late_ms, static_cast<std::int64_t>(st.cpu)}});
+          }));
+      described += (described.empty() ? "" : "; ") + probes.back()->description();
+    }
+    put("host_probe", described);
+    spdlog::info("host stall probes: {}", described);
   }
   while (!Shutdown::Requested()) Shutdown::WaitFor(std::chrono::milliseconds(100));
-  if (probe) {
-    probe->Stop();
-    put("host_probe_max_late_ms", fmt::format("{:.3f}", probe->max_late_ms()));
+  double max_late_ms = 0;
+  for (auto& p : probes) {
+    p->Stop();
+    max_late_ms = std::max(max_late_ms, p->max_late_ms());
   }
+  if (!probes.empty()) put("host_probe_max_late_ms", fmt::format("{:.3f}", max_late_ms));
 
   // Stop taking samples first, then write what is queued, then the summary.
   const std::int64_t stopped = clock.SystemNowNs();

@@ -4,6 +4,7 @@
 // the frame's acquisition time, released after the scenario's acquisition delay), ecg/samples
 // (blocks of the synthesised ECG) and sim/truth (the true POI motion, for evaluation only).
 // Time 0 is the run's epoch; the tool is drawn where robot/state says it is.
+#include <opencv2/core/utility.hpp>
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -328,6 +329,10 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-simulator", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
+    // OpenCV's worker pool spins while it waits for work: under SCHED_FIFO on a small host the
+    // spinning workers starve the threads they wait for (the first tracked frame took 350 ms).
+    // One thread: a frame is a few ms of work, done in sequence.
+    cv::setNumThreads(0);
     const auto cfg = LoadNodeConfig<SimulatorConfig>(node);
     return Run(node, cfg, scenario.Load(node.config_dir));
   });

@@ -27,6 +27,14 @@ HostStallProbe::HostStallProbe(Clock& clock, HostStallProbeOptions options, OnSt
   std::promise<std::string> started;
   auto described = started.get_future();
   thread_ = std::thread([this, &started] {
+    std::string where;
+    if (options_.cpu >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(options_.cpu, &set);
+      const int rc = pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+      where = rc == 0 ? fmt::format("CPU {}, ", options_.cpu) : fmt::format("CPU {} refused ({}), ", options_.cpu, std::strerror(rc));
+    }
     std::string how = "the caller's scheduling";
     if (options_.priority > 0) {
       sched_param p{};
@@ -36,7 +44,7 @@ HostStallProbe::HostStallProbe(Clock& clock, HostStallProbeOptions options, OnSt
                     : fmt::format("normal scheduling (SCHED_FIFO {} refused: {}; stalls include scheduling delay)",
                                   options_.priority, std::strerror(rc));
     }
-    started.set_value(fmt::format("{}, every {:g} ms, stall > {:g} ms", how, options_.period_s * 1e3,
+    started.set_value(fmt::format("{}{}, every {:g} ms, stall > {:g} ms", where, how, options_.period_s * 1e3,
                                   options_.threshold_s * 1e3));
     Loop();
   });
@@ -44,6 +52,16 @@ HostStallProbe::HostStallProbe(Clock& clock, HostStallProbeOptions options, OnSt
 }
 
 HostStallProbe::~HostStallProbe() { Stop(); }
+
+std::vector<int> AllowedCpus() {
+  std::vector<int> cpus;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  return cpus;
+}
 
 void HostStallProbe::Stop() {
   stop_ = true;
@@ -62,7 +80,7 @@ void HostStallProbe::Loop() {
     const auto stall = detector.OnWake(woke);
     wakeups_ = detector.wakeups();
     max_late_ns_ = detector.max_late_ns();
-    if (stall && on_stall_) on_stall_({system_now - (woke - due), *stall / 1e6});
+    if (stall && on_stall_) on_stall_({system_now - (woke - due), *stall / 1e6, options_.cpu});
   }
 }
 

@@ -61,11 +61,12 @@ void Report(const char* fmt, Args... args) {
   std::fflush(stderr);
 }
 
-// Notes every node that ended on its own; true if a required one did.
-bool ReapDead(std::vector<Running>& nodes) {
+// Notes every node that ended on its own (not `stopping`, the one being asked to stop); true if
+// a required one did.
+bool ReapDead(std::vector<Running>& nodes, const Running* stopping = nullptr) {
   bool required_died = false;
   for (auto& r : nodes) {
-    if (r.status) continue;
+    if (r.status || &r == stopping) continue;
     if (auto s = r.process->Poll()) {
       r.status = s;
       r.died = true;
@@ -169,7 +170,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
     while (!it->status && clock.SteadyNowNs() < deadline) {
       PumpOutput(nodes, std::chrono::milliseconds(10));
       it->status = it->process->Poll();
-      if (ReapDead(nodes)) failed = true;
+      if (ReapDead(nodes, &*it)) failed = true;
     }
     if (!it->status) {
       Report("launch: node %s did not stop within the grace period; SIGKILL\n", it->entry->name.c_str());

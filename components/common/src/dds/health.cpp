@@ -75,11 +75,14 @@ HealthPublisher::HealthPublisher(Participant& participant, const std::string& no
       lock.unlock();
       const double cpu = CpuSeconds();
       const std::int64_t wall = impl_->clock.SteadyNowNs();
-      const double pct = wall > wall_last ? 100.0 * (cpu - cpu_last) / NsToSeconds(wall - wall_last) : 0.0;
-      cpu_last = cpu;
-      wall_last = wall;
-      cpu_percent_ = pct;
-      impl_->Publish(pct);
+      // CPU time advances in scheduler ticks: over less than half a period (the first sample,
+      // a wake-up right after a stall) the ratio is noise, so the previous figure stands.
+      if (wall - wall_last >= impl_->period_ns / 2) {
+        cpu_percent_ = 100.0 * (cpu - cpu_last) / NsToSeconds(wall - wall_last);
+        cpu_last = cpu;
+        wall_last = wall;
+      }
+      impl_->Publish(cpu_percent_.load());
       lock.lock();
       impl_->cv.wait_for(lock, std::chrono::nanoseconds(impl_->period_ns), [&] { return impl_->stop; });
     }

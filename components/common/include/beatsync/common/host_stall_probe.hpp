@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "beatsync/common/clock.hpp"
 
@@ -19,12 +20,17 @@ struct HostStallProbeOptions {
   double period_s = 0.001;     // wake-up period, s
   double threshold_s = 0.005;  // a wake-up this much after its slot is a stall, s
   int priority = 90;           // SCHED_FIFO priority of the probe thread (0: the caller's scheduling)
+  int cpu = -1;                // pin the probe to this CPU (-1: anywhere); a VM can freeze one vCPU alone
 };
 
 struct HostStall {
   std::int64_t due_system_ns = 0;  // when the wake-up was due (system clock)
   double late_ms = 0;              // how late it came
+  int cpu = -1;                    // the CPU the probe is pinned to (-1: not pinned)
 };
+
+// The CPUs this process may run on (one probe each sees a stall of any of them).
+std::vector<int> AllowedCpus();
 
 // The pure part: one wake-up at a time. A stall spanning many slots is reported once; the
 // slots it swallowed are skipped, not reported as a train of smaller stalls.
