@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <condition_variable>
+#include <semaphore>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -108,11 +108,22 @@ class FrameRenderer {
       std::lock_guard<PiMutex> lock(mutex_);
       stop_ = true;
     }
-    cv_.notify_all();
+    submitted_.release();
     thread_.join();
   }
   void Submit(double t_acq, double t_release, double tip_mm, double poi_mm) {
-    std::lock_guard<PiMutex> lock(mutex_);
+    {
+      std::lock_guard<PiMutex> lock(mutex_);
+      Queue(t_acq, t_release, tip_mm, poi_mm);
+    }
+    // A semaphore, not a condition variable: condition_variable_any's own mutex has no
+    // priority inheritance, and this real-time thread blocked on it behind the normal-priority
+    // renderer for 330 ms at the start of a run.
+    submitted_.release();
+  }
+
+ private:
+  void Queue(double t_acq, double t_release, double tip_mm, double poi_mm) {
     // A scanner delivers frames in sequence, even with a jittered delay.
     if (!jobs_.empty()) t_release = std::max(t_release, jobs_.back()->t_release_s);
     auto j = std::make_shared<Job>();
@@ -121,8 +132,9 @@ class FrameRenderer {
     j->tip_mm = tip_mm;
     j->poi_mm = poi_mm;
     jobs_.push_back(j);
-    cv_.notify_all();
   }
+
+ public:
   // The next release time (rendered or not), or +inf.
   double NextRelease() const {
     std::lock_guard<PiMutex> lock(mutex_);
@@ -155,7 +167,9 @@ class FrameRenderer {
           break;
         }
       if (!job) {
-        cv_.wait(lock);
+        lock.unlock();
+        submitted_.acquire();
+        lock.lock();
         continue;
       }
       lock.unlock();
@@ -180,7 +194,7 @@ class FrameRenderer {
   RunClock& run_;
   sim::UltrasoundImager imager_;
   mutable PiMutex mutex_;  // shared with the real-time publishing loop: priority inheritance
-  std::condition_variable_any cv_;
+  std::counting_semaphore<1 << 20> submitted_{0};  // released once per job (and at stop)
   std::deque<std::shared_ptr<Job>> jobs_;
   bool stop_ = false;
   std::thread thread_;

@@ -45,7 +45,7 @@ SqliteStore::~SqliteStore() {
     std::lock_guard<PiMutex> lock(mutex_);
     stop_ = true;
   }
-  cv_.notify_all();
+  wake_.release();
   if (writer_.joinable()) writer_.join();
   for (sqlite3_stmt* s : inserts_) sqlite3_finalize(s);
   if (db_) {
@@ -72,18 +72,25 @@ int SqliteStore::AddTable(const std::string& name, const std::vector<Column>& co
 }
 
 void SqliteStore::Enqueue(Row row) {
+  bool full = false;
   {
     std::lock_guard<PiMutex> lock(mutex_);
     queue_.push_back(std::move(row));
     ++enqueued_;
+    full = queue_.size() == kBatchRows;
   }
-  cv_.notify_one();
+  // The writer wakes every 100 ms by itself; only a full batch wakes it early. A semaphore, not
+  // a condition variable: condition_variable_any's own mutex has no priority inheritance, and a
+  // real-time reader would wait on it behind the normal-priority writer.
+  if (full) wake_.release();
 }
 
 void SqliteStore::Flush() {
   std::unique_lock<PiMutex> lock(mutex_);
   const std::uint64_t target = enqueued_;
-  cv_.notify_one();
+  lock.unlock();
+  wake_.release();
+  lock.lock();
   done_cv_.wait(lock, [&] { return committed_ >= target; });
 }
 
@@ -92,9 +99,9 @@ void SqliteStore::WriterLoop() {
   std::deque<Row> batch;
   while (true) {
     {
-      std::unique_lock<PiMutex> lock(mutex_);
       // Batch for up to 100 ms: one transaction per batch.
-      cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return stop_ || queue_.size() >= 2000; });
+      (void)wake_.try_acquire_for(std::chrono::milliseconds(100));
+      std::unique_lock<PiMutex> lock(mutex_);
       batch.swap(queue_);
       if (batch.empty() && stop_) break;
     }

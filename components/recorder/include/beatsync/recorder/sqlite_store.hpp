@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <semaphore>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -71,7 +72,9 @@ class SqliteStore {
   std::vector<std::size_t> widths_;
   // Shared by the real-time DDS callbacks and the normal-priority writer: priority inheritance.
   PiMutex mutex_;
-  std::condition_variable_any cv_, done_cv_;
+  static constexpr std::size_t kBatchRows = 2000;  // a queue this long wakes the writer early
+  std::counting_semaphore<1 << 20> wake_{0};       // wakes the writer (full batch, flush, stop)
+  std::condition_variable_any done_cv_;            // the writer committed (Flush waits on it)
   std::deque<Row> queue_;
   bool stop_ = false;
   std::uint64_t enqueued_ = 0, committed_ = 0;
