@@ -1,1 +1,1 @@
-beatsync_add_test(imaging_unit_tests SOURCES tracker_test.cpp ultrasound_test.cpp DEPS beatsync_imaging beatsync_bench)
+beatsync_add_test(imaging_unit_tests SOURCES tracker_test.cpp ultrasound_test.cpp frame_source_test.cpp DEPS beatsync_imaging beatsync_bench)
