@@ -70,8 +70,9 @@ const char* ToString(Phase p) {
 
 class SimRobot {
  public:
-  SimRobot(const RobotConfig& cfg, const robot::PlantConfig& plant, double initial_m, std::uint64_t seed)
-      : cfg_(cfg), plant_(plant), robot_(plant, seed, initial_m), hold_target_m_(initial_m),
+  SimRobot(const RobotConfig& cfg, const robot::PlantConfig& plant, double period_s, double initial_m,
+           std::uint64_t seed)
+      : cfg_(cfg), plant_(plant), period_s_(period_s), robot_(plant, seed, initial_m), hold_target_m_(initial_m),
         sign_(robot::VelocityGain(plant) < 0 ? -1.0 : 1.0), excitation_(cfg.excitation) {
     // The local loop: a PD on the position whose gains put its poles near the bandwidth.
     const double w = 2 * M_PI * cfg.hold_bandwidth_hz;
@@ -141,7 +142,7 @@ class SimRobot {
     s->position_m(y);
     s->velocity_m_s(robot_.velocity_m_s());
     // What the drive applies over the coming period (sysid pairs it with the position that follows).
-    s->current_a(plant_.input_delay_s > 0 ? robot_.input_in_force() : u_);
+    s->current_a(robot_.MeanInputOver(period_s_, u_));
     s->command_current_a(u_);
     s->command_seq(command_seq_);
     s->command_received_ns(command_received_ns_);
@@ -173,6 +174,7 @@ class SimRobot {
 
   RobotConfig cfg_;
   robot::PlantConfig plant_;
+  double period_s_;  // the tick period
   robot::SimulatedRobot robot_;
   double hold_target_m_;
   double sign_;
@@ -212,7 +214,7 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const sim::ScenarioOpti
   dds::HealthPublisher health(*participant, node.name);
   dds::Writer<idl::RobotStatePubSubType> writer(*participant, "robot/state", clock, {node.name, "", {}});
   std::mutex mutex;
-  SimRobot robot(cfg, plant, initial, sc ? static_cast<std::uint64_t>(sc->seed) : 1);
+  SimRobot robot(cfg, plant, dt, initial, sc ? static_cast<std::uint64_t>(sc->seed) : 1);
   std::vector<double> tick_late_us, command_latency_us;
 
   dds::ReaderOptions<idl::RobotCommandPubSubType> cmd_options;

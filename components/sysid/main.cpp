@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
   robot::VoiceCoilParams sv;
   robot::ExcitationConfig exc;
   std::string out_path, kind = "multisine", sim_plant = "voice-coil";
-  double rate = 1000, noise_pct = 1.0;
+  double rate = 1000, noise_pct = 1.0, tick_late_mean_us = 0.0;
   std::uint64_t seed = 1;
   sim->add_option("--out", out_path, "CSV to write")->required();
   sim->add_option("--plant", sim_plant, "Plant file for L, R, Kt, limits and delay")->capture_default_str();
@@ -108,6 +108,10 @@ int main(int argc, char** argv) {
   sim->add_option("--kind", kind, "excitation")->check(CLI::IsMember({"chirp", "multisine", "prbs"}))->capture_default_str();
   sim->add_option("--amplitude", exc.amplitude_a, "excitation peak, A")->capture_default_str();
   sim->add_option("--seed", seed, "noise and PRBS seed")->capture_default_str();
+  sim->add_option("--tick-late-us", tick_late_mean_us,
+                  "mean lateness of the robot's ticks, us (exponential; 0: exact ticks)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
 
   return RunProgram("beatsync-sysid", app, [&] {
     app.parse(argc, argv);
@@ -185,7 +189,7 @@ int main(int argc, char** argv) {
                                                                                 : robot::ExcitationKind::kMultisine;
     exc.seed = static_cast<std::int64_t>(seed);
     config::Validate(exc, "excitation");
-    const auto r = sysid::SimulateExperiment(plant, exc, rate, noise_pct, seed);
+    const auto r = sysid::SimulateExperiment(plant, exc, rate, noise_pct, seed, 1e-6 * tick_late_mean_us);
     sysid::WriteCsv(r, out_path);
     std::fprintf(stderr, "sysid: wrote %zu samples to %s\n", r.size(), out_path.c_str());
     return 0;

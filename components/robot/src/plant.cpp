@@ -253,6 +253,25 @@ void SimulatedRobot::Step(double u, double dt) {
   }
 }
 
+double SimulatedRobot::MeanInputOver(double period_s, double next_command) const {
+  const double end = t_ + period_s;
+  double u = applied_, t = t_, area = 0;
+  auto take = [&](double due, double cmd) {
+    if (due <= t_ + 1e-12) {  // already in force at the start of the period
+      u = cmd;
+      return;
+    }
+    if (due >= end) return;
+    area += u * (due - t);
+    t = due;
+    u = cmd;
+  };
+  for (const auto& [due, cmd] : pending_) take(due, cmd);  // queued in the order they take effect
+  take(t_ + plant_.input_delay_s, std::clamp(next_command, -plant_.input_limit, plant_.input_limit));
+  area += u * (end - t);
+  return period_s > 0 ? area / period_s : u;
+}
+
 double SimulatedRobot::MeasuredPosition() {
   std::normal_distribution<double> n(0.0, 1.0);
   return x_(0) + plant_.position_noise_m * n(rng_);

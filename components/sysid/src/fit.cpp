@@ -8,16 +8,22 @@
 #include <cmath>
 #include <random>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 namespace beatsync::sysid {
 
 namespace {
 
-// RK4 substeps per sample: the electrical pole R/L (3333 rad/s) must stay well inside RK4's
-// stability region (h R / L < 1).
-int Substeps(const Record& r, const robot::VoiceCoilParams& p) {
-  const double h = (r.t_s.back() - r.t_s.front()) / static_cast<double>(r.size() - 1);
-  return std::max(1, static_cast<int>(std::ceil(h * p.R / p.L / 0.7)));
+// RK4 substeps for each sample interval: the electrical pole R/L (3333 rad/s) must stay well
+// inside RK4's stability region (h R / L < 0.7). Per interval, not from the mean period: a live
+// record's ticks are irregular, and one 3.5 ms gap stepped like a 1 ms one is near RK4's
+// stability limit (h R / L = 2.8) and wrecks the output-error fit.
+std::vector<int> Substeps(const Record& r, const robot::VoiceCoilParams& p) {
+  std::vector<int> n(r.size() > 0 ? r.size() - 1 : 0);
+  for (std::size_t k = 0; k + 1 < r.size(); ++k)
+    n[k] = std::max(1, static_cast<int>(std::ceil((r.t_s[k + 1] - r.t_s[k]) * p.R / p.L / 0.7)));
+  return n;
 }
 
 // The model in physical states: L q' = u - R q; J v' = Kt q - B v; theta' = v.
@@ -29,15 +35,15 @@ void Derivative(const T x[3], double u, const T& J, const T& B, const T& L, cons
 }
 
 template <typename T>
-void Simulate(const Record& r, std::size_t end, int substeps, const T& J, const T& B, const T& L, const T& R,
+void Simulate(const Record& r, std::size_t end, const std::vector<int>& substeps, const T& J, const T& B, const T& L, const T& R,
               const T& Kt, const T* x0, T* theta_out) {
   T x[3] = {x0[0], x0[1], x0[2]};
   for (std::size_t k = 0; k < end; ++k) {
     theta_out[k] = x[2];
     if (k + 1 == end) break;
-    const double h = (r.t_s[k + 1] - r.t_s[k]) / substeps;
+    const double h = (r.t_s[k + 1] - r.t_s[k]) / substeps[k];
     const double u = r.current_a[k];
-    for (int s = 0; s < substeps; ++s) {
+    for (int s = 0; s < substeps[k]; ++s) {
       T k1[3], k2[3], k3[3], k4[3], tmp[3];
       Derivative(x, u, J, B, L, R, Kt, k1);
       for (int i = 0; i < 3; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
@@ -55,7 +61,7 @@ void Simulate(const Record& r, std::size_t end, int substeps, const T& J, const 
 struct OutputError {
   const Record* record;
   std::size_t n;
-  int substeps;
+  std::vector<int> substeps;
   template <typename T>
   bool operator()(T const* const* p, T* residual) const {
     // Blocks: J, B, L, R, Kt, x0[3].
@@ -132,9 +138,9 @@ FitResult FitOutputError(const Record& record, const robot::VoiceCoilParams& sta
       10, static_cast<std::size_t>(static_cast<double>(record.size()) * (1.0 - options.holdout_fraction)));
   // Initial state: at rest at the first position.
   double x0[3] = {0.0, 0.0, record.position_m[0]};
-  const int substeps = Substeps(record, start);
+  std::vector<int> substeps = Substeps(record, start);
 
-  auto* cost = new ceres::DynamicAutoDiffCostFunction<OutputError, 8>(new OutputError{&record, n_fit, substeps});
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<OutputError, 8>(new OutputError{&record, n_fit, std::move(substeps)});
   for (int i = 0; i < 5; ++i) cost->AddParameterBlock(1);
   cost->AddParameterBlock(3);
   cost->SetNumResiduals(static_cast<int>(n_fit));
@@ -219,24 +225,34 @@ FitResult FitOutputError(const Record& record, const robot::VoiceCoilParams& sta
 }
 
 Record SimulateExperiment(const robot::PlantConfig& plant, const robot::ExcitationConfig& excitation, double rate_hz,
-                          double noise_pct, std::uint64_t seed) {
+                          double noise_pct, std::uint64_t seed, double tick_late_mean_s) {
   robot::PlantConfig p = plant;
   p.position_noise_m = 0.0;  // noise is added below, relative to the motion
   robot::SimulatedRobot robot(p, seed);
   const robot::Excitation exc(excitation);
   const double dt = 1.0 / rate_hz;
   const double sign = robot::VelocityGain(plant) < 0 ? -1.0 : 1.0;
+  // A real-time loop's ticks come late by a random amount (exponential; the robot node on this
+  // project's VM: p50 ~60 us, p99 ~240 us); never past the next tick.
+  std::mt19937_64 tick_rng(seed * 0x9E3779B97F4A7C15ULL + 5);
+  std::exponential_distribution<double> lateness(tick_late_mean_s > 0 ? 1.0 / tick_late_mean_s : 1.0);
   Record r;
   r.source = "simulated experiment";
   const auto n = static_cast<std::size_t>(excitation.duration_s * rate_hz);
+  double u = 0, t_prev = 0;
   for (std::size_t k = 0; k < n; ++k) {
+    // As the robot node ticks: advance the plant to now with the input in force, measure,
+    // compute the next input, report the mean input over the coming period.
+    const double late = tick_late_mean_s > 0 ? std::min(lateness(tick_rng), 0.9 * dt) : 0.0;
+    const double t = static_cast<double>(k) * dt + late;
+    if (k > 0) robot.Step(u, t - t_prev);
+    t_prev = t;
     const double y = robot.position_m();
     // The excitation on top of a weak position loop that keeps the integrating plant in its stroke.
-    const double u = exc.At(static_cast<double>(k) * dt) - sign * excitation.hold_gain_a_per_m * y;
-    r.t_s.push_back(static_cast<double>(k) * dt);
+    u = exc.At(static_cast<double>(k) * dt) - sign * excitation.hold_gain_a_per_m * y;
+    r.t_s.push_back(t);
     r.position_m.push_back(y);
-    robot.Step(u, dt);
-    r.current_a.push_back(robot.applied_input());  // what the actuator applied over [k, k+1)
+    r.current_a.push_back(robot.MeanInputOver(dt, u));
   }
   // Position noise relative to the motion's RMS.
   double mean = 0, sq = 0;

@@ -41,6 +41,57 @@ TEST(OutputError, WithinOnePercentAtOnePercentNoiseForSeveralPlants) {
   }
 }
 
+TEST(OutputError, WithinOnePercentWhenTheTicksComeLate) {
+  // A real-time loop's ticks are late by tens of microseconds (exponential, mean 60 us, as the
+  // robot node on a VM). With the drive's 20 ms delay a command then takes effect a little
+  // before or after a tick; the current the robot reports is the mean over the coming period, so
+  // the fit is unbiased. (Reporting the input in force at the tick put the change in the wrong
+  // period half of the time and biased J by ~2 %.)
+  const double J = -0.5264, B = -16.2547;
+  robot::ExcitationConfig e;
+  e.duration_s = 20;
+  const Record r = SimulateExperiment(Plant(J, B), e, 1000, 1.0, 4, 60e-6);
+  bool irregular = false;
+  for (std::size_t k = 1; k < r.size(); ++k) irregular |= std::fabs(r.t_s[k] - r.t_s[k - 1] - 1e-3) > 1e-5;
+  EXPECT_TRUE(irregular);
+  const FitResult f = FitOutputError(r, Plant(J, B).voice_coil, FitOptions{});
+  EXPECT_NEAR(f.params.J, J, 0.01 * std::fabs(J));
+  EXPECT_NEAR(f.params.B, B, 0.01 * std::fabs(B));
+  EXPECT_LT(f.nrmse_pct, 3.0);
+}
+
+TEST(OutputError, LongGapsBetweenSamplesAreIntegratedStably) {
+  // A 1 kHz record of PRBS current with a 7 ms gap every half second (a host freeze; the input
+  // held over it). Stepped like a 1 ms interval, a 7 ms one is outside RK4's stability region
+  // for the electrical pole (h R / L = 4.7); each interval needs its own substeps.
+  const double J = -0.5264, B = -16.2547;
+  robot::PlantConfig plant = Plant(J, B);
+  plant.input_delay_s = 0;
+  plant.position_noise_m = 0;
+  robot::SimulatedRobot robot(plant, 1);
+  robot::ExcitationConfig e;
+  e.kind = robot::ExcitationKind::kPrbs;
+  const robot::Excitation excitation(e);
+  const double sign = robot::VelocityGain(plant) < 0 ? -1.0 : 1.0;
+  Record r;
+  r.source = "gappy";
+  double t = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double y = robot.position_m();
+    const double u = excitation.At(t) - sign * e.hold_gain_a_per_m * y;
+    r.t_s.push_back(t);
+    r.position_m.push_back(y);
+    r.current_a.push_back(u);
+    const double dt = k % 500 == 499 ? 7e-3 : 1e-3;
+    robot.Step(u, dt);
+    t += dt;
+  }
+  const FitResult f = FitOutputError(r, plant.voice_coil, FitOptions{});
+  EXPECT_NEAR(f.params.J, J, 0.001 * std::fabs(J));
+  EXPECT_NEAR(f.params.B, B, 0.001 * std::fabs(B));
+  EXPECT_LT(f.nrmse_pct, 0.5);
+}
+
 TEST(EquationError, IsBiasedAndTheBiasGrowsWithNoise) {
   const double J = -0.5264, B = -16.2547;
   const auto known = Plant(J, B).voice_coil;

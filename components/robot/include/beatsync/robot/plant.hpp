@@ -112,14 +112,13 @@ class SimulatedRobot {
   double MeasuredPosition();
   // The input the actuator actually applied last (after delay and saturation).
   double applied_input() const { return applied_; }
-  // The input the actuator applies from now on until the next command takes effect: what a
-  // drive's current sensor reads now (sysid pairs it with the position that follows).
-  double input_in_force() const {
-    double u = applied_;
-    for (const auto& [t, cmd] : pending_)
-      if (t <= t_ + 1e-12) u = cmd;
-    return u;
-  }
+  // The mean input the actuator applies over the coming period_s if next_command is the
+  // command held from now on (it takes effect after the transport delay): what an integrating
+  // current sensor reports for the coming sample (sysid pairs it with the positions over that
+  // period). The mean, not the input in force now: with a delayed drive and a tick that comes a
+  // few microseconds early or late, the command due near the tick would otherwise be
+  // attributed to the wrong period half of the time, a systematic lag that biases J.
+  double MeanInputOver(double period_s, double next_command) const;
   double time_s() const { return t_; }
 
  private:

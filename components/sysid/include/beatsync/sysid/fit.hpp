@@ -56,8 +56,9 @@ std::vector<double> SimulatePosition(const Record& record, const robot::VoiceCoi
 
 // A simulated identification experiment: the excitation current on top of the stabilising
 // position loop, the robot integrating the plant, position noise with sd = noise_pct % of
-// the position's RMS. Sampled at rate_hz.
+// the position's RMS. Ticks at rate_hz, each late by an exponential random time of mean
+// tick_late_mean_s (0: exact ticks), the current reported as the robot node reports it.
 Record SimulateExperiment(const robot::PlantConfig& plant, const robot::ExcitationConfig& excitation, double rate_hz,
-                          double noise_pct, std::uint64_t seed);
+                          double noise_pct, std::uint64_t seed, double tick_late_mean_s = 0.0);
 
 }  // namespace beatsync::sysid
