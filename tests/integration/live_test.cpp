@@ -118,5 +118,40 @@ TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
   EXPECT_TRUE(left.empty()) << left.size() << " shared-memory segments left, e.g. " << (left.empty() ? "" : left[0]);
 }
 
+// A system-identification experiment over DDS (deploy/manifests/sysid.yaml): the real-time
+// robot runs its multisine at 1 kHz, the recorder records robot/state, and beatsync-sysid fits
+// J and B from the recording within 1 % of the simulated plant's (the bench's target), with
+// the live ticks' irregularity and all.
+TEST(LiveSysid, TheRobotsExperimentRecordedOverDdsFitsJAndBWithinOnePercent) {
+  testing::CleanSharedMemory();
+  const std::string keep = testing::WriteTempFile("sysid-keep", "");
+  const std::string recording = keep.substr(0, keep.rfind('/')) + "/sysid.sqlite";
+  const std::vector<std::pair<std::string, std::string>> env = {{"BEATSYNC_DOMAIN", "153"},
+                                                                {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}};
+  NodeProcess launch("beatsync-launch",
+                     {testing::SourceDir() + "/deploy/manifests/sysid.yaml", "--duration", "10", "--var",
+                      "RECORDING=" + recording},
+                     env);
+  auto st = launch.WaitExit(60s);
+  ASSERT_TRUE(st.has_value()) << launch.AllOutput();
+  ASSERT_TRUE(st->Success()) << st->Describe() << "\n" << launch.AllOutput();
+
+  const std::string json_path = recording + ".fit.json";
+  NodeProcess fit("beatsync-sysid", {"fit", "--input", recording, "--json", json_path}, env);
+  st = fit.WaitExit(60s);
+  ASSERT_TRUE(st.has_value()) << fit.AllOutput();
+  ASSERT_TRUE(st->Success()) << st->Describe() << "\n" << fit.AllOutput();
+  std::ifstream in(json_path);
+  ASSERT_TRUE(in.good()) << "no " << json_path << "\n" << fit.AllOutput();
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const double J = -0.5264, B = -16.2547;  // config/plant/voice-coil.yaml
+  EXPECT_GT(j["samples"].get<long>(), 7000) << "10 s at 1 kHz less the start";
+  EXPECT_NEAR(j["J"].get<double>(), J, 0.01 * std::fabs(J)) << fit.AllOutput();
+  EXPECT_NEAR(j["B"].get<double>(), B, 0.01 * std::fabs(B)) << fit.AllOutput();
+  EXPECT_LT(j["nrmse_pct"].get<double>(), 3.0);
+  EXPECT_FALSE(AnyBeatsyncNodeRunning());
+  testing::CleanSharedMemory();
+}
+
 }  // namespace
 }  // namespace beatsync
