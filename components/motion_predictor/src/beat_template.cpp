@@ -154,17 +154,34 @@ void BeatTemplateEstimator::LearnBeat(double r_k, double r_next) {
   // templates hold the heartbeat alone, continuous from one beat into the next.
   const double period = r_next - r_k;
   std::vector<std::pair<double, double>> beat;  // (t, heartbeat part)
-  std::size_t lo = 0, hi = 0;
-  double sum = 0;
   const std::size_t n = samples_.size();
+  // The mean over [a, b] of the line through the samples (trapezoids): a count average of the
+  // samples in the window is off by up to a sample's share of the peak-to-peak whenever the
+  // window holds one sample more or less (20 samples a beat: 0.25 mm of 10 mm).
+  auto window_mean = [&](double a, double b, std::size_t near) -> std::optional<double> {
+    if (samples_.front().t > a || samples_.back().t < b) return std::nullopt;
+    std::size_t i = near;
+    while (i > 0 && samples_[i].t > a) --i;
+    double area = 0;
+    for (; i + 1 < n && samples_[i].t < b; ++i) {
+      const Sample& p0 = samples_[i];
+      const Sample& p1 = samples_[i + 1];
+      const double lo = std::max(a, p0.t), hi = std::min(b, p1.t);
+      if (hi <= lo) continue;
+      const double span = p1.t - p0.t;
+      if (span > 0.25 * period) return std::nullopt;  // a gap: no honest mean over it
+      auto at = [&](double x) { return p0.y + (p1.y - p0.y) * (x - p0.t) / span; };
+      area += 0.5 * (at(lo) + at(hi)) * (hi - lo);
+    }
+    return area / (b - a);
+  };
   for (std::size_t i = 0; i < n; ++i) {
     const Sample& s = samples_[i];
     if (s.t < r_k) continue;
     if (s.t >= r_next) break;
-    while (hi < n && samples_[hi].t <= s.t + 0.5 * period) sum += samples_[hi++].y;
-    while (lo < hi && samples_[lo].t < s.t - 0.5 * period) sum -= samples_[lo++].y;
-    if (hi - lo < 4) continue;
-    beat.emplace_back(s.t, s.y - sum / static_cast<double>(hi - lo));
+    const auto mean = window_mean(s.t - 0.5 * period, s.t + 0.5 * period, i);
+    if (!mean) continue;
+    beat.emplace_back(s.t, s.y - *mean);
   }
   if (beat.size() < 4) return;
   for (auto* acc : {&forward_, &backward_}) {
