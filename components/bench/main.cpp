@@ -28,6 +28,13 @@ struct ScenarioArgs {
   double duration_s = 0;
   std::string config_dir = DefaultConfigDir();
   std::string json_path;
+  std::vector<std::string> own_sets;  // overrides of our estimator's config (predict, track)
+
+  void AddOwnSet(CLI::App* cmd) {
+    cmd->add_option("--own-set", own_sets,
+                    "Override one field of our estimator's config: path=value, e.g. beat_template.forgetting=0.9 "
+                    "(repeatable; the papers' rows are fixed)");
+  }
 
   void Add(CLI::App* cmd, bool positional) {
     if (positional)
@@ -67,7 +74,7 @@ int RunPredict(const ScenarioArgs& args) {
   std::fprintf(stderr, "predict: %s seed %lld, %.0f s simulated\n", sc.name.c_str(), static_cast<long long>(sc.seed),
                sc.duration_s);
   const World world(sc);
-  const PredictReport r = RunPredictBench(world, PredictionMethods(sc));
+  const PredictReport r = RunPredictBench(world, PredictionMethods(sc, args.own_sets));
   const bool to_stdout = args.json_path == "-";
   std::FILE* out = to_stdout ? stderr : stdout;
   std::fprintf(out, "\nOpen-loop prediction, %s (seed %ld): error of the POI estimate vs truth, mm\n", r.scenario.c_str(),
@@ -145,7 +152,7 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
   std::vector<TrackTrace> traces;
   std::optional<robot::PlantConfig> design;
   if (!design_plant.empty()) design = robot::LoadPlant(design_plant, args.config_dir);
-  const TrackReport r = RunTrackBench(world, plant, TrackMethods(sc, plant), plot_dir.empty() ? nullptr : &traces,
+  const TrackReport r = RunTrackBench(world, plant, TrackMethods(sc, plant, args.own_sets), plot_dir.empty() ? nullptr : &traces,
                                       design ? &*design : nullptr);
   std::FILE* out = args.json_path == "-" ? stderr : stdout;
   std::fprintf(out, "\nClosed-loop tracking, %s (seed %ld, plant %s): error = (tool - POI) - surgeon offset, mm\n",
@@ -236,11 +243,13 @@ int main(int argc, char** argv) {
   auto* predict = app.add_subcommand("predict", "open-loop prediction of every estimator vs truth");
   predict_args.Add(predict, false);
   predict->add_option("--json", predict_args.json_path, "Write the table as JSON to PATH (- for stdout)");
+  predict_args.AddOwnSet(predict);
   bench::ScenarioArgs track_args;
   std::string plot_dir, plant_override, design_plant;
   auto* track = app.add_subcommand("track", "closed-loop tracking: the papers' tables and ours");
   track_args.Add(track, false);
   track->add_option("--json", track_args.json_path, "Write the table as JSON to PATH (- for stdout)");
+  track_args.AddOwnSet(track);
   track->add_option("--plot", plot_dir, "Write a PNG per row (surgeon, tool-POI distance, error) into DIR");
   track->add_option("--plant", plant_override, "Plant file instead of the scenario's (config/plant/NAME.yaml or path)");
   track->add_option("--design-plant", design_plant, "Plant file the controllers design on (e.g. written by beatsync-sysid)");

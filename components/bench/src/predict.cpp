@@ -4,7 +4,7 @@
 
 namespace beatsync::bench {
 
-std::vector<NamedEstimator> PredictionMethods(const sim::Scenario& sc) {
+std::vector<NamedEstimator> PredictionMethods(const sim::Scenario& sc, const std::vector<std::string>& own_sets) {
   using motion::Prediction;
   using motion::Upsampling;
   motion::EstimatorConfig base;
@@ -37,6 +37,7 @@ std::vector<NamedEstimator> PredictionMethods(const sim::Scenario& sc) {
   add("CI+PC+ECG", true, "paper 002 sec. IV-B", Upsampling::kHermite, Prediction::kPreviousCycleEcg);
   NamedEstimator own{{"ECG-template", false, ""}, base};
   own.config.kind = motion::EstimatorKind::kBeatTemplate;
+  for (const auto& s : own_sets) config::ApplyOverride(own.config, s, "--own-set");
   out.push_back(std::move(own));
   return out;
 }

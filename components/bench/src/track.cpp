@@ -25,8 +25,8 @@ motion::EstimatorConfig Pipeline(const sim::Scenario& sc, motion::Upsampling up,
   return c;
 }
 
-motion::EstimatorConfig Own(const sim::Scenario& sc) {
-  for (const auto& m : PredictionMethods(sc))
+motion::EstimatorConfig Own(const sim::Scenario& sc, const std::vector<std::string>& own_sets) {
+  for (const auto& m : PredictionMethods(sc, own_sets))
     if (m.config.kind == motion::EstimatorKind::kBeatTemplate) return m.config;
   return {};
 }
@@ -47,7 +47,8 @@ control::RhmpcConfig RhmpcFor(const robot::PlantConfig& plant, int horizon) {
 }
 }  // namespace
 
-std::vector<TrackMethod> TrackMethods(const sim::Scenario& sc, const robot::PlantConfig& plant) {
+std::vector<TrackMethod> TrackMethods(const sim::Scenario& sc, const robot::PlantConfig& plant,
+                                      const std::vector<std::string>& own_sets) {
   using motion::Prediction;
   using motion::Upsampling;
   std::vector<TrackMethod> rows;
@@ -76,12 +77,12 @@ std::vector<TrackMethod> TrackMethods(const sim::Scenario& sc, const robot::Plan
       auto g = base("GPC, ECG-template", false, "", std::nullopt);
       g.gpc.d = 2;
       g.law = LawKind::kGpc;
-      g.estimator = Own(sc);
+      g.estimator = Own(sc, own_sets);
       rows.push_back(g);
       auto l = base("LQ-MPC, ECG-template", false, "", std::nullopt);
       l.law = LawKind::kRhmpc;
       l.rhmpc.horizon = own_horizon;
-      l.estimator = Own(sc);
+      l.estimator = Own(sc, own_sets);
       rows.push_back(l);
       break;
     }
@@ -116,12 +117,12 @@ std::vector<TrackMethod> TrackMethods(const sim::Scenario& sc, const robot::Plan
       }
       auto p = base("P, ECG-template", false, "", std::nullopt);
       p.law = LawKind::kProportional;
-      p.estimator = Own(sc);
+      p.estimator = Own(sc, own_sets);
       rows.push_back(p);
       auto l = base("LQ-MPC, ECG-template", false, "", std::nullopt);
       l.law = LawKind::kRhmpc;
       l.rhmpc.horizon = own_horizon;
-      l.estimator = Own(sc);
+      l.estimator = Own(sc, own_sets);
       rows.push_back(l);
       break;
     }
@@ -140,7 +141,7 @@ std::vector<TrackMethod> TrackMethods(const sim::Scenario& sc, const robot::Plan
       rows.push_back(ecg);
       auto own = base("RHMPC, ECG-template", false, "", std::nullopt);
       own.law = LawKind::kRhmpc;
-      own.estimator = Own(sc);
+      own.estimator = Own(sc, own_sets);
       rows.push_back(own);
       break;
     }
@@ -151,7 +152,7 @@ std::vector<TrackMethod> TrackMethods(const sim::Scenario& sc, const robot::Plan
       auto l = base("LQ-MPC, ECG-template", false, "", std::nullopt);
       l.law = LawKind::kRhmpc;
       l.rhmpc.horizon = own_horizon;
-      l.estimator = Own(sc);
+      l.estimator = Own(sc, own_sets);
       rows.push_back(l);
       break;
     }

@@ -216,7 +216,7 @@ YAML::Node ParseYamlFile(const std::string& path) {
 }
 
 void SetAtPath(YAML::Node root, const std::string& path, const YAML::Node& value,
-               const std::string& assignment) {
+               const std::string& assignment, const std::string& option) {
   std::vector<std::string> parts;
   std::size_t start = 0;
   while (true) {
@@ -232,7 +232,7 @@ void SetAtPath(YAML::Node root, const std::string& path, const YAML::Node& value
     walked += (walked.empty() ? "" : ".") + part;
     const bool last = i + 1 == parts.size();
     if (node.IsMap()) {
-      if (!node[part]) throw ConfigError("--set", 0, 0, walked, "unknown key in '" + assignment + "'");
+      if (!node[part]) throw ConfigError(option, 0, 0, walked, "unknown key in '" + assignment + "'");
       if (last) {
         node[part] = value;
         return;
@@ -242,7 +242,7 @@ void SetAtPath(YAML::Node root, const std::string& path, const YAML::Node& value
       std::size_t idx = 0;
       auto res = std::from_chars(part.data(), part.data() + part.size(), idx);
       if (res.ec != std::errc() || res.ptr != part.data() + part.size() || idx >= node.size())
-        throw ConfigError("--set", 0, 0, walked,
+        throw ConfigError(option, 0, 0, walked,
                           "not an index of a list of " + std::to_string(node.size()));
       if (last) {
         node[idx] = value;
@@ -250,7 +250,7 @@ void SetAtPath(YAML::Node root, const std::string& path, const YAML::Node& value
       }
       node.reset(node[idx]);
     } else {
-      throw ConfigError("--set", 0, 0, walked, "is a value, not a group");
+      throw ConfigError(option, 0, 0, walked, "is a value, not a group");
     }
   }
 }

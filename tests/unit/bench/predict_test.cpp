@@ -33,5 +33,24 @@ TEST(PredictBench, TheWorldHasTheScenarioInIt) {
   EXPECT_NEAR(qrs, 64.0 * 8 / 60, 2.5);  // the detector's first 2 s are learning
 }
 
+TEST(PredictBench, OwnSetsChangeOurEstimatorOnlyAndBadKeysAreNamed) {
+  const sim::Scenario s = sim::LoadScenario("bowthorpe-multirate", testing::ConfigDir(), {"duration_s=20"});
+  const auto plain = PredictionMethods(s);
+  const auto changed = PredictionMethods(s, {"beat_template.forgetting=0.5", "beat_template.min_beats=5"});
+  ASSERT_EQ(plain.size(), changed.size());
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    const bool ours = plain[i].config.kind == motion::EstimatorKind::kBeatTemplate;
+    EXPECT_EQ(changed[i].config.beat_template.forgetting, ours ? 0.5 : plain[i].config.beat_template.forgetting);
+    EXPECT_EQ(changed[i].config.beat_template.min_beats, ours ? 5 : plain[i].config.beat_template.min_beats);
+  }
+  try {
+    PredictionMethods(s, {"beat_template.no_such_key=1"});
+    ADD_FAILURE() << "an unknown key was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_key"), std::string::npos) << e.what();
+  }
+  EXPECT_ANY_THROW(PredictionMethods(s, {"beat_template.forgetting=7"}));
+}
+
 }  // namespace
 }  // namespace beatsync::bench

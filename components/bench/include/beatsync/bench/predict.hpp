@@ -33,7 +33,10 @@ struct NamedEstimator {
 };
 
 // The methods compared on a scenario: the papers' pipelines (parameters from the papers) and ours.
-std::vector<NamedEstimator> PredictionMethods(const sim::Scenario& scenario);
+// own_sets: "path=value" overrides of our estimator's config (motion::EstimatorConfig, e.g.
+// beat_template.forgetting=0.9), for studies of its parameters; the papers' rows are fixed.
+std::vector<NamedEstimator> PredictionMethods(const sim::Scenario& scenario,
+                                              const std::vector<std::string>& own_sets = {});
 
 PredictReport RunPredictBench(const World& world, const std::vector<NamedEstimator>& methods);
 

@@ -64,7 +64,9 @@ struct TrackReport {
 };
 
 // The rows of the scenario's paper table (parameters from the paper) and ours.
-std::vector<TrackMethod> TrackMethods(const sim::Scenario& scenario, const robot::PlantConfig& plant);
+// own_sets: overrides of our estimator's config, as for PredictionMethods.
+std::vector<TrackMethod> TrackMethods(const sim::Scenario& scenario, const robot::PlantConfig& plant,
+                                      const std::vector<std::string>& own_sets = {});
 
 // The method labelled `label` (e.g. "LQ-MPC, ECG-template"); throws InputError listing the
 // labels there are. The live predictor and controller run the row the bench runs.

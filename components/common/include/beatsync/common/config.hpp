@@ -418,9 +418,10 @@ T LoadFile(const std::string& path, T base = T{});
 template <typename T>
 std::string ToYaml(const T& value, bool comments = true);
 
-// Applies "path.to.key=value" (value parsed as YAML) to obj; the result is validated.
+// Applies "path.to.key=value" (value parsed as YAML) to obj; the result is validated. Errors
+// name the option the assignment came from (`option`, "--set" by default).
 template <typename T>
-void ApplyOverride(T& obj, const std::string& assignment);
+void ApplyOverride(T& obj, const std::string& assignment, const std::string& option = "--set");
 
 // Checks every rule of an object built in code; throws ConfigError.
 template <typename T>
@@ -433,7 +434,7 @@ YAML::Node ParseYaml(const std::string& text, const std::string& origin);
 YAML::Node ParseYamlFile(const std::string& path);
 // Replaces the node at a dotted path in a tree; throws ConfigError if the path does not exist.
 void SetAtPath(YAML::Node root, const std::string& path, const YAML::Node& value,
-               const std::string& assignment);
+               const std::string& assignment, const std::string& option = "--set");
 }  // namespace detail
 
 template <typename T>
@@ -459,17 +460,17 @@ std::string ToYaml(const T& value, bool comments) {
 }
 
 template <typename T>
-void ApplyOverride(T& obj, const std::string& assignment) {
+void ApplyOverride(T& obj, const std::string& assignment, const std::string& option) {
   auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ConfigError("--set", 0, 0, assignment, "expected path.to.key=value");
+    throw ConfigError(option, 0, 0, assignment, "expected path.to.key=value");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   YAML::Node tree = SchemaOf<T>().ToNode(obj);
-  YAML::Node value = detail::ParseYaml(text.empty() ? "''" : text, "--set " + path);
-  detail::SetAtPath(tree, path, value, assignment);
+  YAML::Node value = detail::ParseYaml(text.empty() ? "''" : text, option + " " + path);
+  detail::SetAtPath(tree, path, value, assignment, option);
   T updated = obj;
-  SchemaOf<T>().ReadInto(tree, updated, Context{"--set " + assignment, ""});
+  SchemaOf<T>().ReadInto(tree, updated, Context{option + " " + assignment, ""});
   obj = std::move(updated);
 }
 
