@@ -87,7 +87,8 @@ nlohmann::json ScoreJson(const BeatScore& s) {
   return {{"tp", s.tp}, {"fn", s.fn}, {"fp", s.fp}, {"se", s.sensitivity_pct()}, {"ppv", s.ppv_pct()}};
 }
 
-int RunDatabase(const std::string& db, const std::string& list, int lead, const std::string& json_path) {
+int RunDatabase(const std::string& db, const std::string& list, int lead, const std::string& json_path,
+                const DetectorOptions& options, bool list_errors) {
   const auto records = RecordsOf(db, list);
   if (records.empty()) throw InputError(db + ": no records (no RECORDS file and no .hea)");
   std::vector<RecordResult> results;
@@ -96,7 +97,7 @@ int RunDatabase(const std::string& db, const std::string& list, int lead, const 
   for (std::size_t i = 0; i < records.size(); ++i) {
     std::fprintf(stderr, "\recg-eval: %zu/%zu %s   ", i + 1, records.size(), records[i].c_str());
     std::fflush(stderr);
-    results.push_back(Evaluate(db + "/" + records[i], records[i], lead, DetectorOptions{}));
+    results.push_back(Evaluate(db + "/" + records[i], records[i], lead, options));
     whole.Add(results.back().whole);
     ec57.Add(results.back().ec57);
     duration += results.back().duration_s;
@@ -126,6 +127,10 @@ int RunDatabase(const std::string& db, const std::string& list, int lead, const 
     nlohmann::json jr = ScoreJson(r.whole);
     jr["record"] = r.record;
     jr["ec57"] = ScoreJson(r.ec57);
+    if (list_errors) {
+      jr["fn_s"] = r.whole.fn_times_s;  // the missed reference beats, s from the record's start
+      jr["fp_s"] = r.whole.fp_times_s;  // the detections that match no beat
+    }
     j["records"].push_back(jr);
   }
   j["gross"] = ScoreJson(whole);
@@ -201,7 +206,8 @@ int main(int argc, char** argv) {
   CLI::App app{"beatsync-ecg-eval: score the ECG wave detector (EC57 on WFDB records; P/T on synthetic ECG)"};
   std::string db, records, json_path, config_dir = DefaultConfigDir();
   int lead = -1;
-  bool synthetic = false;
+  bool synthetic = false, list_errors = false;
+  std::vector<std::string> sets;
   std::vector<double> noise = {0.01, 0.03, 0.1, 0.2};
   double rate = 360;
   std::int64_t seeds = 5;
@@ -209,6 +215,8 @@ int main(int argc, char** argv) {
   app.add_option("--records", records, "Comma-separated records (default: the folder's RECORDS)");
   app.add_option("--lead", lead, "Signal to detect on (default: the one named MLII, else 0)");
   app.add_option("--json", json_path, "Write the scores as JSON (- for stdout)");
+  app.add_option("--set", sets, "Override one detector option: key=value (repeatable), e.g. threshold_fraction=0.25");
+  app.add_flag("--errors", list_errors, "JSON: list each record's missed beats (fn_s) and false detections (fp_s)");
   app.add_flag("--synthetic", synthetic, "Score P and T waves on the simulated ECG instead");
   app.add_option("--noise", noise, "Synthetic: noise levels, mV")->capture_default_str();
   app.add_option("--rate", rate, "Synthetic: sampling rate, Hz")->capture_default_str();
@@ -219,7 +227,9 @@ int main(int argc, char** argv) {
     if (synthetic) return ecg::RunSynthetic(config_dir, noise, rate, seeds);
     if (db.empty()) throw InputError("give --db DIR (or --synthetic)");
     try {
-      return ecg::RunDatabase(db, records, lead, json_path);
+      ecg::DetectorOptions options;
+      for (const auto& a : sets) config::ApplyOverride(options, a);
+      return ecg::RunDatabase(db, records, lead, json_path, options, list_errors);
     } catch (const wfdb::WfdbError& e) {
       throw InputError(e.what());
     }

@@ -29,6 +29,26 @@ void DetectorOptions::Describe(config::Schema<DetectorOptions>& s) {
           config::InRange(1.1, 3.0));
   s.Field("searchback_threshold", &DetectorOptions::searchback_threshold, "search-back threshold fraction",
           config::InRange(0.1, 1.0));
+  s.Field("slow_ratio", &DetectorOptions::slow_ratio,
+          "hold a candidate slower than this (fine- over QRS-scale slope) in case a faster one follows",
+          config::InRange(0.0, 5.0));
+  s.Field("small_fraction", &DetectorOptions::small_fraction,
+          "hold a candidate smaller than this fraction of the signal level", config::InRange(0.0, 1.0));
+  s.Field("slow_hold_s", &DetectorOptions::slow_hold_s, "how long a slow or small candidate is held, s",
+          config::InRange(0.0, 0.5));
+  s.Field("replace_ratio", &DetectorOptions::replace_ratio, "a held candidate is replaced by one this many times faster",
+          config::InRange(1.0, 10.0));
+  s.Field("early_rr", &DetectorOptions::early_rr,
+          "hold a candidate earlier than this fraction of RR; a later one nearer the expected beat replaces it (0: off)",
+          config::InRange(0.0, 1.0));
+  s.Field("regular_spread", &DetectorOptions::regular_spread,
+          "the rhythm is regular when the last 8 RR lie within this fraction of their mean", config::InRange(0.0, 2.0));
+  s.Field("on_time_amplitude", &DetectorOptions::on_time_amplitude,
+          "a later pair replacing an early one must be this large relative to it", config::InRange(0.0, 5.0));
+  s.Field("on_time_slope", &DetectorOptions::on_time_slope,
+          "... and this steep at the fine scale relative to it", config::InRange(0.0, 5.0));
+  s.Field("replace_amplitude", &DetectorOptions::replace_amplitude,
+          "a held candidate is replaced by one this many times larger", config::InRange(1.0, 10.0));
   s.Field("detect_p_and_t", &DetectorOptions::detect_p_and_t, "also detect P and T waves");
   s.Field("pt_threshold_fraction", &DetectorOptions::pt_threshold_fraction,
           "P/T pairs must exceed this fraction of their running level", config::InRange(0.05, 1.0));
@@ -102,7 +122,13 @@ void EcgDetector::ProcessInternal(double x, double t_internal, std::vector<EcgWa
   w4_prev2_ = w4_prev1_;
   w4_prev1_ = w4;
   if (!learning_) {
-    SearchBack(signal_now, out);
+    if (held_ && signal_now > held_until_) {
+      // Nothing faster came: the slow candidate was the QRS.
+      const Pair p = *held_;
+      held_.reset();
+      AcceptQrs(p, signal_now, false, out);
+    }
+    if (!held_) SearchBack(signal_now, out);
     if (options_.detect_p_and_t && t_window_end_ > 0 && signal_now > t_window_end_) CloseTWindow(signal_now, out);
     if (options_.detect_p_and_t && !p_found_ && p_window_end_ > 0 && signal_now > p_window_end_) ClosePWindow(out);
   }
@@ -117,23 +143,72 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
     noise_level_ += options_.level_adaptation * 0.25 * (std::fabs(m.value) - noise_level_);
     return;
   }
-  // The strongest earlier maximum of opposite sign within the pair window, above threshold.
+  // The strongest earlier maximum of opposite sign within the pair window, above threshold
+  // (while a slow candidate is held, one after it: the held wave's own edges are not a QRS's).
   const Maximum* partner = nullptr;
   for (auto it = maxima_.rbegin(); it != maxima_.rend(); ++it) {
     if (it->n == m.n) continue;
     if (m.t - it->t > options_.pair_window_s) break;
+    if (held_ && it->t <= held_->b.t) break;
     if (it->value * m.value < 0 && std::fabs(it->value) >= thr && (!partner || std::fabs(it->value) > std::fabs(partner->value)))
       partner = &*it;
   }
   if (!partner) return;
   Pair p{*partner, m};
-  if (last_qrs_t_ && p.a.t - *last_qrs_t_ < options_.refractory_s) return;
+  if (held_) {
+    // A slow candidate is held: a much faster pair after it is the QRS, and the held one was
+    // its P wave (large P waves, a long PR interval: MIT-BIH 108) or a flutter wave.
+    const double speed = Speed(p);
+    const bool faster = speed >= options_.replace_ratio * held_speed_ && speed >= options_.slow_ratio;
+    const bool larger = p.amplitude() >= options_.replace_amplitude * held_->amplitude();
+    // An early candidate (a P wave, when the PR interval is long) gives way to a later one of a
+    // QRS's size and speed nearer the beat the rhythm expects.
+    bool on_time = false;
+    if (held_early_ && last_qrs_t_ && rr_s_ > 0) {
+      const double expected = *last_qrs_t_ + rr_s_;
+      on_time = std::fabs(p.a.t - expected) < std::fabs(held_->a.t - expected) &&
+                p.amplitude() >= options_.on_time_amplitude * held_->amplitude() &&
+                FastSlope(p) >= options_.on_time_slope * FastSlope(*held_);
+    }
+    if (p.a.t > held_->b.t && (faster || larger || on_time)) {
+      noise_level_ += options_.level_adaptation * (held_->amplitude() - noise_level_);
+      held_.reset();
+      if (!IsTWave(p)) AcceptQrs(p, now, false, out);
+    }
+    return;
+  }
+  if (last_qrs_t_ && p.a.t - *last_qrs_t_ < options_.refractory_s) {
+    // A much larger pair just after the last QRS: that one was probably its P wave. Too late to
+    // change it, but the signal level learns the real QRS size, so the next P wave is held
+    // (small) and replaced.
+    if (p.amplitude() >= options_.replace_amplitude * last_qrs_amp_ && !IsTWave(p))
+      signal_level_ += options_.level_adaptation * (p.amplitude() - signal_level_);
+    return;
+  }
   if (IsTWave(p)) {
     // A slow wave soon after a QRS: its T wave, counted as noise.
     noise_level_ += options_.level_adaptation * (p.amplitude() - noise_level_);
     return;
   }
+  const bool early =
+      last_qrs_t_ && RegularRhythm() && p.a.t - *last_qrs_t_ < options_.early_rr * rr_s_;
+  if (options_.slow_hold_s > 0 &&
+      (Speed(p) < options_.slow_ratio || p.amplitude() < options_.small_fraction * signal_level_ || early)) {
+    held_early_ = early;
+    held_ = p;
+    held_speed_ = Speed(p);
+    held_until_ = p.b.t + options_.slow_hold_s;
+    return;
+  }
   AcceptQrs(p, now, false, out);
+}
+
+bool EcgDetector::RegularRhythm() const {
+  // Only in a regular rhythm does "when the next beat is expected" mean anything (not in atrial
+  // fibrillation, nor among frequent ectopic beats).
+  if (rr_recent_.size() < 4 || rr_s_ <= 0) return false;
+  const auto [lo, hi] = std::minmax_element(rr_recent_.begin(), rr_recent_.end());
+  return *hi - *lo < options_.regular_spread * rr_s_;
 }
 
 double EcgDetector::FastSlope(const Pair& p) const {

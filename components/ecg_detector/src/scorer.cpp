@@ -70,10 +70,14 @@ BeatScore ScoreBeats(const std::vector<double>& reference, const std::vector<Ecg
       }
     } else if (counted(sorted[j])) {
       ++s.fp;
+      s.fp_times_s.push_back(sorted[j]);
     }
   }
   for (std::size_t i = 0; i < reference.size(); ++i)
-    if (!ref_matched[i] && counted(reference[i])) ++s.fn;
+    if (!ref_matched[i] && counted(reference[i])) {
+      ++s.fn;
+      s.fn_times_s.push_back(reference[i]);
+    }
   return s;
 }
 

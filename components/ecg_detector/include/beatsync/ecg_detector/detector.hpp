@@ -33,6 +33,16 @@ struct DetectorOptions {
   double t_wave_slope_ratio = 0.5;      // ... if its slope is below this fraction of the QRS's
   double searchback_rr = 1.66;          // search back after this many RR without a QRS
   double searchback_threshold = 0.3;    // at this fraction of the threshold
+  double slow_ratio = 0.45;             // a pair slower than this (fine- to QRS-scale slope), or ...
+  double small_fraction = 0.6;          // ... smaller than this fraction of the signal level, is held ...
+  double slow_hold_s = 0.3;             // ... this long after it, in case the QRS comes (it was a P wave);
+  double replace_ratio = 2.0;           // a pair this many times faster, or ...
+  double replace_amplitude = 1.5;       // ... this many times larger replaces it
+  double early_rr = 0.85;               // in a regular rhythm, a pair this early (fraction of RR) is
+                                        // held too, and a later one nearer the expected beat replaces it
+  double regular_spread = 2.0;          // regular: the last 8 RR within this fraction of their mean
+  double on_time_amplitude = 0.5;       // the later pair must be this large relative to the held one ...
+  double on_time_slope = 0.8;           // ... and this fast at the fine scale
   bool detect_p_and_t = true;
   double pt_threshold_fraction = 0.35;  // P/T pairs must exceed this fraction of their running level
   static void Describe(config::Schema<DetectorOptions>& s);
@@ -65,11 +75,14 @@ class EcgDetector {
   void AcceptQrs(const Pair& p, double now, bool searchback, std::vector<EcgWaveEvent>* out);
   double ZeroCrossingTime(const Pair& p, int scale) const;
   double FastSlope(const Pair& p) const;
+  // Fine-scale over QRS-scale slope: about 1 for a QRS, 0.1-0.4 for a P wave or flutter wave.
+  double Speed(const Pair& p) const { return FastSlope(p) / std::max(p.amplitude(), 1e-12); }
   bool IsTWave(const Pair& p) const;
   void SearchBack(double now, std::vector<EcgWaveEvent>* out);
   void DetectPT(const Maximum& m);
   void CloseTWindow(double now, std::vector<EcgWaveEvent>* out);
   void ClosePWindow(std::vector<EcgWaveEvent>* out);
+  bool RegularRhythm() const;
   double threshold() const { return noise_level_ + options_.threshold_fraction * (signal_level_ - noise_level_); }
 
   DetectorOptions options_;
@@ -97,6 +110,10 @@ class EcgDetector {
   double rr_s_ = 0;
   double next_searchback_t_ = 0;
   std::vector<Maximum> learning_maxima_;
+  // A slow candidate held back: a QRS that is slow, or a P wave whose QRS is still to come.
+  std::optional<Pair> held_;
+  double held_speed_ = 0, held_until_ = 0;
+  bool held_early_ = false;
   std::deque<double> rr_recent_;
   // T and P search.
   std::optional<Pair> t_best_;

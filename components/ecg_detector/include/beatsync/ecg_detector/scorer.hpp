@@ -13,6 +13,8 @@ namespace beatsync::ecg {
 struct BeatScore {
   long tp = 0, fn = 0, fp = 0;
   std::vector<double> latency_s;  // detection time - reference beat time, for each match
+  std::vector<double> fn_times_s;  // the missed reference beats
+  std::vector<double> fp_times_s;  // the unmatched detections
   double sensitivity_pct() const { return tp + fn > 0 ? 100.0 * tp / (tp + fn) : 100.0; }
   double ppv_pct() const { return tp + fp > 0 ? 100.0 * tp / (tp + fp) : 100.0; }
   void Add(const BeatScore& o);
