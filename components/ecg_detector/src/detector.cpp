@@ -21,6 +21,10 @@ void DetectorOptions::Describe(config::Schema<DetectorOptions>& s) {
           config::InRange(0.05, 0.9));
   s.Field("partner_fraction", &DetectorOptions::partner_fraction,
           "a QRS pair's weaker maximum needs this fraction of the threshold", config::InRange(0.1, 1.0));
+  s.Field("lone_fraction", &DetectorOptions::lone_fraction,
+          "... or this fraction of the strong one (a nearly monophasic QRS; 0: off)", config::InRange(0.0, 1.0));
+  s.Field("lone_strength", &DetectorOptions::lone_strength,
+          "... when the strong one is this many times the signal level", config::InRange(0.0, 10.0));
   s.Field("level_adaptation", &DetectorOptions::level_adaptation, "EMA weight of a new peak",
           config::InRange(0.01, 0.9));
   s.Field("t_wave_window_s", &DetectorOptions::t_wave_window_s, "a candidate this soon after a QRS may be a T wave",
@@ -143,18 +147,24 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
   if (std::fabs(m.value) >= 0.05 * thr) maxima_.push_back(m);
   if (std::fabs(m.value) < thr) noise_level_ += options_.level_adaptation * 0.25 * (std::fabs(m.value) - noise_level_);
   // A QRS pair: one maximum above the threshold, the other above partner_fraction of it (a
-  // small beat among large ectopic ones often has one edge just under the threshold).
+  // small beat among large ectopic ones often has one edge just under the threshold) or, for a
+  // nearly monophasic QRS at this scale, above lone_fraction of the strong one.
   const double weak = options_.partner_fraction * thr;
-  if (std::fabs(m.value) < weak) return;
-  const double partner_min = std::fabs(m.value) >= thr ? weak : thr;
-  // The strongest earlier maximum of opposite sign within the pair window, above its threshold
+  if (std::fabs(m.value) < std::min(weak, 0.05 * thr)) return;
+  auto valid = [&](double x, double y) {
+    const double strong = std::max(std::fabs(x), std::fabs(y)), other = std::min(std::fabs(x), std::fabs(y));
+    const bool lone = options_.lone_fraction > 0 && strong >= options_.lone_strength * signal_level_;
+    const double need = lone ? std::min(weak, options_.lone_fraction * strong) : weak;
+    return strong >= thr && other >= need;
+  };
+  // The strongest earlier maximum of opposite sign within the pair window that makes a pair
   // (while a slow candidate is held, one after it: the held wave's own edges are not a QRS's).
   const Maximum* partner = nullptr;
   for (auto it = maxima_.rbegin(); it != maxima_.rend(); ++it) {
     if (it->n == m.n) continue;
     if (m.t - it->t > options_.pair_window_s) break;
     if (held_ && it->t <= held_->b.t) break;
-    if (it->value * m.value < 0 && std::fabs(it->value) >= partner_min &&
+    if (it->value * m.value < 0 && valid(it->value, m.value) &&
         (!partner || std::fabs(it->value) > std::fabs(partner->value)))
       partner = &*it;
   }
