@@ -151,8 +151,11 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
   // nearly monophasic QRS at this scale, above lone_fraction of the strong one.
   const double weak = options_.partner_fraction * thr;
   if (std::fabs(m.value) < std::min(weak, 0.05 * thr)) return;
-  auto valid = [&](double x, double y) {
-    const double strong = std::max(std::fabs(x), std::fabs(y)), other = std::min(std::fabs(x), std::fabs(y));
+  // earlier: the pair's first maximum, later: m. The weak one may only be the later: a weak
+  // first one is often the Q wave before the R, and pairing them would place R on the Q-R edge.
+  auto valid = [&](double earlier, double later) {
+    const double strong = std::fabs(earlier), other = std::fabs(later);
+    if (strong >= thr && other >= thr) return true;
     const bool lone = options_.lone_fraction > 0 && strong >= options_.lone_strength * signal_level_;
     const double need = lone ? std::min(weak, options_.lone_fraction * strong) : weak;
     return strong >= thr && other >= need;

@@ -28,7 +28,7 @@ struct DetectorOptions {
   double refractory_s = 0.2;            // no second QRS within this of the last
   double pair_window_s = 0.12;          // the two maxima of a QRS pair lie within this
   double threshold_fraction = 0.3;      // threshold = noise + fraction * (signal - noise)
-  double partner_fraction = 0.8;        // a pair's second maximum needs this fraction of the threshold,
+  double partner_fraction = 0.6;        // a pair's second maximum needs this fraction of the threshold,
   double lone_fraction = 0.1;           // ... or this fraction of the first (a monophasic QRS; 0: off)
   double lone_strength = 1.2;           //     when the first is this many times the signal level
   double level_adaptation = 0.125;      // EMA weight of a new peak in the signal/noise levels
