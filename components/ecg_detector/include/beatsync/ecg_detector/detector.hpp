@@ -3,12 +3,16 @@
 //   1. the signal is brought to 250 Hz (the rate the dyadic scales are defined at), so the
 //      detector works at any input rate;
 //   2. the quadratic-spline a trous transform W_{2^1..2^5} (wavelet.hpp);
-//   3. QRS: a pair of modulus maxima of opposite sign on W_{2^4}, both above an adaptive
-//      threshold (noise level + a fraction of the signal level, updated per beat), within
-//      120 ms; R = the zero crossing of W_{2^2} between them. A refractory period, a T-wave
-//      test (a late, slow candidate after a QRS is a T wave) and search-back (if no QRS for
-//      1.66 RR, the best pair above half the threshold since the last QRS) follow the
-//      real-time practice of Pan & Tompkins (1985);
+//   3. QRS: a pair of modulus maxima of opposite sign on W_{2^4} within 120 ms, the first above
+//      an adaptive threshold (noise level + a fraction of the signal level, updated per beat),
+//      the second above 0.6 of it (or, for a nearly monophasic QRS, a tenth of the first);
+//      R = the zero crossing of W_{2^2} between them. A refractory period, a T-wave test (a
+//      late, slow candidate after a QRS is a T wave) and search-back (if no QRS for 1.66 RR,
+//      the best pair above 0.3 of the threshold since the last QRS) follow the real-time
+//      practice of Pan & Tompkins (1985). A candidate that is slow at the fine scale, small
+//      against the signal level or early in the rhythm is held up to 0.3 s: a faster, larger
+//      or better-timed pair after it replaces it (it was a P wave or a flutter wave), else it
+//      is decided when the hold ends;
 //   4. T: the largest W_{2^4} pair in a window after the QRS that scales with sqrt(RR);
 //      P: a W_{2^4} pair in the window before the expected next QRS.
 // Every wave carries its estimated time and the time it was decided.
