@@ -243,11 +243,9 @@ std::string FormatReport(const RunReport& r) {
   }
   add("  (* robot/command has exclusive ownership: the recorder sees only the owner's samples)\n");
   if (!r.host_probe.empty()) {
-    std::int64_t total = 0, in_stalls = 0;
-    for (const auto& t : r.topics) {
-      total += t.deadline_misses;
-      in_stalls += t.deadline_misses_in_host_stalls;
-    }
+    std::int64_t total = 0;
+    for (const auto& t : r.topics) total += t.deadline_misses;
+    const std::int64_t unexplained = r.deadline_misses_unexplained();
     double worst = 0;
     for (const auto& st : r.host_stalls) worst = std::max(worst, st.ms);
     add("\nHost stalls (the recorder's probe: %s): %zu", r.host_probe.c_str(), r.host_stalls.size());
@@ -259,7 +257,7 @@ std::string FormatReport(const RunReport& r) {
       if (r.host_stalls.size() > 12) add(" ...");
     }
     add("\n  deadline misses: %lld, of which %lld within %.0f ms of a host stall, %lld not\n", static_cast<long long>(total),
-        static_cast<long long>(in_stalls), r.stall_margin_s * 1e3, static_cast<long long>(total - in_stalls));
+        static_cast<long long>(total - unexplained), r.stall_margin_s * 1e3, static_cast<long long>(unexplained));
   }
   if (!r.cpu.empty()) {
     add("\nCPU per node, %% of one core (2 Hz health samples)\n");

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "beatsync/recorder/run_report.hpp"
@@ -108,6 +109,77 @@ TEST(RunReport, ARecordingWithoutTheRunTablesIsAClearError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("robot_state"), std::string::npos) << e.what();
   }
+}
+
+// A hand-built recording: 10 s of robot states tracking the truth exactly, one host stall at
+// t = 6 s (20 ms late), and two robot/state deadline misses, one 50 ms into the stall and one
+// at t = 8 s, far from any stall.
+std::string RecordingWithAStall() {
+  const std::string path = testing::WriteTempFile("stall.sqlite", "");
+  std::filesystem::remove(path);
+  const std::int64_t epoch = 1'000'000'000'000;
+  auto ns = [&](double t) { return epoch + static_cast<std::int64_t>(t * 1e9); };
+  SqliteStore store(path);
+  const int run = store.AddTable("run", {{"key", ColumnType::kText}, {"value", ColumnType::kText}});
+  store.Enqueue({run, {std::string("epoch_ns"), std::to_string(epoch)}});
+  store.Enqueue({run, {std::string("topics"), std::string("robot/state")}});
+  store.Enqueue({run, {std::string("host_probe"), std::string("2 threads, SCHED_FIFO 90")}});
+  const int truth = store.AddTable("sim_truth", {{"stamp_acquired_ns", ColumnType::kInteger}, {"poi_m", ColumnType::kReal}});
+  const int surgeon =
+      store.AddTable("surgeon_command", {{"stamp_acquired_ns", ColumnType::kInteger}, {"offset_m", ColumnType::kReal}});
+  const int state = store.AddTable("robot_state", {{"stamp_acquired_ns", ColumnType::kInteger},
+                                                   {"position_m", ColumnType::kReal},
+                                                   {"retracting", ColumnType::kInteger},
+                                                   {"reception_ns", ColumnType::kInteger},
+                                                   {"stamp_published_ns", ColumnType::kInteger}});
+  store.Enqueue({surgeon, {ns(0), -0.003}});
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = 0.01 * k;
+    const double poi = 0.005 * std::sin(2 * M_PI * t);
+    store.Enqueue({truth, {ns(t), poi}});
+    store.Enqueue({state, {ns(t), poi - 0.003, std::int64_t{0}, ns(t) + 100'000, ns(t) + 50'000}});
+  }
+  const int stalls = store.AddTable("host_stalls", {{"due_system_ns", ColumnType::kInteger}, {"late_ms", ColumnType::kReal}});
+  store.Enqueue({stalls, {ns(6.0), 20.0}});
+  const int events = store.AddTable("events", {{"topic", ColumnType::kText},
+                                               {"system_ns", ColumnType::kInteger},
+                                               {"count_change", ColumnType::kInteger},
+                                               {"kind", ColumnType::kText},
+                                               {"side", ColumnType::kText}});
+  for (double t : {6.05, 8.0})
+    store.Enqueue({events, {std::string("robot/state"), ns(t), std::int64_t{1}, std::string("deadline_missed"),
+                            std::string("reader")}});
+  // A writer-side event is not a reader's deadline miss.
+  store.Enqueue({events, {std::string("robot/state"), ns(7.0), std::int64_t{1}, std::string("deadline_missed"),
+                          std::string("writer")}});
+  store.Flush();
+  return path;
+}
+
+TEST(RunReport, DeadlineMissesNearAHostStallAreTheStalls) {
+  const std::string path = RecordingWithAStall();
+  const RunReport r = AnalyseRecording(path, {});
+  EXPECT_NEAR(r.tracking.mae, 0.0, 1e-9) << "the robot tracked the truth exactly";
+  ASSERT_EQ(r.host_stalls.size(), 1u);
+  EXPECT_NEAR(r.host_stalls[0].t_s, 6.0, 1e-9);
+  EXPECT_EQ(r.host_probe, "2 threads, SCHED_FIFO 90");
+  ASSERT_EQ(r.topics.size(), 1u);
+  EXPECT_EQ(r.topics[0].deadline_misses, 2);
+  EXPECT_EQ(r.topics[0].deadline_misses_in_host_stalls, 1) << "6.05 s is within 100 ms of the stall's end, 8 s is not";
+  EXPECT_EQ(r.deadline_misses_unexplained(), 1);
+  const std::string text = FormatReport(r);
+  EXPECT_NE(text.find("deadline misses: 2, of which 1 within 100 ms of a host stall, 1 not"), std::string::npos) << text;
+
+  // Without a margin the miss 30 ms after the stall's end is not the stall's.
+  ReportOptions strict;
+  strict.stall_margin_s = 0.0;
+  const RunReport s = AnalyseRecording(path, strict);
+  EXPECT_EQ(s.topics[0].deadline_misses_in_host_stalls, 0);
+  EXPECT_EQ(s.deadline_misses_unexplained(), 2);
+  // A wide margin takes the 8 s one too.
+  ReportOptions wide;
+  wide.stall_margin_s = 2.5;
+  EXPECT_EQ(AnalyseRecording(path, wide).deadline_misses_unexplained(), 0);
 }
 
 }  // namespace
