@@ -185,6 +185,8 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-controller", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
-    return Run(node, LoadNodeConfig<ControllerConfig>(node), scenario.Load(node.config_dir), role);
+    const auto node_config = LoadNodeConfig<ControllerConfig>(node);
+    if (PrintConfigIfAsked(node, node_config)) return 0;
+    return Run(node, node_config, scenario.Load(node.config_dir), role);
   });
 }

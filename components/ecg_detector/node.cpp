@@ -111,6 +111,8 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-ecg-detector", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
-    return Run(node, LoadNodeConfig<EcgDetectorNodeConfig>(node));
+    const auto node_config = LoadNodeConfig<EcgDetectorNodeConfig>(node);
+    if (PrintConfigIfAsked(node, node_config)) return 0;
+    return Run(node, node_config);
   });
 }

@@ -96,6 +96,8 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-ecg-source", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
-    return Run(node, LoadNodeConfig<EcgSourceConfig>(node), record, lead);
+    const auto node_config = LoadNodeConfig<EcgSourceConfig>(node);
+    if (PrintConfigIfAsked(node, node_config)) return 0;
+    return Run(node, node_config, record, lead);
   });
 }

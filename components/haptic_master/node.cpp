@@ -193,6 +193,8 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-haptic-master", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
-    return Run(node, LoadNodeConfig<HapticMasterConfig>(node), scenario);
+    const auto node_config = LoadNodeConfig<HapticMasterConfig>(node);
+    if (PrintConfigIfAsked(node, node_config)) return 0;
+    return Run(node, node_config, scenario);
   });
 }

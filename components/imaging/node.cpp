@@ -162,6 +162,7 @@ int main(int argc, char** argv) {
     // One thread: a frame is a few ms of work, done in sequence.
     cv::setNumThreads(0);
     auto cfg = LoadNodeConfig<ImagingConfig>(node);
+    if (PrintConfigIfAsked(node, cfg)) return 0;
     if (scenario.given()) {
       const sim::Scenario sc = scenario.Load(node.config_dir);
       cfg.tracker.registration = sc.image.registration;

@@ -172,6 +172,8 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-motion-predictor", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
-    return Run(node, LoadNodeConfig<PredictorConfig>(node), scenario.Load(node.config_dir));
+    const auto node_config = LoadNodeConfig<PredictorConfig>(node);
+    if (PrintConfigIfAsked(node, node_config)) return 0;
+    return Run(node, node_config, scenario.Load(node.config_dir));
   });
 }

@@ -231,6 +231,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     StartNode(node);
     const PingConfig cfg = LoadNodeConfig<PingConfig>(node);
+    if (PrintConfigIfAsked(node, cfg)) return 0;
     if (pub->parsed()) return RunPublisher(node, cfg, duration_s);
     if (echo->parsed()) return RunEcho(node, duration_s);
     if (pingpong->parsed()) return RunPingPong(node, cfg, duration_s, json_path);

@@ -204,6 +204,8 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-recorder", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
-    return Run(node, LoadNodeConfig<RecorderConfig>(node), output, meta);
+    const auto node_config = LoadNodeConfig<RecorderConfig>(node);
+    if (PrintConfigIfAsked(node, node_config)) return 0;
+    return Run(node, node_config, output, meta);
   });
 }

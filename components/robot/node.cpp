@@ -288,6 +288,8 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-robot", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
-    return Run(node, LoadNodeConfig<RobotConfig>(node), scenario);
+    const auto node_config = LoadNodeConfig<RobotConfig>(node);
+    if (PrintConfigIfAsked(node, node_config)) return 0;
+    return Run(node, node_config, scenario);
   });
 }

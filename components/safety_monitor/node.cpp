@@ -184,6 +184,8 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-safety-monitor", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
-    return Run(node, LoadNodeConfig<SafetyMonitorConfig>(node));
+    const auto node_config = LoadNodeConfig<SafetyMonitorConfig>(node);
+    if (PrintConfigIfAsked(node, node_config)) return 0;
+    return Run(node, node_config);
   });
 }

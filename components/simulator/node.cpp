@@ -348,6 +348,7 @@ int main(int argc, char** argv) {
     // One thread: a frame is a few ms of work, done in sequence.
     cv::setNumThreads(0);
     const auto cfg = LoadNodeConfig<SimulatorConfig>(node);
+    if (PrintConfigIfAsked(node, cfg)) return 0;
     return Run(node, cfg, scenario.Load(node.config_dir));
   });
 }

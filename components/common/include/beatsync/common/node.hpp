@@ -6,7 +6,6 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
-#include <cstdlib>
 #include <iostream>
 #include <functional>
 #include <string>
@@ -48,18 +47,22 @@ void StartNode(const NodeOptions& options);
 void UseNormalScheduling();
 
 // Loads T from --config (if given) over T's defaults, then applies every --set.
-// With --print-config, prints them (every key with its description) and exits 0.
 template <typename T>
 T LoadNodeConfig(const NodeOptions& options) {
   T value = options.config_file.empty() ? T{} : config::LoadFile<T>(options.config_file);
   if (options.config_file.empty()) config::Validate(value, "<defaults>");
   for (const auto& s : options.sets) config::ApplyOverride(value, s);
-  if (options.print_config) {
-    std::cout << config::ToYaml(value);
-    std::cout.flush();
-    std::exit(0);
-  }
   return value;
+}
+
+// With --print-config, prints the resolved parameters (every key with its description) and
+// returns true: the node's main then returns 0 without starting anything.
+template <typename T>
+bool PrintConfigIfAsked(const NodeOptions& options, const T& value) {
+  if (!options.print_config) return false;
+  std::cout << config::ToYaml(value);
+  std::cout.flush();
+  return true;
 }
 
 // Runs main's body (which parses `app`'s command line) and turns InputError (ConfigError,
