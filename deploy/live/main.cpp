@@ -162,6 +162,10 @@ int Run(const LiveOptions& o) {
   for (const auto& st : report.host_stalls) j["host_stalls"].push_back({{"t_s", st.t_s}, {"ms", st.ms}});
   j["tracking_following"] = {{"mae_mm", report.tracking_following.mae}, {"rms_mm", report.tracking_following.rms},
                              {"peak_mm", report.tracking_following.peak}, {"samples", report.tracking_following.count}};
+  // The safety monitor's own view: every mode change with its reason (a stream it saw late, a
+  // recovery), which the recorder's reader may not have seen the same way.
+  j["safety_changes"] = nlohmann::json::array();
+  for (const auto& c : report.safety) j["safety_changes"].push_back({{"t_s", c.t_s}, {"mode", c.mode}, {"reason", c.reason}});
   j["recording"] = recording;
   j["plots"] = plots;
   j["launch_exit_code"] = launched.exit_code;

@@ -89,6 +89,14 @@ TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
     misses_total += misses.get<long>();
   }
   EXPECT_EQ(j["deadline_misses_unexplained"].get<long>(), 0);
+  // The safety monitor went to TRACKING, and said why at every change.
+  ASSERT_FALSE(j["safety_changes"].empty());
+  bool tracking = false;
+  for (const auto& c : j["safety_changes"]) {
+    tracking |= c["mode"].get<std::string>() == "TRACKING";
+    EXPECT_FALSE(c["reason"].get<std::string>().empty()) << c.dump();
+  }
+  EXPECT_TRUE(tracking) << j["safety_changes"].dump();
   EXPECT_EQ(j["samples_lost"].get<long>(), 0);
   const double bench_mae = j["bench_same_seed"]["mae_mm"].get<double>();
   const double live_mae = j["tracking"]["mae_mm"].get<double>();
@@ -101,7 +109,8 @@ TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
     // A host stall retracted the robot for the recovery time; it tracked again afterwards, as
     // well as the bench while it tracked.
     std::cerr << "host stalls " << j["host_stalls"].dump() << " caused " << misses_total
-              << " deadline misses; the robot retracted in " << j["retracting_states"] << " states\n";
+              << " deadline misses; the robot retracted in " << j["retracting_states"] << " states; safety "
+              << j["safety_changes"].dump() << "\n";
     const double following_mae = j["tracking_following"]["mae_mm"].get<double>();
     EXPECT_GT(j["tracking_following"]["samples"].get<long>(), 250);  // over half the 5 s window
     EXPECT_LT(following_mae, 2.0 * bench_mae) << "live while following " << following_mae << " mm vs bench " << bench_mae;
