@@ -70,9 +70,8 @@ const char* ToString(Phase p) {
 
 class SimRobot {
  public:
-  SimRobot(const RobotConfig& cfg, const robot::PlantConfig& plant, double period_s, double initial_m,
-           std::uint64_t seed)
-      : cfg_(cfg), plant_(plant), period_s_(period_s), robot_(plant, seed, initial_m), hold_target_m_(initial_m),
+  SimRobot(const RobotConfig& cfg, const robot::PlantConfig& plant, double initial_m, std::uint64_t seed)
+      : cfg_(cfg), plant_(plant), robot_(plant, seed, initial_m), hold_target_m_(initial_m),
         sign_(robot::VelocityGain(plant) < 0 ? -1.0 : 1.0), excitation_(cfg.excitation) {
     // The local loop: a PD on the position whose gains put its poles near the bandwidth.
     const double w = 2 * M_PI * cfg.hold_bandwidth_hz;
@@ -141,8 +140,12 @@ class SimRobot {
     }
     s->position_m(y);
     s->velocity_m_s(robot_.velocity_m_s());
-    // What the drive applies over the coming period (sysid pairs it with the position that follows).
-    s->current_a(robot_.MeanInputOver(period_s_, u_));
+    // The mean current over the tick period that just ended (sysid pairs it with the positions
+    // at that period's ends): exact, however late this tick came.
+    const double integral = robot_.applied_integral();
+    s->current_a(t_ > last_tick_t_ ? (integral - last_tick_integral_) / (t_ - last_tick_t_) : robot_.applied_input());
+    last_tick_t_ = t_;
+    last_tick_integral_ = integral;
     s->command_current_a(u_);
     s->command_seq(command_seq_);
     s->command_received_ns(command_received_ns_);
@@ -174,7 +177,6 @@ class SimRobot {
 
   RobotConfig cfg_;
   robot::PlantConfig plant_;
-  double period_s_;  // the tick period
   robot::SimulatedRobot robot_;
   double hold_target_m_;
   double sign_;
@@ -184,6 +186,7 @@ class SimRobot {
   Phase phase_ = Phase::kIdle;
   bool started_ = false;
   double t_ = 0, u_ = 0;
+  double last_tick_t_ = -1, last_tick_integral_ = 0;  // for the mean current over a tick period
   double last_command_t_ = -1e300;
   bool safety_tracking_ = false;
   bool retract_reason_is_safety_ = false;
@@ -214,7 +217,7 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const sim::ScenarioOpti
   dds::HealthPublisher health(*participant, node.name);
   dds::Writer<idl::RobotStatePubSubType> writer(*participant, "robot/state", clock, {node.name, "", {}});
   std::mutex mutex;
-  SimRobot robot(cfg, plant, dt, initial, sc ? static_cast<std::uint64_t>(sc->seed) : 1);
+  SimRobot robot(cfg, plant, initial, sc ? static_cast<std::uint64_t>(sc->seed) : 1);
   std::vector<double> tick_late_us, command_latency_us;
 
   dds::ReaderOptions<idl::RobotCommandPubSubType> cmd_options;

@@ -249,27 +249,9 @@ void SimulatedRobot::Step(double u, double dt) {
     const Eigen::Vector3d k3 = Derivative(x_ + 0.5 * h * k2, applied_);
     const Eigen::Vector3d k4 = Derivative(x_ + h * k3, applied_);
     x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    applied_integral_ += applied_ * h;
     t_ += h;
   }
-}
-
-double SimulatedRobot::MeanInputOver(double period_s, double next_command) const {
-  const double end = t_ + period_s;
-  double u = applied_, t = t_, area = 0;
-  auto take = [&](double due, double cmd) {
-    if (due <= t_ + 1e-12) {  // already in force at the start of the period
-      u = cmd;
-      return;
-    }
-    if (due >= end) return;
-    area += u * (due - t);
-    t = due;
-    u = cmd;
-  };
-  for (const auto& [due, cmd] : pending_) take(due, cmd);  // queued in the order they take effect
-  take(t_ + plant_.input_delay_s, std::clamp(next_command, -plant_.input_limit, plant_.input_limit));
-  area += u * (end - t);
-  return period_s > 0 ? area / period_s : u;
 }
 
 double SimulatedRobot::MeasuredPosition() {

@@ -239,20 +239,25 @@ Record SimulateExperiment(const robot::PlantConfig& plant, const robot::Excitati
   Record r;
   r.source = "simulated experiment";
   const auto n = static_cast<std::size_t>(excitation.duration_s * rate_hz);
-  double u = 0, t_prev = 0;
-  for (std::size_t k = 0; k < n; ++k) {
+  double u = 0, t_prev = 0, integral_prev = 0;
+  for (std::size_t k = 0; k <= n; ++k) {
     // As the robot node ticks: advance the plant to now with the input in force, measure,
-    // compute the next input, report the mean input over the coming period.
+    // compute the next input. The mean input over the period that just ended (what the robot
+    // reports) is the previous sample's: applied over [t_k-1, t_k).
     const double late = tick_late_mean_s > 0 ? std::min(lateness(tick_rng), 0.9 * dt) : 0.0;
     const double t = static_cast<double>(k) * dt + late;
-    if (k > 0) robot.Step(u, t - t_prev);
+    if (k > 0) {
+      robot.Step(u, t - t_prev);
+      r.current_a.push_back((robot.applied_integral() - integral_prev) / (t - t_prev));
+    }
     t_prev = t;
+    integral_prev = robot.applied_integral();
+    if (k == n) break;
     const double y = robot.position_m();
     // The excitation on top of a weak position loop that keeps the integrating plant in its stroke.
     u = exc.At(static_cast<double>(k) * dt) - sign * excitation.hold_gain_a_per_m * y;
     r.t_s.push_back(t);
     r.position_m.push_back(y);
-    r.current_a.push_back(robot.MeanInputOver(dt, u));
   }
   // Position noise relative to the motion's RMS.
   double mean = 0, sq = 0;

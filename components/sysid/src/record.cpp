@@ -102,6 +102,13 @@ Record LoadRecording(const std::string& path) {
   }
   sqlite3_finalize(st);
   sqlite3_close(db);
+  // robot/state's current_a is the mean over the period that ended at its state; a Record's
+  // current at k is what was applied over [t_k, t_k+1): the next state's.
+  // (The last state's own input is never used: nothing follows it.)
+  if (r.current_a.size() >= 2) {
+    r.current_a.erase(r.current_a.begin());
+    r.current_a.push_back(r.current_a.back());
+  }
   return r;
 }
 

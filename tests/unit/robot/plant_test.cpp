@@ -78,27 +78,23 @@ TEST(SimulatedRobot, SaturatesDelaysAndIntegratesAccurately) {
   EXPECT_NEAR(a.position_m(), b.position_m(), 1e-9);
 }
 
-TEST(SimulatedRobot, MeanInputOverTheComingPeriodFollowsTheDelayedQueue) {
+TEST(SimulatedRobot, AppliedIntegralCountsEveryDelayedCommandWhereItTookEffect) {
   PlantConfig plant;
   plant.input_delay_s = 0.0025;
   SimulatedRobot robot(plant, 1);
-  EXPECT_DOUBLE_EQ(robot.MeanInputOver(0.001, 1.0), 0.0) << "1 A held from now arrives after 2.5 ms";
-  robot.Step(1.0, 0.001);  // t = 1 ms; 1 A due at 2.5 ms
-  robot.Step(2.0, 0.001);  // t = 2 ms; 2 A due at 3.5 ms
-  // Over [2, 3) ms: 0 A until 2.5 ms, then 1 A: mean 0.5 A. The next command is not due yet.
-  EXPECT_NEAR(robot.MeanInputOver(0.001, -1.0), 0.5, 1e-12);
-  // Over [2, 4) ms: 0 A 0.5 ms, 1 A 1 ms, 2 A 0.5 ms: mean 1 A; -1 A (due 4.5 ms) outside.
-  EXPECT_NEAR(robot.MeanInputOver(0.002, -1.0), 1.0, 1e-12);
-  // Over [2, 5) ms the next command enters for 0.5 ms: (0 * 0.5 + 1 * 1 + 2 * 1 - 1 * 0.5) / 3.
-  EXPECT_NEAR(robot.MeanInputOver(0.003, -1.0), (1.0 + 2.0 - 0.5) / 3.0, 1e-12);
-  // The next command is saturated like any other.
-  EXPECT_NEAR(robot.MeanInputOver(0.003, 100.0), (1.0 + 2.0 + plant.input_limit * 0.5) / 3.0, 1e-12);
-  // Without delay the next command is all there is.
+  robot.Step(1.0, 0.001);  // [0, 1) ms: 0 A; 1 A due at 2.5 ms
+  robot.Step(2.0, 0.001);  // [1, 2) ms: 0 A; 2 A due at 3.5 ms
+  EXPECT_NEAR(robot.applied_integral(), 0.0, 1e-15);
+  // One long interval, [2, 5) ms, as after a late tick, with -1 A due at 4.5 ms:
+  // 0 A for 0.5 ms, 1 A for 1 ms, 2 A for 1 ms, -1 A for 0.5 ms.
+  robot.Step(-1.0, 0.003);
+  EXPECT_NEAR(robot.applied_integral(), 1e-3 * (1.0 * 1.0 + 2.0 * 1.0 - 1.0 * 0.5), 1e-12);
+  // Saturation counts too.
   PlantConfig direct = plant;
   direct.input_delay_s = 0;
   SimulatedRobot d(direct, 1);
-  d.Step(1.0, 0.001);
-  EXPECT_DOUBLE_EQ(d.MeanInputOver(0.001, -2.0), -2.0);
+  d.Step(100.0, 0.002);
+  EXPECT_NEAR(d.applied_integral(), direct.input_limit * 0.002, 1e-12);
 }
 
 TEST(PhantomAxis, CoulombFrictionHoldsSmallForces) {

@@ -44,9 +44,9 @@ TEST(OutputError, WithinOnePercentAtOnePercentNoiseForSeveralPlants) {
 TEST(OutputError, WithinOnePercentWhenTheTicksComeLate) {
   // A real-time loop's ticks are late by tens of microseconds (exponential, mean 60 us, as the
   // robot node on a VM). With the drive's 20 ms delay a command then takes effect a little
-  // before or after a tick; the current the robot reports is the mean over the coming period, so
-  // the fit is unbiased. (Reporting the input in force at the tick put the change in the wrong
-  // period half of the time and biased J by ~2 %.)
+  // before or after a tick; the current the robot reports is the mean over the period that
+  // ended at the tick, so the fit is unbiased. (Reporting the input in force at the tick put the
+  // change in the wrong period half of the time and biased J by ~2 %.)
   const double J = -0.5264, B = -16.2547;
   robot::ExcitationConfig e;
   e.duration_s = 20;
@@ -55,8 +55,8 @@ TEST(OutputError, WithinOnePercentWhenTheTicksComeLate) {
   for (std::size_t k = 1; k < r.size(); ++k) irregular |= std::fabs(r.t_s[k] - r.t_s[k - 1] - 1e-3) > 1e-5;
   EXPECT_TRUE(irregular);
   const FitResult f = FitOutputError(r, Plant(J, B).voice_coil, FitOptions{});
-  EXPECT_NEAR(f.params.J, J, 0.01 * std::fabs(J));
-  EXPECT_NEAR(f.params.B, B, 0.01 * std::fabs(B));
+  EXPECT_NEAR(f.params.J, J, 0.002 * std::fabs(J));
+  EXPECT_NEAR(f.params.B, B, 0.002 * std::fabs(B));
   EXPECT_LT(f.nrmse_pct, 3.0);
 }
 

@@ -112,13 +112,11 @@ class SimulatedRobot {
   double MeasuredPosition();
   // The input the actuator actually applied last (after delay and saturation).
   double applied_input() const { return applied_; }
-  // The mean input the actuator applies over the coming period_s if next_command is the
-  // command held from now on (it takes effect after the transport delay): what an integrating
-  // current sensor reports for the coming sample (sysid pairs it with the positions over that
-  // period). The mean, not the input in force now: with a delayed drive and a tick that comes a
-  // few microseconds early or late, the command due near the tick would otherwise be
-  // attributed to the wrong period half of the time, a systematic lag that biases J.
-  double MeanInputOver(double period_s, double next_command) const;
+  // The integral of the applied input since the start, A s: the difference between two times
+  // over their interval is the mean current a drive's integrating current sensor reports for
+  // it, exact however long the interval (a late tick, a frozen host) and however many delayed
+  // commands took effect inside it.
+  double applied_integral() const { return applied_integral_; }
   double time_s() const { return t_; }
 
  private:
@@ -130,6 +128,7 @@ class SimulatedRobot {
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   double t_ = 0;
   double applied_ = 0;
+  double applied_integral_ = 0;
   std::vector<std::pair<double, double>> pending_;  // (time it takes effect, command)
   std::mt19937_64 rng_;
 };
