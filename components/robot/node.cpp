@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/health.hpp"
@@ -143,7 +144,9 @@ class SimRobot {
     // The mean current over the tick period that just ended (sysid pairs it with the positions
     // at that period's ends): exact, however late this tick came.
     const double integral = robot_.applied_integral();
-    s->current_a(t_ > last_tick_t_ ? (integral - last_tick_integral_) / (t_ - last_tick_t_) : robot_.applied_input());
+    // (The first state has no period behind it: the input applied now.)
+    s->current_a(last_tick_t_ && t_ > *last_tick_t_ ? (integral - last_tick_integral_) / (t_ - *last_tick_t_)
+                                                    : robot_.applied_input());
     last_tick_t_ = t_;
     last_tick_integral_ = integral;
     s->command_current_a(u_);
@@ -186,7 +189,8 @@ class SimRobot {
   Phase phase_ = Phase::kIdle;
   bool started_ = false;
   double t_ = 0, u_ = 0;
-  double last_tick_t_ = -1, last_tick_integral_ = 0;  // for the mean current over a tick period
+  std::optional<double> last_tick_t_;  // the previous tick, for the mean current over a period
+  double last_tick_integral_ = 0;
   double last_command_t_ = -1e300;
   bool safety_tracking_ = false;
   bool retract_reason_is_safety_ = false;
