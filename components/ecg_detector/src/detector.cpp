@@ -150,7 +150,7 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
   // small beat among large ectopic ones often has one edge just under the threshold) or, for a
   // nearly monophasic QRS at this scale, above lone_fraction of the strong one.
   const double weak = options_.partner_fraction * thr;
-  if (std::fabs(m.value) < std::min(weak, 0.05 * thr)) return;
+  if (std::fabs(m.value) < 0.05 * thr) return;  // never part of a pair
   // earlier: the pair's first maximum, later: m. The weak one may only be the later: a weak
   // first one is often the Q wave before the R, and pairing them would place R on the Q-R edge.
   auto valid = [&](double earlier, double later) {
@@ -177,7 +177,7 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
     // A slow candidate is held: a much faster pair after it is the QRS, and the held one was
     // its P wave (large P waves, a long PR interval: MIT-BIH 108) or a flutter wave.
     const double speed = Speed(p);
-    const bool faster = speed >= options_.replace_ratio * held_speed_ && speed >= options_.slow_ratio;
+    const bool faster = speed >= options_.replace_ratio * Speed(*held_) && speed >= options_.slow_ratio;
     const bool larger = p.amplitude() >= options_.replace_amplitude * held_->amplitude();
     // An early candidate (a P wave, when the PR interval is long) gives way to a later one of a
     // QRS's size and speed nearer the beat the rhythm expects.
@@ -214,7 +214,6 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
       (Speed(p) < options_.slow_ratio || p.amplitude() < options_.small_fraction * signal_level_ || early)) {
     held_early_ = early;
     held_ = p;
-    held_speed_ = Speed(p);
     held_until_ = p.b.t + options_.slow_hold_s;
     return;
   }

@@ -48,6 +48,8 @@ struct DetectorOptions {
   double early_rr = 0.85;               // in a regular rhythm, a pair this early (fraction of RR) is
                                         // held too, and a later one nearer the expected beat replaces it
   double regular_spread = 2.0;          // regular: the last 8 RR within this fraction of their mean
+                                        // (2: every rhythm; a tighter gate measured worse on MIT-BIH,
+                                        // 108's P-wave lock-in itself makes the rhythm look irregular)
   double on_time_amplitude = 0.5;       // the later pair must be this large relative to the held one ...
   double on_time_slope = 0.8;           // ... and this fast at the fine scale
   bool detect_p_and_t = true;
@@ -119,7 +121,7 @@ class EcgDetector {
   std::vector<Maximum> learning_maxima_;
   // A slow candidate held back: a QRS that is slow, or a P wave whose QRS is still to come.
   std::optional<Pair> held_;
-  double held_speed_ = 0, held_until_ = 0;
+  double held_until_ = 0;
   bool held_early_ = false;
   std::deque<double> rr_recent_;
   // T and P search.
