@@ -130,9 +130,8 @@ class SimRobot {
         break;
       case Phase::kExcitation: {
         if (excitation_start_ < 0) excitation_start_ = t;
-        // The excitation on a weak position loop that keeps the integrating plant in its stroke.
-        u_ = std::clamp(excitation_.At(t - excitation_start_) - sign_ * cfg_.excitation.hold_gain_a_per_m * y,
-                        -plant_.input_limit, plant_.input_limit);
+        u_ = std::clamp(excitation_.CommandAt(t - excitation_start_, y, sign_), -plant_.input_limit,
+                        plant_.input_limit);
         command_source_ = "excitation";
         break;
       }

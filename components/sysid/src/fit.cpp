@@ -254,8 +254,7 @@ Record SimulateExperiment(const robot::PlantConfig& plant, const robot::Excitati
     integral_prev = robot.applied_integral();
     if (k == n) break;
     const double y = robot.position_m();
-    // The excitation on top of a weak position loop that keeps the integrating plant in its stroke.
-    u = exc.At(static_cast<double>(k) * dt) - sign * excitation.hold_gain_a_per_m * y;
+    u = exc.CommandAt(static_cast<double>(k) * dt, y, sign);
     r.t_s.push_back(t);
     r.position_m.push_back(y);
   }

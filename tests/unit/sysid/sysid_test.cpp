@@ -78,7 +78,7 @@ TEST(OutputError, LongGapsBetweenSamplesAreIntegratedStably) {
   double t = 0;
   for (int k = 0; k < 20000; ++k) {
     const double y = robot.position_m();
-    const double u = excitation.At(t) - sign * e.hold_gain_a_per_m * y;
+    const double u = excitation.CommandAt(t, y, sign);
     r.t_s.push_back(t);
     r.position_m.push_back(y);
     r.current_a.push_back(u);

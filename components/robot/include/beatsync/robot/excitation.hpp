@@ -30,6 +30,12 @@ class Excitation {
   explicit Excitation(const ExcitationConfig& config);
   // The excitation current at t (0 outside [0, duration]).
   double At(double t_s) const;
+  // What the experiment applies at t with the tool at position_m: the excitation on top of the
+  // weak position loop that keeps the integrating plant in its stroke. sign: the actuator's
+  // convention (the sign of robot::VelocityGain). Before saturation.
+  double CommandAt(double t_s, double position_m, double sign) const {
+    return At(t_s) - sign * config_.hold_gain_a_per_m * position_m;
+  }
 
  private:
   ExcitationConfig config_;
