@@ -28,6 +28,8 @@ namespace {
 struct RecorderConfig {
   std::vector<std::string> topics;   // topics to record (empty: every topic but ping)
   std::vector<std::string> exclude;  // topics not to record
+  std::vector<std::string> bulk_topics = {"us/frame"};  // topics received on a participant of their own
+  int bulk_priority = 32;            // SCHED_FIFO priority of that participant's threads (when real-time)
   bool host_probe = true;            // record the host's stalls (HostStallProbe) into host_stalls
   int host_probe_priority = 90;      // the probe thread's SCHED_FIFO priority, above every node's
   double host_stall_ms = 5.0;        // a probe wake-up this late is a host stall, ms
@@ -43,6 +45,14 @@ struct RecorderConfig {
     s.Check("topics", [known](const RecorderConfig& c) { return known(c.topics); });
     s.Field("exclude", &RecorderConfig::exclude, "topics not to record");
     s.Check("exclude", [known](const RecorderConfig& c) { return known(c.exclude); });
+    s.Field("bulk_topics", &RecorderConfig::bulk_topics,
+            "topics received on a second participant (every topic of a participant arrives through one "
+            "shared-memory reception thread: a frame's copies there would hold up the 100 Hz streams)");
+    s.Check("bulk_topics", [known](const RecorderConfig& c) { return known(c.bulk_topics); });
+    s.Field("bulk_priority", &RecorderConfig::bulk_priority,
+            "SCHED_FIFO priority of the bulk participant's threads when the recorder runs real-time (below "
+            "the control loop's: a frame's copy must not delay the robot)",
+            config::InRange(1, 99));
     s.Field("host_probe", &RecorderConfig::host_probe, "record the host's stalls into the host_stalls table");
     s.Field("host_probe_priority", &RecorderConfig::host_probe_priority,
             "SCHED_FIFO priority of the stall probe (0: the recorder's scheduling)", config::InRange(0, 99));
@@ -63,6 +73,13 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   RunClock run(clock);
   recorder::SqliteStore store(output);
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
+  std::unique_ptr<dds::Participant> bulk_participant;
+  if (!cfg.bulk_topics.empty()) {
+    auto options = dds::ParticipantOptionsFor(node);
+    options.name += ".bulk";
+    const ScopedFifoPriority priority(cfg.bulk_priority);  // its threads start now and inherit it
+    bulk_participant = dds::Participant::Create(options);
+  }
   dds::HealthPublisher health(*participant, node.name);
   using recorder::Column;
   using recorder::ColumnType;
@@ -128,7 +145,9 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
           e.kind == dds::StreamEventKind::kIncompatibleQos)
         spdlog::warn("{}", e.Describe());
     };
-    readers.push_back(std::make_shared<dds::Reader<typename Binding::PubSub>>(*participant, topic, options));
+    const bool bulk = std::count(cfg.bulk_topics.begin(), cfg.bulk_topics.end(), topic) > 0;
+    readers.push_back(
+        std::make_shared<dds::Reader<typename Binding::PubSub>>(bulk ? *bulk_participant : *participant, topic, options));
     recorded.push_back(topic);
   });
   put("topics", [&] {

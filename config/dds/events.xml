@@ -45,7 +45,9 @@
     </data_reader>
     <!-- health: per-node health at 2 Hz (keyed by node) -->
     <data_writer profile_name="health">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <!-- Depth 8: a reliable writer keeps a sample until every reader (every node reads health)
+           has it; with depth 1 a reader still matching lost one in a run. -->
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

@@ -143,9 +143,11 @@ int Run(const LiveOptions& o) {
   j["deadline_misses"] = nlohmann::json::object();
   j["topics"] = nlohmann::json::array();
   j["deadline_misses_in_host_stalls"] = nlohmann::json::object();
+  j["deadline_misses_before_start"] = nlohmann::json::object();
   for (const auto& t : report.topics) {
     j["deadline_misses"][t.topic] = t.deadline_misses;
     j["deadline_misses_in_host_stalls"][t.topic] = t.deadline_misses_in_host_stalls;
+    j["deadline_misses_before_start"][t.topic] = t.deadline_misses_before_start;
     j["topics"].push_back({{"topic", t.topic}, {"samples", t.samples}, {"rate_hz", t.rate_hz}, {"lost", t.lost},
                            {"transport_p50_ms", t.transport_ms.p50}, {"transport_p99_ms", t.transport_ms.p99}});
   }
@@ -157,6 +159,8 @@ int Run(const LiveOptions& o) {
   j["samples_lost"] = report.samples_lost;
   j["retracting_states"] = report.retracting_states;
   j["deadline_misses_unexplained"] = report.deadline_misses_unexplained();
+  j["safety_retractions"] = report.safety_retractions;
+  j["safety_retractions_in_host_stalls"] = report.safety_retractions_in_host_stalls;
   j["host_probe"] = report.host_probe;
   j["host_stalls"] = nlohmann::json::array();
   for (const auto& st : report.host_stalls) j["host_stalls"].push_back({{"t_s", st.t_s}, {"ms", st.ms}});

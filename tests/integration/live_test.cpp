@@ -89,6 +89,12 @@ TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
     misses_total += misses.get<long>();
   }
   EXPECT_EQ(j["deadline_misses_unexplained"].get<long>(), 0);
+  // The safety monitor's own readers may see a stall the recorder's did not miss (and the
+  // other way round): each of its retractions must be the answer to a host stall.
+  const long retractions = j["safety_retractions"].get<long>();
+  EXPECT_EQ(retractions - j["safety_retractions_in_host_stalls"].get<long>(), 0)
+      << "safety retractions not within a host stall: " << j["safety_changes"].dump() << "\nhost stalls "
+      << j["host_stalls"].dump();
   // The safety monitor went to TRACKING, and said why at every change.
   ASSERT_FALSE(j["safety_changes"].empty());
   bool tracking = false;
@@ -101,7 +107,7 @@ TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
   const double bench_mae = j["bench_same_seed"]["mae_mm"].get<double>();
   const double live_mae = j["tracking"]["mae_mm"].get<double>();
   EXPECT_GT(live_mae, 0.0);
-  if (misses_total == 0) {
+  if (misses_total == 0 && retractions == 0) {
     // The robot tracked the whole window, and the error is the bench's.
     EXPECT_EQ(j["retracting_states"].get<long>(), 0);
     EXPECT_LT(live_mae, 2.0 * bench_mae) << "live " << live_mae << " mm vs bench " << bench_mae << " mm";

@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <malloc.h>
 #include <sys/mman.h>
 
 #include <cerrno>
@@ -69,6 +70,12 @@ void StartNode(const NodeOptions& options) {
   // never preempted by ordinary load.
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     spdlog::warn("--rt-priority {}: cannot lock memory ({}); continuing", options.rt_priority, std::strerror(errno));
+  // With memory locked every page is faulted in when it is mapped, and on a VM the first touch
+  // of a page is slow. glibc would serve each 300 KB frame by its own mmap and give freed heap
+  // back to the system, mapping anew at 34 Hz (the recorder's reception thread spent 5-10 ms
+  // on the first frames). The heap keeps what it has, and large blocks come from it.
+  if (mallopt(M_TRIM_THRESHOLD, -1) != 1 || mallopt(M_MMAP_THRESHOLD, 32 << 20) != 1)
+    spdlog::warn("--rt-priority {}: mallopt refused; the heap may trim and mmap", options.rt_priority);
   sched_param p{};
   p.sched_priority = options.rt_priority;
   if (sched_setscheduler(0, SCHED_FIFO, &p) != 0)
@@ -82,6 +89,23 @@ void UseNormalScheduling() {
   sched_param p{};
   p.sched_priority = 0;
   pthread_setschedparam(pthread_self(), SCHED_OTHER, &p);
+}
+
+ScopedFifoPriority::ScopedFifoPriority(int priority) {
+  sched_param p{};
+  pthread_getschedparam(pthread_self(), &policy_, &p);
+  previous_ = p.sched_priority;
+  if (policy_ != SCHED_FIFO) return;
+  p.sched_priority = priority;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) != 0)
+    spdlog::warn("cannot set SCHED_FIFO priority {}; staying at {}", priority, previous_);
+}
+
+ScopedFifoPriority::~ScopedFifoPriority() {
+  if (policy_ != SCHED_FIFO) return;
+  sched_param p{};
+  p.sched_priority = previous_;
+  pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
 }
 
 int RunProgram(const std::string& name, CLI::App& app, const std::function<int()>& body) {

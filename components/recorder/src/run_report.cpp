@@ -145,7 +145,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
   }
 
   // Per topic: samples, rate, loss by sequence number, deadline misses, transport latency.
-  std::map<std::string, std::int64_t> lost, misses, misses_in_stalls;
+  std::map<std::string, std::int64_t> lost, misses, misses_in_stalls, misses_before_start;
   if (db.HasTable("topic_stats"))
     db.Query("SELECT topic, sum(lost) FROM topic_stats GROUP BY topic", [&](const std::vector<Value>& v) { lost[S(v[0])] = I(v[1]); });
   // The host's stalls, as the recorder's probe saw them (a thread above every node's priority
@@ -163,8 +163,14 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
   if (db.HasTable("events"))
     db.Query("SELECT topic, system_ns, count_change FROM events WHERE kind = 'deadline_missed' AND side = 'reader'",
              [&](const std::vector<Value>& v) {
+               const double t = run_s(I(v[1]));
+               // Before t = 0 the streams have not started: the nodes are starting and matching.
+               if (t < 0) {
+                 misses_before_start[S(v[0])] += I(v[2]);
+                 return;
+               }
                misses[S(v[0])] += I(v[2]);
-               if (in_stall(run_s(I(v[1])))) misses_in_stalls[S(v[0])] += I(v[2]);
+               if (in_stall(t)) misses_in_stalls[S(v[0])] += I(v[2]);
              });
   std::string topics = r.run.count("topics") ? r.run["topics"] : "";
   std::size_t pos = 0;
@@ -192,6 +198,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     t.lost = topic == "robot/command" ? -1 : lost[topic];
     t.deadline_misses = misses[topic];
     t.deadline_misses_in_host_stalls = misses_in_stalls[topic];
+    t.deadline_misses_before_start = misses_before_start[topic];
     t.transport_ms = Summarize(tr);
     if (t.lost > 0) r.samples_lost += t.lost;
     r.topics.push_back(t);
@@ -205,7 +212,12 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
       if (S(v[1]) == last_mode && S(v[2]) == last_reason) return;
       last_mode = S(v[1]);
       last_reason = S(v[2]);
+      const bool retraction = !r.safety.empty() && r.safety.back().mode == "TRACKING" && last_mode == "RETRACT";
       r.safety.push_back({run_s(I(v[0])), last_mode, last_reason});
+      if (retraction) {
+        ++r.safety_retractions;
+        if (in_stall(r.safety.back().t_s)) ++r.safety_retractions_in_host_stalls;
+      }
     });
   }
   return r;
@@ -258,6 +270,18 @@ std::string FormatReport(const RunReport& r) {
     }
     add("\n  deadline misses: %lld, of which %lld within %.0f ms of a host stall, %lld not\n", static_cast<long long>(total),
         static_cast<long long>(total - unexplained), r.stall_margin_s * 1e3, static_cast<long long>(unexplained));
+    if (r.safety_retractions > 0)
+      add("  safety retractions: %d, of which %d within %.0f ms of a host stall\n", r.safety_retractions,
+          r.safety_retractions_in_host_stalls, r.stall_margin_s * 1e3);
+  }
+  std::int64_t before_start = 0;
+  for (const auto& t : r.topics) before_start += t.deadline_misses_before_start;
+  if (before_start > 0) {
+    add("  deadline misses before t = 0 (nodes starting and matching, not counted above):");
+    for (const auto& t : r.topics)
+      if (t.deadline_misses_before_start > 0)
+        add(" %s %lld", t.topic.c_str(), static_cast<long long>(t.deadline_misses_before_start));
+    add("\n");
   }
   if (!r.cpu.empty()) {
     add("\nCPU per node, %% of one core (2 Hz health samples)\n");

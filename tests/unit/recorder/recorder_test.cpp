@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <tuple>
+#include <vector>
 
 #include "beatsync/recorder/run_report.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
@@ -112,8 +114,8 @@ TEST(RunReport, ARecordingWithoutTheRunTablesIsAClearError) {
 }
 
 // A hand-built recording: 10 s of robot states tracking the truth exactly, one host stall at
-// t = 6 s (20 ms late), and two robot/state deadline misses, one 50 ms into the stall and one
-// at t = 8 s, far from any stall.
+// t = 6 s (20 ms late), two robot/state deadline misses, one 50 ms into the stall and one at
+// t = 8 s, far from any stall (and one before the run started), and the safety monitor's modes.
 std::string RecordingWithAStall() {
   const std::string path = testing::WriteTempFile("stall.sqlite", "");
   std::filesystem::remove(path);
@@ -146,9 +148,23 @@ std::string RecordingWithAStall() {
                                                {"count_change", ColumnType::kInteger},
                                                {"kind", ColumnType::kText},
                                                {"side", ColumnType::kText}});
-  for (double t : {6.05, 8.0})
+  // And one before the run started (t < 0: the nodes were starting and matching).
+  for (double t : {-1.5, 6.05, 8.0})
     store.Enqueue({events, {std::string("robot/state"), ns(t), std::int64_t{1}, std::string("deadline_missed"),
                             std::string("reader")}});
+  // The safety monitor retracted twice after tracking: at the stall, and at 9 s (no stall).
+  const int safety = store.AddTable("safety_mode", {{"stamp_published_ns", ColumnType::kInteger},
+                                                    {"mode", ColumnType::kText},
+                                                    {"reason", ColumnType::kText}});
+  const std::vector<std::tuple<double, const char*, const char*>> modes = {
+      {-1.0, "RETRACT", "waiting for robot/state"},
+      {2.0, "TRACKING", "every stream alive and in deadline"},
+      {6.03, "RETRACT", "robot/state: deadline missed at t = 6.03 s"},
+      {6.5, "RETRACT", "recovering: robot/state: deadline missed at t = 6.03 s; clean since t = 6.5 s"},
+      {7.5, "TRACKING", "every stream alive and in deadline"},
+      {9.0, "RETRACT", "robot/command: deadline missed at t = 9 s"}};
+  for (const auto& [t, mode, reason] : modes)
+    store.Enqueue({safety, {ns(t), std::string(mode), std::string(reason)}});
   // A writer-side event is not a reader's deadline miss.
   store.Enqueue({events, {std::string("robot/state"), ns(7.0), std::int64_t{1}, std::string("deadline_missed"),
                           std::string("writer")}});
@@ -164,11 +180,19 @@ TEST(RunReport, DeadlineMissesNearAHostStallAreTheStalls) {
   EXPECT_NEAR(r.host_stalls[0].t_s, 6.0, 1e-9);
   EXPECT_EQ(r.host_probe, "2 threads, SCHED_FIFO 90");
   ASSERT_EQ(r.topics.size(), 1u);
-  EXPECT_EQ(r.topics[0].deadline_misses, 2);
+  EXPECT_EQ(r.topics[0].deadline_misses, 2) << "from t = 0";
+  EXPECT_EQ(r.topics[0].deadline_misses_before_start, 1);
   EXPECT_EQ(r.topics[0].deadline_misses_in_host_stalls, 1) << "6.05 s is within 100 ms of the stall's end, 8 s is not";
   EXPECT_EQ(r.deadline_misses_unexplained(), 1);
+  // Two retractions from TRACKING (the "recovering" change is not one); the one at 6.03 s is the stall's.
+  EXPECT_EQ(r.safety_retractions, 2);
+  EXPECT_EQ(r.safety_retractions_in_host_stalls, 1);
   const std::string text = FormatReport(r);
   EXPECT_NE(text.find("deadline misses: 2, of which 1 within 100 ms of a host stall, 1 not"), std::string::npos) << text;
+  EXPECT_NE(text.find("safety retractions: 2, of which 1 within 100 ms of a host stall"), std::string::npos) << text;
+  EXPECT_NE(text.find("deadline misses before t = 0 (nodes starting and matching, not counted above): robot/state 1"),
+            std::string::npos)
+      << text;
 
   // Without a margin the miss 30 ms after the stall's end is not the stall's.
   ReportOptions strict;

@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <fstream>
 
+#include "beatsync/common/dds/reader.hpp"
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/idl/DiagnosticsPubSubTypes.h"
 
@@ -38,6 +39,13 @@ idl::NodeStatusKind ToIdl(NodeStatus s) {
 struct HealthPublisher::Impl {
   RealClock clock;
   Writer<idl::HealthPubSubType> writer;
+  // Every node also reads health, so that each node's health samples open every other
+  // participant's shared-memory port while the nodes start. Fast DDS 2.9 opens a port on the
+  // first sample sent to it, and the opening can sleep 333 ms in its healthy check
+  // (healthy_check_timeout_ms / 3, eProsima/Fast-DDS#6535): when that first sample was the
+  // robot's first state or the first POI at the start of the run, the stream stopped for a
+  // third of a second (docs/results.md). The samples themselves are not used.
+  Reader<idl::HealthPubSubType> peers;
   std::string name;
   std::int64_t period_ns;
   std::mutex mutex;
@@ -47,7 +55,7 @@ struct HealthPublisher::Impl {
   std::string detail;
   std::thread thread;
   Impl(Participant& p, const std::string& n, double rate_hz)
-      : writer(p, "health", clock, {n, "", {}}), name(n), period_ns(static_cast<std::int64_t>(1e9 / rate_hz)) {}
+      : writer(p, "health", clock, {n, "", {}}), peers(p, "health", {}), name(n), period_ns(static_cast<std::int64_t>(1e9 / rate_hz)) {}
 
   void Publish(double cpu_percent) {
     idl::Health h;

@@ -46,6 +46,20 @@ void StartNode(const NodeOptions& options);
 // Puts the calling thread back on normal scheduling (for bulk work in a real-time node).
 void UseNormalScheduling();
 
+// While it lives, the calling thread runs at SCHED_FIFO `priority` if it runs SCHED_FIFO at all
+// (else nothing changes); threads started meanwhile (a Fast DDS participant's) inherit that.
+class ScopedFifoPriority {
+ public:
+  explicit ScopedFifoPriority(int priority);
+  ~ScopedFifoPriority();
+  ScopedFifoPriority(const ScopedFifoPriority&) = delete;
+  ScopedFifoPriority& operator=(const ScopedFifoPriority&) = delete;
+
+ private:
+  int policy_ = 0;
+  int previous_ = 0;
+};
+
 // Loads T from --config (if given) over T's defaults, then applies every --set.
 template <typename T>
 T LoadNodeConfig(const NodeOptions& options) {

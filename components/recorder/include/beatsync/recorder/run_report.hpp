@@ -30,7 +30,8 @@ struct TopicSummary {
   std::int64_t samples = 0;
   double rate_hz = 0;
   std::int64_t lost = 0;             // by sequence number, per writer (-1: not countable)
-  std::int64_t deadline_misses = 0;  // the recorder's reader
+  std::int64_t deadline_misses = 0;  // the recorder's reader, from the run's start (t = 0)
+  std::int64_t deadline_misses_before_start = 0;  // ... before it, while the nodes start and match
   std::int64_t deadline_misses_in_host_stalls = 0;  // of those, within stall_margin_s of a host stall
   Summary transport_ms;              // recorder reception - writer's stamp_published
 };
@@ -69,6 +70,10 @@ struct RunReport {
   std::string host_probe;                  // how the recorder's stall probe ran ("": no probe)
   std::vector<HostStallSeen> host_stalls;  // the whole recording
   double stall_margin_s = 0;               // ReportOptions::stall_margin_s
+  // The safety monitor's retractions (TRACKING -> RETRACT), and of those, the ones within
+  // stall_margin_s of a host stall: its answer to the machine freezing.
+  int safety_retractions = 0;
+  int safety_retractions_in_host_stalls = 0;
   // Deadline misses (all topics) not within stall_margin_s of a host stall.
   std::int64_t deadline_misses_unexplained() const {
     std::int64_t n = 0;
