@@ -32,7 +32,7 @@ struct RecorderConfig {
   int bulk_priority = 32;            // SCHED_FIFO priority of that participant's threads (when real-time)
   bool host_probe = true;            // record the host's stalls (HostStallProbe) into host_stalls
   int host_probe_priority = 90;      // the probe thread's SCHED_FIFO priority, above every node's
-  double host_stall_ms = 5.0;        // a probe wake-up this late is a host stall, ms
+  double host_stall_ms = 2.0;        // a probe wake-up this late is a host stall, ms
 
   static void Describe(config::Schema<RecorderConfig>& s) {
     auto known = [](const std::vector<std::string>& list) -> std::string {
