@@ -73,8 +73,18 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   RunClock run(clock);
   recorder::SqliteStore store(output);
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
+  std::set<std::string> wanted(cfg.topics.begin(), cfg.topics.end());
+  for (const auto& t : cfg.exclude) wanted.erase(t);
+  auto records = [&](const std::string& topic) {
+    return cfg.topics.empty() ? (topic != "ping" && !std::count(cfg.exclude.begin(), cfg.exclude.end(), topic))
+                              : wanted.count(topic) > 0;
+  };
+  auto bulk = [&](const std::string& topic) {
+    return std::count(cfg.bulk_topics.begin(), cfg.bulk_topics.end(), topic) > 0;
+  };
   std::unique_ptr<dds::Participant> bulk_participant;
-  if (!cfg.bulk_topics.empty()) {
+  const auto all_topics = recorder::AllTopics();
+  if (std::any_of(all_topics.begin(), all_topics.end(), [&](const std::string& t) { return records(t) && bulk(t); })) {
     auto options = dds::ParticipantOptionsFor(node);
     options.name += ".bulk";
     const ScopedFifoPriority priority(cfg.bulk_priority);  // its threads start now and inherit it
@@ -110,8 +120,6 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
     put(m.substr(0, eq), m.substr(eq + 1));
   }
 
-  std::set<std::string> wanted(cfg.topics.begin(), cfg.topics.end());
-  for (const auto& t : cfg.exclude) wanted.erase(t);
   std::mutex seq_mutex;
   std::map<std::pair<std::string, std::string>, SeqCount> seqs;
   std::map<std::string, std::uint64_t> counts;
@@ -120,8 +128,7 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   recorder::ForEachTopic([&](auto binding) {
     using Binding = decltype(binding);
     const std::string topic = binding.topic;
-    if (cfg.topics.empty() ? (topic == "ping" || std::count(cfg.exclude.begin(), cfg.exclude.end(), topic)) : !wanted.count(topic))
-      return;
+    if (!records(topic)) return;
     const int table = store.AddTable(binding.table(), binding.Columns());
     dds::ReaderOptions<typename Binding::PubSub> options;
     options.profile = "recorder/" + topic;
@@ -145,9 +152,8 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
           e.kind == dds::StreamEventKind::kIncompatibleQos)
         spdlog::warn("{}", e.Describe());
     };
-    const bool bulk = std::count(cfg.bulk_topics.begin(), cfg.bulk_topics.end(), topic) > 0;
-    readers.push_back(
-        std::make_shared<dds::Reader<typename Binding::PubSub>>(bulk ? *bulk_participant : *participant, topic, options));
+    readers.push_back(std::make_shared<dds::Reader<typename Binding::PubSub>>(
+        bulk(topic) ? *bulk_participant : *participant, topic, options));
     recorded.push_back(topic);
   });
   put("topics", [&] {
