@@ -27,6 +27,8 @@ struct PingConfig {
   double rate_hz = 100.0;
   std::int64_t payload_bytes = 64;
   double report_period_s = 1.0;
+  std::int64_t wait_for_readers = 0;  // the publisher starts once this many readers matched (0: at once)
+  double wait_for_readers_s = 10.0;   // ... or after this long, whichever comes first
 
   static void Describe(config::Schema<PingConfig>& s) {
     s.Field("rate_hz", &PingConfig::rate_hz, "publish rate, Hz", config::InRange(0.1, 20000.0));
@@ -34,6 +36,10 @@ struct PingConfig {
             config::IntInRange(0, 1 << 20));
     s.Field("report_period_s", &PingConfig::report_period_s, "subscriber progress report period, s",
             config::InRange(0.05, 3600.0));
+    s.Field("wait_for_readers", &PingConfig::wait_for_readers,
+            "pub: start publishing once this many readers matched (0: at once)", config::IntInRange(0, 1000));
+    s.Field("wait_for_readers_s", &PingConfig::wait_for_readers_s, "pub: ... or after this long, s",
+            config::InRange(0.0, 3600.0));
   }
 };
 
@@ -52,6 +58,14 @@ int RunPublisher(const NodeOptions& node, const PingConfig& cfg, double duration
   idl::Ping sample;
   sample.payload().assign(static_cast<std::size_t>(cfg.payload_bytes), 0xA5);
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.rate_hz);
+  if (cfg.wait_for_readers > 0) {
+    const std::int64_t give_up = clock.SteadyNowNs() + SecondsToNs(cfg.wait_for_readers_s);
+    while (!Shutdown::Requested() && writer.matched() < cfg.wait_for_readers && clock.SteadyNowNs() < give_up)
+      Shutdown::WaitFor(std::chrono::milliseconds(10));
+    if (writer.matched() < cfg.wait_for_readers)
+      spdlog::warn("{} of {} readers matched after {} s; publishing anyway", writer.matched(), cfg.wait_for_readers,
+                   cfg.wait_for_readers_s);
+  }
   const std::int64_t start = clock.SteadyNowNs();
   const std::int64_t end = duration_s > 0 ? start + SecondsToNs(duration_s) : INT64_MAX;
   spdlog::info("publishing '{}' at {} Hz, {} byte payload", kTopic, cfg.rate_hz, cfg.payload_bytes);
@@ -179,6 +193,14 @@ int RunPingPong(const NodeOptions& node, const PingConfig& cfg, double duration_
   idl::Ping sample;
   sample.payload().assign(static_cast<std::size_t>(cfg.payload_bytes), 0x5A);
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.rate_hz);
+  if (cfg.wait_for_readers > 0) {
+    const std::int64_t give_up = clock.SteadyNowNs() + SecondsToNs(cfg.wait_for_readers_s);
+    while (!Shutdown::Requested() && writer.matched() < cfg.wait_for_readers && clock.SteadyNowNs() < give_up)
+      Shutdown::WaitFor(std::chrono::milliseconds(10));
+    if (writer.matched() < cfg.wait_for_readers)
+      spdlog::warn("{} of {} readers matched after {} s; publishing anyway", writer.matched(), cfg.wait_for_readers,
+                   cfg.wait_for_readers_s);
+  }
   const std::int64_t start = clock.SteadyNowNs();
   const std::int64_t end = duration_s > 0 ? start + SecondsToNs(duration_s) : INT64_MAX;
   std::int64_t next = start;

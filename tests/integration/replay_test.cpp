@@ -47,7 +47,8 @@ TEST_F(Replay, EverySampleRecordedThenReplayedAtTwiceTheSpeed) {
   {
     NodeProcess rec("beatsync-recorder", {"-o", first, "--set", "topics=[ping]"}, Env());
     std::this_thread::sleep_for(1500ms);
-    NodeProcess pub("beatsync-ping", {"pub", "--duration", "2", "--set", "rate_hz=200"}, Env());
+    NodeProcess pub("beatsync-ping", {"pub", "--duration", "2", "--set", "rate_hz=200", "--set", "wait_for_readers=1"},
+                    Env());
     ASSERT_TRUE(pub.WaitExit(20s).has_value()) << pub.AllOutput();
     std::this_thread::sleep_for(300ms);
     EXPECT_TRUE(rec.Stop().Success()) << rec.AllOutput();
