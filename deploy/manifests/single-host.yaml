@@ -6,9 +6,10 @@
 # Every node runs SCHED_FIFO (rt_priority; the robot and the controllers highest): on a
 # loaded 2-core host, a Fast DDS thread preempted while it holds a shared-memory port would
 # otherwise stall the writers on that port for milliseconds (docs/results.md). The recorder's
-# reception runs above them all (its work per sample is a copy into a queue), so that its
-# reception stamps say when a sample was sent, not when the recorder got a CPU between the
-# loops; the frames come on its bulk participant at 32 (the recorder's bulk_priority).
+# reception runs at 37, above the predictor, the surgeon and the safety monitor, so that its
+# reception stamps say when a sample was sent rather than when it got a CPU between their
+# loops, and below the loop itself (controllers, simulator, robot), which it must not delay;
+# the frames come on its bulk participant at 32 (the recorder's bulk_priority).
 # Without the privilege the nodes warn and run with normal scheduling.
 name: single-host
 description: beatsync on one host, simulated heart and robot, every topic recorded
@@ -80,4 +81,4 @@ nodes:
     args: [--output, "${RECORDING}", --meta, "scenario=${SCENARIO}", --meta, "seed=${SEED}", --meta, "method=${METHOD}",
            --meta, "scenario_duration_s=${SIM_DURATION}", --meta, "manifest=single-host"]
     role: robot-cart
-    rt_priority: 41
+    rt_priority: 37
