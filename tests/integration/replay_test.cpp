@@ -14,7 +14,7 @@ using namespace std::chrono_literals;
 using testing::NodeProcess;
 
 std::vector<std::pair<std::string, std::string>> Env() {
-  return {{"BEATSYNC_DOMAIN", "153"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}};
+  return {{"BEATSYNC_DOMAIN", "154"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}};
 }
 
 struct PingTable {

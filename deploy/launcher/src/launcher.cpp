@@ -13,6 +13,7 @@
 #include "beatsync/common/error.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/process.hpp"
+#include "beatsync/common/shm_ports.hpp"
 
 namespace beatsync::launch {
 namespace {
@@ -63,6 +64,18 @@ void Report(const char* fmt, Args... args) {
 
 // Notes every node that ended on its own (not `stopping`, the one being asked to stop); true if
 // a required one did.
+void RemoveStalePorts() {
+  // The nodes' domain, as they take it (BEATSYNC_DOMAIN, default 0).
+  const char* env = std::getenv("BEATSYNC_DOMAIN");
+  const int domain = env != nullptr && *env != '\0' ? std::atoi(env) : 0;
+  const StaleShmPorts stale = RemoveStaleShmPorts(domain);
+  if (!stale.not_checked.empty())
+    Report("launch: stale shared-memory ports not checked (%s)\n", stale.not_checked.c_str());
+  if (!stale.removed.empty())
+    Report("launch: removed %zu stale shared-memory port(s), e.g. /dev/shm/%s (no process mapped them)\n",
+           stale.removed.size(), stale.removed.front().c_str());
+}
+
 bool ReapDead(std::vector<Running>& nodes, const Running* stopping = nullptr) {
   bool required_died = false;
   for (auto& r : nodes) {
@@ -105,6 +118,9 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
   for (const auto& n : manifest.nodes)
     if (options.roles.empty() || options.roles.count(n.role)) selected.push_back(&n);
   if (selected.empty()) throw InputError("manifest '" + manifest.name + "' has no node with the requested role(s)");
+
+  // Shared-memory ports a killed participant left behind would swallow a new node's samples.
+  RemoveStalePorts();
 
   // The run's time origin, shared by every node through the environment and ${RUN_EPOCH_NS}.
   const std::int64_t launch_steady = clock.SteadyNowNs();
@@ -201,6 +217,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
   if (killed_any) {
     // A SIGKILLed Fast DDS process leaves its shared-memory segments behind.
     if (std::system("fastdds shm clean >/dev/null 2>&1") != 0) Report("launch: 'fastdds shm clean' failed\n");
+    RemoveStalePorts();
   }
   std::fflush(stderr);
   result.exit_code = failed ? 1 : 0;
