@@ -25,6 +25,9 @@ namespace {
 struct SafetyMonitorConfig {
   // The streams the loop cannot run without.
   std::vector<std::string> watch = {"us/poi", "ecg/wave", "motion/predicted", "robot/state", "robot/command", "surgeon/command"};
+  // Of those, the ones whose samples must also say they are valid (a prediction made without
+  // measurements is not one to track; a frame without a POI now and then is normal).
+  std::vector<std::string> require_valid = {"motion/predicted"};
   bool latch = false;             // a fault keeps RETRACT until the monitor restarts
   double recovery_s = 1.0;        // unlatched: every stream clean this long before tracking resumes
   double publish_rate_hz = 10.0;  // safety/mode and heart/state, besides every change
@@ -37,6 +40,15 @@ struct SafetyMonitorConfig {
       for (const auto& t : c.watch)
         if (std::find(all.begin(), all.end(), t) == all.end()) return "'" + t + "' is not a topic of the system";
       return c.watch.empty() ? "must name at least one topic" : "";
+    });
+    s.Field("require_valid", &SafetyMonitorConfig::require_valid,
+            "watched topics whose samples must also be valid (motion/predicted: a prediction without measurements)");
+    s.Check("require_valid", [](const SafetyMonitorConfig& c) -> std::string {
+      for (const auto& t : c.require_valid) {
+        if (std::find(c.watch.begin(), c.watch.end(), t) == c.watch.end()) return "'" + t + "' is not in watch";
+        if (t != "motion/predicted" && t != "us/poi") return "'" + t + "' has no valid flag (motion/predicted, us/poi do)";
+      }
+      return "";
     });
     s.Field("latch", &SafetyMonitorConfig::latch, "a fault keeps RETRACT until restart");
     s.Field("recovery_s", &SafetyMonitorConfig::recovery_s,
@@ -128,8 +140,9 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     const bool is_wave = topic == "ecg/wave";
     if (!watched.count(topic) && !is_wave) return;
     const bool watch_it = watched.count(topic) > 0;
+    const bool check_valid = std::count(cfg.require_valid.begin(), cfg.require_valid.end(), topic) > 0;
     dds::ReaderOptions<typename Binding::PubSub> options;
-    options.on_sample = [&, topic, watch_it](const typename Binding::Sample& s, const dds::ReceiveInfo&) {
+    options.on_sample = [&, topic, watch_it, check_valid](const typename Binding::Sample& s, const dds::ReceiveInfo&) {
       std::lock_guard<std::mutex> lock(mutex);
       const double now = run.NowS();
       if constexpr (std::is_same_v<typename Binding::Sample, idl::EcgWave>) {
@@ -137,7 +150,9 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
         publish_heart(now, false);
       }
       if (watch_it) {
-        watch.OnSample(topic, now);
+        bool valid = true;
+        if constexpr (requires { s.valid(); }) valid = !check_valid || s.valid();
+        watch.OnSample(topic, now, valid);
         publish_mode(false);
       }
     };

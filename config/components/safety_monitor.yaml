@@ -1,6 +1,7 @@
 # beatsync-safety-monitor: stream liveness/deadlines and the cardiac phase, safety/mode + heart/state.
 # Every key optional; these are the defaults (beatsync-safety-monitor --print-config). `beatsync-safety-monitor --help` for the options.
 watch: [us/poi, ecg/wave, motion/predicted, robot/state, robot/command, surgeon/command]  # topics that must be alive and in deadline to track
+require_valid: [motion/predicted]  # watched topics whose samples must also be valid (motion/predicted: a prediction without measurements)
 latch: false  # a fault keeps RETRACT until restart
 recovery_s: 1.0  # unlatched: every stream clean this long before tracking resumes, s
 publish_rate_hz: 10.0  # periodic publication rate, Hz

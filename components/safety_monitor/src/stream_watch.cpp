@@ -21,6 +21,7 @@ const char* Describe(StreamFault f) {
     case StreamFault::kDeadlineMissed: return "deadline missed";
     case StreamFault::kLivelinessLost: return "writer not alive";
     case StreamFault::kUnmatched: return "writer gone";
+    case StreamFault::kInvalid: return "samples not valid";
   }
   return "?";
 }
@@ -32,10 +33,14 @@ StreamWatch::StreamWatch(std::vector<std::string> topics, StreamWatchOptions opt
   Decide(0.0);
 }
 
-void StreamWatch::OnSample(const std::string& topic, double t_s) {
+void StreamWatch::OnSample(const std::string& topic, double t_s, bool valid) {
   auto it = streams_.find(topic);
   if (it == streams_.end()) return;
   Stream& s = it->second;
+  if (!valid) {
+    if (s.started && s.fault == StreamFault::kNone) OnFault(topic, StreamFault::kInvalid, t_s);
+    return;
+  }
   s.started = true;
   if (s.fault != StreamFault::kNone) {  // a sample: alive and in deadline again
     s.last_fault = s.fault;

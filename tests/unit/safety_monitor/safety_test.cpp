@@ -17,6 +17,26 @@ TEST(StreamWatch, WaitsForEveryStreamThenTracks) {
   EXPECT_TRUE(w.tracked());
 }
 
+TEST(StreamWatch, InvalidSamplesDoNotStartAStreamAndAfterTheStartAreAFault) {
+  StreamWatch w({"motion/predicted", "robot/state"}, {.latch = false, .recovery_s = 0.5});
+  w.OnSample("robot/state", 0.0);
+  w.OnSample("motion/predicted", 0.1, false);  // a prediction made without measurements
+  EXPECT_EQ(w.decision().reason, "waiting for motion/predicted");
+  w.OnSample("motion/predicted", 3.6);
+  EXPECT_EQ(w.decision().mode, Mode::kTracking);
+  w.OnSample("motion/predicted", 5.0, false);
+  EXPECT_EQ(w.decision().mode, Mode::kRetract);
+  EXPECT_EQ(w.decision().trigger, "motion/predicted");
+  EXPECT_NE(w.decision().reason.find("motion/predicted: samples not valid at t = 5.000 s"), std::string::npos)
+      << w.decision().reason;
+  w.OnSample("motion/predicted", 5.1, false);  // still invalid: the fault keeps its first time
+  EXPECT_NE(w.decision().reason.find("at t = 5.000 s"), std::string::npos) << w.decision().reason;
+  w.OnSample("motion/predicted", 5.2);  // valid again: tracking after the recovery time
+  EXPECT_EQ(w.decision().mode, Mode::kRetract);
+  w.Tick(5.71);
+  EXPECT_EQ(w.decision().mode, Mode::kTracking);
+}
+
 TEST(StreamWatch, AFaultRetractsNamingTheStreamAndLatches) {
   StreamWatch w({"us/poi", "robot/state"}, {.latch = true});
   w.OnSample("us/poi", 0);

@@ -1,5 +1,6 @@
 // What the safety monitor decides from the streams it watches (no DDS, explicit time): the
-// system may track only while every watched stream has started, is alive and in deadline.
+// system may track only while every watched stream has started, is alive and in deadline, and
+// says its samples are valid.
 // Before all have started the mode is RETRACT "waiting for ..."; a fault after tracking began
 // retracts with the stream and the fault as the reason. Latched, it stays there until the
 // monitor is restarted; otherwise tracking resumes once every stream has been clean again for
@@ -17,7 +18,7 @@ namespace beatsync::safety {
 enum class Mode { kTracking, kFeedbackOnly, kRetract, kEstop };
 const char* ToString(Mode m);
 
-enum class StreamFault { kNone, kDeadlineMissed, kLivelinessLost, kUnmatched };
+enum class StreamFault { kNone, kDeadlineMissed, kLivelinessLost, kUnmatched, kInvalid };
 
 struct Decision {
   Mode mode = Mode::kRetract;
@@ -35,8 +36,10 @@ class StreamWatch {
   StreamWatch(std::vector<std::string> topics, StreamWatchOptions options);
   // Time passes (s): a recovery may complete.
   void Tick(double t_s);
-  // A sample arrived on topic at time t (s).
-  void OnSample(const std::string& topic, double t_s);
+  // A sample arrived on topic at time t (s). One that says it is not valid (a prediction made
+  // without measurements) does not start its stream, and after the start is a fault until a
+  // valid one comes.
+  void OnSample(const std::string& topic, double t_s, bool valid = true);
   // A QoS fault on topic at time t.
   void OnFault(const std::string& topic, StreamFault fault, double t_s);
   // The mode now.
