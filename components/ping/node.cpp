@@ -37,8 +37,8 @@ struct PingConfig {
     s.Field("report_period_s", &PingConfig::report_period_s, "subscriber progress report period, s",
             config::InRange(0.05, 3600.0));
     s.Field("wait_for_readers", &PingConfig::wait_for_readers,
-            "pub: start publishing once this many readers matched (0: at once)", config::IntInRange(0, 1000));
-    s.Field("wait_for_readers_s", &PingConfig::wait_for_readers_s, "pub: ... or after this long, s",
+            "pub, pingpong: start publishing once this many readers matched (0: at once)", config::IntInRange(0, 1000));
+    s.Field("wait_for_readers_s", &PingConfig::wait_for_readers_s, "pub, pingpong: ... or after this long, s",
             config::InRange(0.0, 3600.0));
   }
 };
@@ -51,6 +51,17 @@ void PrintJsonLine(const nlohmann::json& j) {
   std::cout << j.dump() << std::endl;
 }
 
+// With wait_for_readers, holds the first sample until that many readers matched (or the wait ends).
+void WaitForReaders(const dds::Writer<idl::PingPubSubType>& writer, const PingConfig& cfg, Clock& clock) {
+  if (cfg.wait_for_readers <= 0) return;
+  const std::int64_t give_up = clock.SteadyNowNs() + SecondsToNs(cfg.wait_for_readers_s);
+  while (!Shutdown::Requested() && writer.matched() < cfg.wait_for_readers && clock.SteadyNowNs() < give_up)
+    Shutdown::WaitFor(std::chrono::milliseconds(10));
+  if (writer.matched() < cfg.wait_for_readers)
+    spdlog::warn("{} of {} readers matched after {} s; publishing anyway", writer.matched(), cfg.wait_for_readers,
+                 cfg.wait_for_readers_s);
+}
+
 int RunPublisher(const NodeOptions& node, const PingConfig& cfg, double duration_s) {
   RealClock clock;
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
@@ -58,14 +69,7 @@ int RunPublisher(const NodeOptions& node, const PingConfig& cfg, double duration
   idl::Ping sample;
   sample.payload().assign(static_cast<std::size_t>(cfg.payload_bytes), 0xA5);
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.rate_hz);
-  if (cfg.wait_for_readers > 0) {
-    const std::int64_t give_up = clock.SteadyNowNs() + SecondsToNs(cfg.wait_for_readers_s);
-    while (!Shutdown::Requested() && writer.matched() < cfg.wait_for_readers && clock.SteadyNowNs() < give_up)
-      Shutdown::WaitFor(std::chrono::milliseconds(10));
-    if (writer.matched() < cfg.wait_for_readers)
-      spdlog::warn("{} of {} readers matched after {} s; publishing anyway", writer.matched(), cfg.wait_for_readers,
-                   cfg.wait_for_readers_s);
-  }
+  WaitForReaders(writer, cfg, clock);
   const std::int64_t start = clock.SteadyNowNs();
   const std::int64_t end = duration_s > 0 ? start + SecondsToNs(duration_s) : INT64_MAX;
   spdlog::info("publishing '{}' at {} Hz, {} byte payload", kTopic, cfg.rate_hz, cfg.payload_bytes);
@@ -193,14 +197,7 @@ int RunPingPong(const NodeOptions& node, const PingConfig& cfg, double duration_
   idl::Ping sample;
   sample.payload().assign(static_cast<std::size_t>(cfg.payload_bytes), 0x5A);
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.rate_hz);
-  if (cfg.wait_for_readers > 0) {
-    const std::int64_t give_up = clock.SteadyNowNs() + SecondsToNs(cfg.wait_for_readers_s);
-    while (!Shutdown::Requested() && writer.matched() < cfg.wait_for_readers && clock.SteadyNowNs() < give_up)
-      Shutdown::WaitFor(std::chrono::milliseconds(10));
-    if (writer.matched() < cfg.wait_for_readers)
-      spdlog::warn("{} of {} readers matched after {} s; publishing anyway", writer.matched(), cfg.wait_for_readers,
-                   cfg.wait_for_readers_s);
-  }
+  WaitForReaders(writer, cfg, clock);
   const std::int64_t start = clock.SteadyNowNs();
   const std::int64_t end = duration_s > 0 ? start + SecondsToNs(duration_s) : INT64_MAX;
   std::int64_t next = start;
