@@ -32,16 +32,22 @@ extern "C" void OnSignal(int) { g_shutdown = 1; }
 
 std::string DefaultConfigDir() { return EnvOr("BEATSYNC_CONFIG_DIR", BEATSYNC_DEFAULT_CONFIG_DIR); }
 
+int DefaultDomain() {
+  const std::string domain_env = EnvOr("BEATSYNC_DOMAIN", "0");
+  try {
+    std::size_t used = 0;
+    const int domain = std::stoi(domain_env, &used);
+    if (used == domain_env.size()) return domain;
+  } catch (const std::exception&) {
+  }
+  throw CLI::ValidationError("BEATSYNC_DOMAIN", "'" + domain_env + "' is not an integer");
+}
+
 void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& default_name) {
   options.name = default_name;
   options.config_dir = DefaultConfigDir();
   options.dds_profile = EnvOr("BEATSYNC_DDS_PROFILE", "single_host");
-  const std::string domain_env = EnvOr("BEATSYNC_DOMAIN", "0");
-  try {
-    options.domain = std::stoi(domain_env);
-  } catch (const std::exception&) {
-    throw CLI::ValidationError("BEATSYNC_DOMAIN", "'" + domain_env + "' is not an integer");
-  }
+  options.domain = DefaultDomain();
   app.add_option("--name", options.name, "Instance name (every sample's source_id)")->capture_default_str();
   app.add_option("--config", options.config_file, "Parameter file (YAML)")->check(CLI::ExistingFile);
   app.add_option("--set", options.sets, "Override one parameter: path.to.key=value (repeatable)");

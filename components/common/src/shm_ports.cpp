@@ -36,18 +36,15 @@ StaleShmPorts RemoveStaleShmPorts(int domain, const std::string& shm_dir, const 
     if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
     std::ifstream maps(e.path() / "maps");
     std::string line;
-    if (!maps || !std::getline(maps, line)) {
-      // Ended meanwhile, a kernel thread (empty maps), or not ours to read (this host's init).
-      ++out.unreadable;
-      continue;
-    }
-    do {
+    // A process that ended meanwhile, a kernel thread (empty maps) or one not ours to read (this
+    // host's init) yields no line.
+    while (std::getline(maps, line)) {
       const auto at = line.find(dir + prefix);
       if (at == std::string::npos) continue;
       std::string name = line.substr(at + dir.size());
       name = name.substr(0, name.find_first_of(" \t"));
       mapped.insert(name);
-    } while (std::getline(maps, line));
+    }
   }
 
   for (const auto& name : ports) {

@@ -62,13 +62,10 @@ void Report(const char* fmt, Args... args) {
   std::fflush(stderr);
 }
 
-// Notes every node that ended on its own (not `stopping`, the one being asked to stop); true if
-// a required one did.
+// Removes the shared-memory ports of the nodes' domain (BEATSYNC_DOMAIN, as they take it) that
+// no process maps.
 void RemoveStalePorts() {
-  // The nodes' domain, as they take it (BEATSYNC_DOMAIN, default 0).
-  const char* env = std::getenv("BEATSYNC_DOMAIN");
-  const int domain = env != nullptr && *env != '\0' ? std::atoi(env) : 0;
-  const StaleShmPorts stale = RemoveStaleShmPorts(domain);
+  const StaleShmPorts stale = RemoveStaleShmPorts(DefaultDomain());
   if (!stale.not_checked.empty())
     Report("launch: stale shared-memory ports not checked (%s)\n", stale.not_checked.c_str());
   if (!stale.removed.empty())
@@ -76,6 +73,8 @@ void RemoveStalePorts() {
            stale.removed.size(), stale.removed.front().c_str());
 }
 
+// Notes every node that ended on its own (not `stopping`, the one being asked to stop); true if
+// a required one did.
 bool ReapDead(std::vector<Running>& nodes, const Running* stopping = nullptr) {
   bool required_died = false;
   for (auto& r : nodes) {

@@ -37,6 +37,9 @@ struct NodeOptions {
 // BEATSYNC_DOMAIN (0), so a launcher or test can move a whole system with the environment.
 void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& default_name);
 
+// BEATSYNC_DOMAIN (0 when unset); throws CLI::ValidationError naming it when it is not an integer.
+int DefaultDomain();
+
 // What every node does first, after parsing its command line and before it creates its
 // participant or any thread: logging, SIGINT/SIGTERM handling, and with --rt-priority N > 0
 // real-time scheduling (SCHED_FIFO at N, memory locked) that every thread it starts inherits.

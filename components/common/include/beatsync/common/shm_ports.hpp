@@ -15,7 +15,6 @@ namespace beatsync {
 struct StaleShmPorts {
   std::vector<std::string> removed;  // segment names removed (their mutexes and lock files with them)
   std::string not_checked;           // why nothing was looked at ("": looked)
-  int unreadable = 0;                // processes whose maps could not be read (taken as mapping no port)
 };
 
 // Removes every fastrtps_port<N> segment of DDS domain `domain` (every domain: -1) in `shm_dir`
