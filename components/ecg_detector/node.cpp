@@ -85,6 +85,7 @@ int Run(const NodeOptions& node, const EcgDetectorNodeConfig& cfg) {
       out.detected_ns(run.ToSystemNs(w.detected_s));
       out.rr_s(w.rr_s);
       out.amplitude(w.amplitude);
+      out.revises_previous(w.revises_previous);
       writer.Write(out);
       ++counts[static_cast<int>(w.kind)];
       if (w.kind == EcgWaveKind::kQrs) latency_ms.push_back((w.detected_s - w.wave_time_s) * 1e3);

@@ -102,6 +102,7 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const sim::Scenario
     e.detected_s = run.ToSeconds(w.detected_ns());
     e.rr_s = w.rr_s();
     e.amplitude = w.amplitude();
+    e.revises_previous = w.revises_previous();
     std::lock_guard<std::mutex> lock(mutex);
     estimator->AddWave(e);
     ++waves;

@@ -146,7 +146,8 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
       std::lock_guard<std::mutex> lock(mutex);
       const double now = run.NowS();
       if constexpr (std::is_same_v<typename Binding::Sample, idl::EcgWave>) {
-        cardiac.OnWave({FromIdl(s.kind()), run.ToSeconds(s.wave_time_ns()), run.ToSeconds(s.detected_ns()), s.rr_s(), s.amplitude()});
+        cardiac.OnWave({FromIdl(s.kind()), run.ToSeconds(s.wave_time_ns()), run.ToSeconds(s.detected_ns()), s.rr_s(),
+                        s.amplitude(), s.revises_previous()});
         publish_heart(now, false);
       }
       if (watch_it) {

@@ -55,6 +55,11 @@ void DetectorOptions::Describe(config::Schema<DetectorOptions>& s) {
           "... and this steep at the fine scale relative to it", config::InRange(0.0, 5.0));
   s.Field("replace_amplitude", &DetectorOptions::replace_amplitude,
           "a held candidate is replaced by one this many times larger", config::InRange(1.0, 10.0));
+  s.Field("revise_amplitude", &DetectorOptions::revise_amplitude,
+          "a pair this many times larger inside the refractory period revises the QRS just reported (0: off)",
+          config::InRange(0.0, 10.0));
+  s.Field("revise_slope", &DetectorOptions::revise_slope, "... when it is also this many times steeper at the fine scale",
+          config::InRange(0.0, 10.0));
   s.Field("detect_p_and_t", &DetectorOptions::detect_p_and_t, "also detect P and T waves");
   s.Field("pt_threshold_fraction", &DetectorOptions::pt_threshold_fraction,
           "P/T pairs must exceed this fraction of their running level", config::InRange(0.05, 1.0));
@@ -196,11 +201,20 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
     return;
   }
   if (last_qrs_t_ && p.a.t - *last_qrs_t_ < options_.refractory_s) {
-    // A much larger pair just after the last QRS: that one was probably its P wave. Too late to
-    // change it, but the signal level learns the real QRS size, so the next P wave is held
-    // (small) and replaced.
-    if (p.amplitude() >= options_.replace_amplitude * last_qrs_amp_ && !IsTWave(p))
+    // A pair at least as large and clearly steeper just after the last QRS: that one was its
+    // P wave (large P waves, a long PR interval: MIT-BIH 108, 232). This one is reported as
+    // the beat, revising the last. A much larger one that is not steeper only teaches the
+    // signal level the real QRS size, so the next P wave is held (small) and replaced.
+    if (IsTWave(p)) return;
+    if (options_.revise_amplitude > 0 && !last_qrs_revised_ && p.amplitude() >= options_.revise_amplitude * last_qrs_amp_ &&
+        FastSlope(p) >= options_.revise_slope * last_qrs_fast_) {
+      last_qrs_t_ = before_last_qrs_.last_qrs_t;
+      rr_recent_ = before_last_qrs_.rr_recent;
+      rr_s_ = before_last_qrs_.rr_s;
+      AcceptQrs(p, now, false, out, true);
+    } else if (p.amplitude() >= options_.replace_amplitude * last_qrs_amp_) {
       signal_level_ += options_.level_adaptation * (p.amplitude() - signal_level_);
+    }
     return;
   }
   if (IsTWave(p)) {
@@ -272,8 +286,11 @@ double EcgDetector::ZeroCrossingTime(const Pair& p, int scale) const {
   return best_t;
 }
 
-void EcgDetector::AcceptQrs(const Pair& p, double now, bool searchback, std::vector<EcgWaveEvent>* out) {
+void EcgDetector::AcceptQrs(const Pair& p, double now, bool searchback, std::vector<EcgWaveEvent>* out,
+                            bool revises) {
   const double t_r = ZeroCrossingTime(p, kRScale);
+  before_last_qrs_ = {last_qrs_t_, rr_recent_, rr_s_};
+  last_qrs_revised_ = revises;
   if (last_qrs_t_) {
     const double rr = t_r - *last_qrs_t_;
     if (rr > 0.2 && rr < 3.0) {
@@ -290,7 +307,7 @@ void EcgDetector::AcceptQrs(const Pair& p, double now, bool searchback, std::vec
   last_qrs_amp_ = p.amplitude();
   last_qrs_fast_ = FastSlope(p);
   next_searchback_t_ = t_r + options_.searchback_rr * (rr_s_ > 0 ? rr_s_ : 1.0);
-  out->push_back({EcgWaveKind::kQrs, t_r, current_input_t_, rr_s_, p.amplitude()});
+  out->push_back({EcgWaveKind::kQrs, t_r, current_input_t_, rr_s_, p.amplitude(), revises});
   if (options_.detect_p_and_t) {
     // A T or P wave that was still being looked for is decided now.
     if (t_window_end_ > 0) CloseTWindow(now, out);
@@ -312,6 +329,7 @@ void EcgDetector::SearchBack(double now, std::vector<EcgWaveEvent>* out) {
   if (!last_qrs_t_ || rr_s_ <= 0 || now < next_searchback_t_) return;
   const double thr = options_.searchback_threshold * threshold();
   std::optional<Pair> best;
+  double best_score = 0;
   for (std::size_t i = 0; i < maxima_.size(); ++i) {
     const Maximum& b = maxima_[i];
     if (b.t - *last_qrs_t_ < options_.refractory_s || std::fabs(b.value) < thr) continue;
@@ -322,7 +340,13 @@ void EcgDetector::SearchBack(double now, std::vector<EcgWaveEvent>* out) {
       if (a.value * b.value >= 0 || std::fabs(a.value) < thr) continue;
       Pair p{a, b};
       if (IsTWave(p)) continue;
-      if (!best || p.amplitude() > best->amplitude()) best = p;
+      // Size times fine-scale slope: a missed beat's T wave can be the larger at 2^4, but it is
+      // slow at 2^2.
+      const double score = p.amplitude() * FastSlope(p);
+      if (!best || score > best_score) {
+        best = p;
+        best_score = score;
+      }
     }
   }
   if (best) {

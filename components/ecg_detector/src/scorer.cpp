@@ -48,6 +48,10 @@ BeatScore ScoreBeats(const std::vector<double>& reference, const std::vector<Ecg
   std::vector<const EcgWaveEvent*> events;
   for (const auto& e : detections)
     if (e.kind == EcgWaveKind::kQrs) {
+      if (e.revises_previous && !det.empty()) {
+        det.pop_back();
+        events.pop_back();
+      }
       det.push_back(e.wave_time_s);
       events.push_back(&e);
     }

@@ -49,6 +49,17 @@ BeatTemplateEstimator::BeatTemplateEstimator(const BeatTemplateConfig& config, s
 void BeatTemplateEstimator::AddWave(const EcgWaveEvent& wave) {
   if (fallback_) fallback_->AddWave(wave);
   if (wave.kind != EcgWaveKind::kQrs) return;
+  const bool ending_learned = r_waves_.size() >= 2 && learned_until_ >= r_waves_[r_waves_.size() - 2];
+  if (wave.revises_previous && !r_waves_.empty() && !ending_learned) {
+    // The last R wave was another wave (a P wave): the beats end at this one instead. (Once
+    // a beat ending there has been learned, it is too late: revisions come within 0.2 s plus
+    // the detection latency, long before that.)
+    r_waves_.pop_back();
+    rr_recent_ = rr_recent_before_;
+    rr_pred_ = rr_pred_before_;
+  }
+  rr_recent_before_ = rr_recent_;
+  rr_pred_before_ = rr_pred_;
   if (!r_waves_.empty()) {
     const double rr = wave.wave_time_s - r_waves_.back();
     if (rr < config_.rr_min_s) return;  // a double detection

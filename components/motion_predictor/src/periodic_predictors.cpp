@@ -96,6 +96,17 @@ void EcgPeriodOptions::Describe(config::Schema<EcgPeriodOptions>& s) {
 void EcgPeriodEstimator::AddWave(const EcgWaveEvent& wave) {
   const int k = static_cast<int>(wave.kind);
   ++waves_;
+  if (wave.kind == EcgWaveKind::kQrs) {
+    if (wave.revises_previous) {
+      // The previous QRS was another wave: forget it.
+      last_time_[k] = qrs_time_before_;
+      last_period_[k] = qrs_period_before_;
+      have_time_[k] = qrs_have_before_;
+    }
+    qrs_time_before_ = last_time_[k];
+    qrs_period_before_ = last_period_[k];
+    qrs_have_before_ = have_time_[k];
+  }
   if (have_time_[k]) {
     double interval = wave.wave_time_s - last_time_[k];
     // A wave missed in between: the interval spans two periods.

@@ -100,7 +100,8 @@ TopicBinding<idl::EcgWavePubSubType> EcgWaveTopic() {
       .Int("wave_time_ns", [](const S& s) { return s.wave_time_ns(); })
       .Int("detected_ns", [](const S& s) { return s.detected_ns(); })
       .Real("rr_s", [](const S& s) { return s.rr_s(); })
-      .Real("amplitude", [](const S& s) { return s.amplitude(); });
+      .Real("amplitude", [](const S& s) { return s.amplitude(); })
+      .Int("revises_previous", [](const S& s) { return s.revises_previous() ? 1 : 0; });
   b.retime_fields = [](S& s, const auto& map) {
     s.wave_time_ns(map(s.wave_time_ns()));
     s.detected_ns(map(s.detected_ns()));

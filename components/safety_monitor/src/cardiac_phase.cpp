@@ -34,6 +34,14 @@ void CardiacPhaseConfig::Describe(config::Schema<CardiacPhaseConfig>& s) {
 void CardiacPhaseTracker::OnWave(const EcgWaveEvent& w) {
   switch (w.kind) {
     case EcgWaveKind::kQrs: {
+      if (w.revises_previous) {
+        // The previous QRS was another wave: forget it.
+        last_r_ = before_qrs_.last_r;
+        rr_s_ = before_qrs_.rr_s;
+        irregular_ = before_qrs_.irregular;
+        rr_ = before_qrs_.rr;
+      }
+      before_qrs_ = {last_r_, rr_s_, irregular_, rr_};
       if (last_r_ >= 0) {
         const double rr = w.wave_time_s - last_r_;
         if (!rr_.empty()) {

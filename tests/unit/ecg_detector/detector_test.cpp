@@ -79,6 +79,79 @@ TEST(Detector, SurvivesNoise) {
   EXPECT_LE(s.detected, s.truth + 1);
 }
 
+// The QRS times a consumer keeps: a revising QRS replaces the one before it.
+std::vector<double> KeptQrs(const std::vector<EcgWaveEvent>& waves) {
+  std::vector<double> t;
+  for (const auto& w : waves) {
+    if (w.kind != EcgWaveKind::kQrs) continue;
+    if (w.revises_previous && !t.empty()) t.pop_back();
+    t.push_back(w.wave_time_s);
+  }
+  return t;
+}
+
+// A rhythm with P waves nearly as large as the QRS at the QRS scale and a long PR interval
+// (0.21 s, as in MIT-BIH 108): without the revision the detector locks onto the P waves.
+std::vector<EcgWaveEvent> DetectLargePWaves(const DetectorOptions& options, std::vector<double>* r_times) {
+  const double fs = 360, rr = 0.9, pr = 0.21;
+  EcgDetector det(fs, options);
+  std::vector<EcgWaveEvent> waves;
+  r_times->clear();
+  for (double r = 0.5; r < 40; r += rr) r_times->push_back(r);
+  for (int i = 0; i < 40 * 360; ++i) {
+    const double t = i / fs;
+    double x = 0;
+    for (double r : *r_times) {
+      const double dp = t - (r - pr), dr = t - r, dt = t - (r + 0.3);
+      x += 0.6 * std::exp(-0.5 * dp * dp / (0.015 * 0.015)) + 1.2 * std::exp(-0.5 * dr * dr / (0.01 * 0.01)) +
+           0.3 * std::exp(-0.5 * dt * dt / (0.05 * 0.05));
+    }
+    det.PushSample(x, t, &waves);
+  }
+  return waves;
+}
+
+int Matched(const std::vector<double>& detections, const std::vector<double>& truth, double from_s) {
+  int n = 0;
+  for (double r : truth) {
+    if (r < from_s) continue;
+    for (double d : detections)
+      if (std::fabs(d - r) < 0.05) {
+        ++n;
+        break;
+      }
+  }
+  return n;
+}
+
+TEST(Detector, RevisesAQrsThatWasItsPWave) {
+  std::vector<double> truth;
+  DetectorOptions no_revision;
+  no_revision.revise_amplitude = 0;
+  const auto locked = KeptQrs(DetectLargePWaves(no_revision, &truth));
+  const auto waves = DetectLargePWaves({}, &truth);
+  const auto kept = KeptQrs(waves);
+  int revisions = 0;
+  // (Revisions of the learning period's beats, decided when it ends at 2 s, not counted.)
+  for (const auto& w : waves) revisions += w.revises_previous && w.wave_time_s > 2.5 ? 1 : 0;
+  int expected = 0;
+  for (double r : truth) expected += r >= 3 ? 1 : 0;
+  // Without the revision the detector stays locked onto the P waves; with it every R is kept,
+  // and nothing else.
+  EXPECT_LT(Matched(locked, truth, 3), expected / 2);
+  EXPECT_GT(revisions, 0);
+  EXPECT_EQ(Matched(kept, truth, 3), expected);
+  int kept_after_3 = 0;
+  for (double d : kept) kept_after_3 += d >= 2.9 ? 1 : 0;
+  EXPECT_EQ(kept_after_3, expected) << "a P wave kept as a QRS";
+  for (const auto& w : waves) {
+    // (The first 2 s, the learning period, are decided at its end.)
+    if (w.revises_previous && w.wave_time_s > 2.5) {
+      EXPECT_LT(w.detected_s - w.wave_time_s, 0.25) << "a revision comes promptly";
+    }
+  }
+}
+
 TEST(Detector, SilenceGivesNothing) {
   EcgDetector det(360);
   std::vector<EcgWaveEvent> waves;

@@ -33,6 +33,19 @@ TEST(Scorer, StartTimeAndExcludedIntervals) {
   EXPECT_EQ(s.fp, 1);   // 450 (700 is inside the excluded flutter)
 }
 
+TEST(Scorer, ARevisingQrsReplacesThePreviousOne) {
+  const std::vector<double> ref = {1.0, 2.0, 3.0};
+  // 1.79 was the P wave of the beat at 2.0; the detector revised it 0.3 s later.
+  EcgWaveEvent revised = Qrs(2.0, 2.09);
+  revised.revises_previous = true;
+  const BeatScore s = ScoreBeats(ref, {Qrs(1.0, 1.1), Qrs(1.79, 1.87), revised, Qrs(3.0, 3.1)});
+  EXPECT_EQ(s.tp, 3);
+  EXPECT_EQ(s.fn, 0);
+  EXPECT_EQ(s.fp, 0);
+  ASSERT_EQ(s.latency_s.size(), 3u);
+  EXPECT_NEAR(s.latency_s[1], 0.09, 1e-12);  // the latency is the revision's
+}
+
 TEST(Scorer, OneDetectionMatchesOneBeat) {
   const std::vector<double> ref = {1.0, 1.1};
   const BeatScore s = ScoreBeats(ref, {Qrs(1.05, 1.1)});

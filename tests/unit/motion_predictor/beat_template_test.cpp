@@ -108,6 +108,45 @@ TEST(BeatTemplate, HandsOverToTheFallbackWhenTheEcgStops) {
   EXPECT_TRUE(e.ready()) << "the fallback answers instead";
 }
 
+TEST(BeatTemplate, ARevisedRWaveIsReplaced) {
+  // Every fourth R wave is first reported on its P wave 0.2 s early, then revised (both
+  // before the next tick): the estimate must be the one made with the right R waves alone.
+  // (Without the revision the right R would be dropped as a double detection.)
+  Beats b;
+  for (double t = 0.3; t < 30; t += 0.95) b.r.push_back(t);
+  BeatTemplateEstimator clean(BeatTemplateConfig{});
+  std::vector<double> clean_err;
+  RunBeats(clean, b, 29, 0.0, &clean_err, 8);
+  BeatTemplateEstimator e(BeatTemplateConfig{});
+  const double dt = 0.01, frame = 1.0 / 34, delay = 0.111;
+  std::size_t next_r = 0;
+  double next_frame = 0;
+  std::vector<double> err;
+  for (double t = 0; t < 29; t += dt) {
+    while (next_frame + delay <= t) {
+      e.AddMeasurement({next_frame, b.Motion(next_frame), true});
+      next_frame += frame;
+    }
+    while (next_r < b.r.size() && b.r[next_r] + 0.08 <= t) {
+      const double r = b.r[next_r];
+      if (next_r % 4 == 3) {
+        e.AddWave({EcgWaveKind::kQrs, r - 0.2, r - 0.12, 0, 1});
+        EcgWaveEvent revised{EcgWaveKind::kQrs, r, r + 0.08, 0, 1};
+        revised.revises_previous = true;
+        e.AddWave(revised);
+      } else {
+        e.AddWave({EcgWaveKind::kQrs, r, r + 0.08, 0, 1});
+      }
+      ++next_r;
+    }
+    e.Advance(t, dt);
+    if (t >= 8 && e.ready()) err.push_back(e.EstimateAt(t) - b.Motion(t));
+  }
+  ASSERT_EQ(err.size(), clean_err.size());
+  for (std::size_t i = 0; i < err.size(); ++i) ASSERT_NEAR(err[i], clean_err[i], 1e-9) << "sample " << i;
+  EXPECT_NEAR(e.predicted_rr(), 0.95, 1e-9);
+}
+
 TEST(BeatTemplate, NotReadyWithoutBeats) {
   BeatTemplateEstimator e(BeatTemplateConfig{});
   e.AddMeasurement({0.0, 1.0, true});

@@ -80,6 +80,22 @@ TEST(EcgPeriod, AveragesPqrsTAndHandlesAMissedWave) {
   EXPECT_NEAR(e.period(), (0.6 + 0.9 + 0.6) / 3.0, 1e-9);
 }
 
+TEST(EcgPeriod, ARevisedQrsIsForgotten) {
+  EcgPeriodOptions o;
+  EcgPeriodEstimator e(o, 0.5);
+  for (int b = 0; b < 3; ++b) e.AddWave({EcgWaveKind::kQrs, b * 0.8, b * 0.8 + 0.1, 0, 1});
+  EXPECT_NEAR(e.period(), 0.8, 1e-12);
+  // The next "QRS" at 2.19 was the P wave of the beat at 2.4, which revises it.
+  e.AddWave({EcgWaveKind::kQrs, 2.19, 2.29, 0, 1});
+  EXPECT_NEAR(e.period(), 0.59, 1e-9);
+  EcgWaveEvent revised{EcgWaveKind::kQrs, 2.4, 2.5, 0, 1};
+  revised.revises_previous = true;
+  e.AddWave(revised);
+  EXPECT_NEAR(e.period(), 0.8, 1e-9);
+  e.AddWave({EcgWaveKind::kQrs, 3.3, 3.4, 0, 1});
+  EXPECT_NEAR(e.period(), 0.9, 1e-9);
+}
+
 TEST(EcgPeriod, StaysWithinBounds) {
   EcgPeriodOptions o;
   o.min_period_s = 0.4;

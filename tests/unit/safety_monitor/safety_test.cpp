@@ -109,6 +109,19 @@ TEST(CardiacPhaseTracker, FollowsTheWavesThroughABeat) {
   EXPECT_EQ(c.PhaseAt(1.9), CardiacPhase::kAtrialSystole);
 }
 
+TEST(CardiacPhaseTracker, ARevisedQrsIsForgotten) {
+  CardiacPhaseTracker c;
+  for (int i = 0; i < 5; ++i) c.OnWave(Wave(EcgWaveKind::kQrs, i * 1.0));
+  c.OnWave(Wave(EcgWaveKind::kQrs, 4.8));  // the P wave of the beat at 5.0, taken for its QRS
+  EXPECT_TRUE(c.irregular());
+  EcgWaveEvent revised = Wave(EcgWaveKind::kQrs, 5.0);
+  revised.revises_previous = true;
+  c.OnWave(revised);
+  EXPECT_FALSE(c.irregular());
+  EXPECT_DOUBLE_EQ(c.rr_s(), 1.0);
+  EXPECT_EQ(c.PhaseAt(5.02), CardiacPhase::kIsovolumicContraction);
+}
+
 TEST(CardiacPhaseTracker, APrematureBeatIsAnIrregularity) {
   CardiacPhaseTracker c;
   for (int i = 0; i < 5; ++i) c.OnWave(Wave(EcgWaveKind::kQrs, i * 1.0));

@@ -20,6 +20,9 @@ struct EcgWaveEvent {
   double detected_s = 0;    // when the detector decided (>= wave_time_s)
   double rr_s = 0;          // the detector's current RR estimate (0 until known)
   double amplitude = 0;     // detector-specific strength of the detection
+  // A QRS that replaces the detector's previous QRS: that one was another wave (a large P
+  // wave before a long PR interval), and this is its beat. Consumers drop the previous QRS.
+  bool revises_previous = false;
 };
 
 }  // namespace beatsync

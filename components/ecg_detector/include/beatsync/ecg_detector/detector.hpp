@@ -5,14 +5,17 @@
 //   2. the quadratic-spline a trous transform W_{2^1..2^5} (wavelet.hpp);
 //   3. QRS: a pair of modulus maxima of opposite sign on W_{2^4} within 120 ms, the first above
 //      an adaptive threshold (noise level + a fraction of the signal level, updated per beat),
-//      the second above 0.6 of it (or, for a nearly monophasic QRS, a tenth of the first);
+//      the second above 0.6 of it (or, for a nearly monophasic QRS, 5 % of the first);
 //      R = the zero crossing of W_{2^2} between them. A refractory period, a T-wave test (a
 //      late, slow candidate after a QRS is a T wave) and search-back (if no QRS for 1.66 RR,
-//      the best pair above 0.3 of the threshold since the last QRS) follow the real-time
+//      the pair above 0.3 of the threshold since the last QRS with the largest product of size
+//      and fine-scale slope, so not a missed beat's T wave) follow the real-time
 //      practice of Pan & Tompkins (1985). A candidate that is slow at the fine scale, small
 //      against the signal level or early in the rhythm is held up to 0.3 s: a faster, larger
 //      or better-timed pair after it replaces it (it was a P wave or a flutter wave), else it
-//      is decided when the hold ends;
+//      is decided when the hold ends. A pair inside the refractory period that is at least as
+//      large and clearly steeper than the QRS just reported revises it (that was a P wave):
+//      it is reported with revises_previous, and consumers drop the previous QRS;
 //   4. T: the largest W_{2^4} pair in a window after the QRS that scales with sqrt(RR);
 //      P: a W_{2^4} pair in the window before the expected next QRS.
 // Every wave carries its estimated time and the time it was decided.
@@ -33,7 +36,7 @@ struct DetectorOptions {
   double pair_window_s = 0.12;          // the two maxima of a QRS pair lie within this
   double threshold_fraction = 0.3;      // threshold = noise + fraction * (signal - noise)
   double partner_fraction = 0.6;        // a pair's second maximum needs this fraction of the threshold,
-  double lone_fraction = 0.1;           // ... or this fraction of the first (a monophasic QRS; 0: off)
+  double lone_fraction = 0.05;          // ... or this fraction of the first (a monophasic QRS; 0: off)
   double lone_strength = 1.2;           //     when the first is this many times the signal level
   double level_adaptation = 0.125;      // EMA weight of a new peak in the signal/noise levels
   double t_wave_window_s = 0.36;        // a candidate this soon after a QRS may be its T wave
@@ -45,6 +48,9 @@ struct DetectorOptions {
   double slow_hold_s = 0.3;             // ... this long after it, in case the QRS comes (it was a P wave);
   double replace_ratio = 2.0;           // a pair this many times faster, or ...
   double replace_amplitude = 1.5;       // ... this many times larger replaces it
+  double revise_amplitude = 1.0;        // a pair this many times larger inside the refractory period ...
+  double revise_slope = 1.2;            // ... and this many times steeper at the fine scale revises the
+                                        // QRS just reported: that was a P wave (0: off)
   double early_rr = 0.85;               // in a regular rhythm, a pair this early (fraction of RR) is
                                         // held too, and a later one nearer the expected beat replaces it
   double regular_spread = 2.0;          // regular: the last 8 RR within this fraction of their mean
@@ -81,7 +87,7 @@ class EcgDetector {
 
   void ProcessInternal(double x, double t_internal, std::vector<EcgWaveEvent>* out);
   void OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEvent>* out);
-  void AcceptQrs(const Pair& p, double now, bool searchback, std::vector<EcgWaveEvent>* out);
+  void AcceptQrs(const Pair& p, double now, bool searchback, std::vector<EcgWaveEvent>* out, bool revises = false);
   double ZeroCrossingTime(const Pair& p, int scale) const;
   double FastSlope(const Pair& p) const;
   // Fine-scale over QRS-scale slope: about 1 for a QRS, 0.1-0.4 for a P wave or flutter wave.
@@ -124,6 +130,13 @@ class EcgDetector {
   double held_until_ = 0;
   bool held_early_ = false;
   std::deque<double> rr_recent_;
+  // The rhythm state before the last QRS was accepted, to undo it when that QRS is revised.
+  struct RhythmState {
+    std::optional<double> last_qrs_t;
+    std::deque<double> rr_recent;
+    double rr_s = 0;
+  } before_last_qrs_;
+  bool last_qrs_revised_ = false;
   // T and P search.
   std::optional<Pair> t_best_;
   double t_window_end_ = -1;

@@ -103,6 +103,9 @@ class BeatTemplateEstimator final : public MotionEstimator {
   std::deque<double> r_waves_;     // detected R times, increasing
   std::deque<double> rr_recent_;
   double rr_pred_ = 0;
+  // The RR state before the last R wave, to undo it when the detector revises that R wave.
+  std::deque<double> rr_recent_before_;
+  double rr_pred_before_ = 0;
   std::deque<Sample> samples_;     // recent measurements (a few beats)
   Accumulator forward_, backward_;
   int beats_learned_ = 0;

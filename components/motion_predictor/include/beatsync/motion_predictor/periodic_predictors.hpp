@@ -98,6 +98,9 @@ class EcgPeriodEstimator {
   double last_time_[3] = {0, 0, 0};
   double last_period_[3] = {0, 0, 0};
   bool have_time_[3] = {false, false, false};
+  // The QRS state before the last QRS, to undo it when the detector revises that QRS.
+  double qrs_time_before_ = 0, qrs_period_before_ = 0;
+  bool qrs_have_before_ = false;
 };
 
 // Approach 2 (paper 001 sec. III-C): the delayed POI from the robot-POI distance measured in

@@ -42,6 +42,12 @@ class CardiacPhaseTracker {
   double rr_s_ = 0;
   bool irregular_ = false;
   std::deque<double> rr_;
+  // The state before the last QRS, to undo it when the detector revises that QRS.
+  struct BeforeQrs {
+    double last_r = -1, rr_s = 0;
+    bool irregular = false;
+    std::deque<double> rr;
+  } before_qrs_;
 };
 
 }  // namespace beatsync::safety
