@@ -13,6 +13,7 @@
 #include "beatsync/common/stats.hpp"
 #include "beatsync/ecg_detector/detector.hpp"
 #include "beatsync/ecg_detector/scorer.hpp"
+#include "beatsync/ecg_detector/two_lead.hpp"
 #include "beatsync/ecg_detector/wfdb.hpp"
 #include "beatsync/simulator/ecg.hpp"
 
@@ -26,7 +27,8 @@ struct RecordResult {
   double detect_s = 0;
 };
 
-RecordResult Evaluate(const std::string& base, const std::string& name, int lead, const DetectorOptions& options) {
+RecordResult Evaluate(const std::string& base, const std::string& name, int lead, int second_lead,
+                      const DetectorOptions& options, const TwoLeadOptions& two_lead) {
   const wfdb::Record rec = wfdb::ReadRecord(base, "atr");
   if (lead < 0) {
     // The modified limb lead II where the record has it (record 114 has its leads swapped).
@@ -36,9 +38,18 @@ RecordResult Evaluate(const std::string& base, const std::string& name, int lead
   }
   if (lead < 0 || lead >= rec.header.num_signals)
     throw InputError(base + ".hea: no lead " + std::to_string(lead) + " (" + std::to_string(rec.header.num_signals) + " signals)");
+  if (second_lead == -2) second_lead = lead == 0 ? 1 : 0;  // "other": the record's other lead
+  if (second_lead >= rec.header.num_signals || second_lead == lead)
+    throw InputError(base + ".hea: no second lead " + std::to_string(second_lead) + " besides lead " +
+                     std::to_string(lead) + " (" + std::to_string(rec.header.num_signals) + " signals)");
   const double fs = rec.header.sampling_frequency;
-  std::vector<float> x(rec.samples[static_cast<std::size_t>(lead)].size());
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>(rec.Physical(lead, i));
+  auto physical = [&](int l) {
+    std::vector<float> v(rec.samples[static_cast<std::size_t>(l)].size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(rec.Physical(l, i));
+    return v;
+  };
+  const std::vector<float> x = physical(lead);
+  const std::vector<float> x2 = second_lead >= 0 ? physical(second_lead) : std::vector<float>{};
   std::vector<double> beats;
   std::vector<Interval> vf;  // ventricular flutter / fibrillation: '[' .. ']'
   for (const auto& a : rec.annotations) {
@@ -47,13 +58,19 @@ RecordResult Evaluate(const std::string& base, const std::string& name, int lead
     if (a.code == 32) vf.push_back({t, 1e18});
     if (a.code == 33 && !vf.empty()) vf.back().end_s = t;
   }
-  EcgDetector det(fs, options);
   std::vector<EcgWaveEvent> waves;
   const auto t0 = std::chrono::steady_clock::now();
   // Blocks of 20 ms, as the live system streams them.
   const std::size_t block = std::max<std::size_t>(1, static_cast<std::size_t>(0.02 * fs));
-  for (std::size_t i = 0; i < x.size(); i += block)
-    det.Push(x.data() + i, std::min(block, x.size() - i), static_cast<double>(i) / fs, &waves);
+  if (second_lead >= 0) {
+    TwoLeadDetector det(fs, options, two_lead);
+    for (std::size_t i = 0; i < x.size(); i += block)
+      det.Push(x.data() + i, x2.data() + i, std::min(block, x.size() - i), static_cast<double>(i) / fs, &waves);
+  } else {
+    EcgDetector det(fs, options);
+    for (std::size_t i = 0; i < x.size(); i += block)
+      det.Push(x.data() + i, std::min(block, x.size() - i), static_cast<double>(i) / fs, &waves);
+  }
   RecordResult r;
   r.detect_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.record = name;
@@ -87,8 +104,8 @@ nlohmann::json ScoreJson(const BeatScore& s) {
   return {{"tp", s.tp}, {"fn", s.fn}, {"fp", s.fp}, {"se", s.sensitivity_pct()}, {"ppv", s.ppv_pct()}};
 }
 
-int RunDatabase(const std::string& db, const std::string& list, int lead, const std::string& json_path,
-                const DetectorOptions& options, bool list_errors) {
+int RunDatabase(const std::string& db, const std::string& list, int lead, int second_lead, const std::string& json_path,
+                const DetectorOptions& options, const TwoLeadOptions& two_lead, bool list_errors) {
   const auto records = RecordsOf(db, list);
   if (records.empty()) throw InputError(db + ": no records (no RECORDS file and no .hea)");
   std::vector<RecordResult> results;
@@ -97,7 +114,7 @@ int RunDatabase(const std::string& db, const std::string& list, int lead, const 
   for (std::size_t i = 0; i < records.size(); ++i) {
     std::fprintf(stderr, "\recg-eval: %zu/%zu %s   ", i + 1, records.size(), records[i].c_str());
     std::fflush(stderr);
-    results.push_back(Evaluate(db + "/" + records[i], records[i], lead, options));
+    results.push_back(Evaluate(db + "/" + records[i], records[i], lead, second_lead, options, two_lead));
     whole.Add(results.back().whole);
     ec57.Add(results.back().ec57);
     duration += results.back().duration_s;
@@ -214,6 +231,13 @@ int main(int argc, char** argv) {
   app.add_option("--db", db, "Folder of WFDB records (e.g. ../shared/data/mitdb)");
   app.add_option("--records", records, "Comma-separated records (default: the folder's RECORDS)");
   app.add_option("--lead", lead, "Signal to detect on (default: the one named MLII, else 0)");
+  std::string second_lead = "none";
+  std::vector<std::string> two_lead_sets;
+  app.add_option("--second-lead", second_lead,
+                 "Also detect on this signal and fill the beats the first lead missed: an index, 'other' (the "
+                 "record's other lead) or 'none'")
+      ->capture_default_str();
+  app.add_option("--two-lead-set", two_lead_sets, "Override one two-lead option: key=value (repeatable), e.g. min_agreement=0.9");
   app.add_option("--json", json_path, "Write the scores as JSON (- for stdout)");
   app.add_option("--set", sets, "Override one detector option: key=value (repeatable), e.g. threshold_fraction=0.25");
   app.add_flag("--errors", list_errors, "JSON: list each record's missed beats (fn_s) and false detections (fp_s)");
@@ -229,7 +253,21 @@ int main(int argc, char** argv) {
     try {
       ecg::DetectorOptions options;
       for (const auto& a : sets) config::ApplyOverride(options, a);
-      return ecg::RunDatabase(db, records, lead, json_path, options, list_errors);
+      ecg::TwoLeadOptions two_lead;
+      for (const auto& a : two_lead_sets) config::ApplyOverride(two_lead, a, "--two-lead-set");
+      int second = -1;
+      if (second_lead == "other") {
+        second = -2;
+      } else if (second_lead != "none") {
+        try {
+          std::size_t used = 0;
+          second = std::stoi(second_lead, &used);
+          if (used != second_lead.size() || second < 0) throw std::invalid_argument("");
+        } catch (const std::exception&) {
+          throw InputError("--second-lead '" + second_lead + "': give a signal index, 'other' or 'none'");
+        }
+      }
+      return ecg::RunDatabase(db, records, lead, second, json_path, options, two_lead, list_errors);
     } catch (const wfdb::WfdbError& e) {
       throw InputError(e.what());
     }

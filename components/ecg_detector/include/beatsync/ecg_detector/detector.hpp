@@ -72,6 +72,9 @@ class EcgDetector {
   void PushSample(double value, double t_s, std::vector<EcgWaveEvent>* out);
 
   double rr_s() const { return rr_s_; }
+  const DetectorOptions& options() const { return options_; }
+  // The time of a candidate held back (slow, small or early) and not yet decided, if any.
+  std::optional<double> held_time_s() const { return held_ ? std::optional<double>(held_->a.t) : std::nullopt; }
   static constexpr double kInternalRateHz = 250.0;
 
  private:
