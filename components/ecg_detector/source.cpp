@@ -30,15 +30,28 @@ struct EcgSourceConfig {
   }
 };
 
-int Run(const NodeOptions& node, const EcgSourceConfig& cfg, const std::string& record_base, std::string lead_name) {
-  const wfdb::Record rec = wfdb::ReadRecord(record_base, "");
-  int lead = -1;
-  if (lead_name.empty()) lead_name = "MLII";
+int FindSignal(const wfdb::Record& rec, const std::string& record_base, const std::string& name) {
   for (int i = 0; i < rec.header.num_signals; ++i)
-    if (rec.header.signals[static_cast<std::size_t>(i)].description == lead_name || std::to_string(i) == lead_name) lead = i;
-  if (lead < 0) {
-    if (lead_name != "MLII") throw InputError(record_base + ".hea: no signal named or numbered '" + lead_name + "'");
-    lead = 0;
+    if (rec.header.signals[static_cast<std::size_t>(i)].description == name || std::to_string(i) == name) return i;
+  throw InputError(record_base + ".hea: no signal named or numbered '" + name + "'");
+}
+
+int Run(const NodeOptions& node, const EcgSourceConfig& cfg, const std::string& record_base, const std::string& lead_name,
+        const std::string& second_name) {
+  const wfdb::Record rec = wfdb::ReadRecord(record_base, "");
+  int lead = 0;  // default: the signal named MLII, else signal 0
+  if (!lead_name.empty()) {
+    lead = FindSignal(rec, record_base, lead_name);
+  } else {
+    for (int i = 0; i < rec.header.num_signals; ++i)
+      if (rec.header.signals[static_cast<std::size_t>(i)].description == "MLII") lead = i;
+  }
+  int second = -1;
+  if (!second_name.empty()) {
+    second = second_name == "other" ? (lead == 0 ? 1 : 0) : FindSignal(rec, record_base, second_name);
+    if (second >= rec.header.num_signals || second == lead)
+      throw InputError(record_base + ".hea: --second-lead '" + second_name + "' names no signal besides lead " +
+                       std::to_string(lead));
   }
   const auto& samples = rec.samples[static_cast<std::size_t>(lead)];
   const double fs = rec.header.sampling_frequency;
@@ -51,9 +64,11 @@ int Run(const NodeOptions& node, const EcgSourceConfig& cfg, const std::string& 
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
   dds::HealthPublisher health(*participant, node.name);
   dds::Writer<idl::EcgSamplesPubSubType> writer(*participant, "ecg/samples", clock, {node.name, "", {}});
-  spdlog::info("record {} lead {} ('{}'), {} Hz, {:.0f} s, at {}x in blocks of {}", rec.header.record, lead,
-               rec.header.signals[static_cast<std::size_t>(lead)].description, fs,
-               static_cast<double>(samples.size()) / fs, cfg.speed, block);
+  spdlog::info("record {} lead {} ('{}'){}, {} Hz, {:.0f} s, at {}x in blocks of {}", rec.header.record, lead,
+               rec.header.signals[static_cast<std::size_t>(lead)].description,
+               second >= 0 ? fmt::format(" and {} ('{}')", second, rec.header.signals[static_cast<std::size_t>(second)].description)
+                           : std::string(),
+               fs, static_cast<double>(samples.size()) / fs, cfg.speed, block);
   health.Set(dds::NodeStatus::kOk, "streaming " + rec.header.record);
   std::uint64_t published = 0;  // samples published: the stream's own index, continuous over loops
   while (!Shutdown::Requested()) {
@@ -74,6 +89,12 @@ int Run(const NodeOptions& node, const EcgSourceConfig& cfg, const std::string& 
     std::vector<float> mv(n);
     for (std::size_t i = 0; i < n; ++i) mv[i] = static_cast<float>(rec.Physical(lead, index + i));
     b.samples_mv(std::move(mv));
+    if (second >= 0) {
+      std::vector<float> mv2(n);
+      for (std::size_t i = 0; i < n; ++i) mv2[i] = static_cast<float>(rec.Physical(second, index + i));
+      b.second_lead(static_cast<std::uint16_t>(second));
+      b.second_lead_mv(std::move(mv2));
+    }
     writer.Write(b);
     index += n;
     published += n;
@@ -89,15 +110,17 @@ int main(int argc, char** argv) {
   using namespace beatsync;
   CLI::App app{"beatsync-ecg-source: a WFDB record onto ecg/samples in real time"};
   NodeOptions node;
-  std::string record, lead;
+  std::string record, lead, second_lead;
   AddNodeOptions(app, node, "ecg-source");
   app.add_option("--record", record, "Record base path, e.g. data/mitdb/100 (reads 100.hea and its signal file)")->required();
   app.add_option("--lead", lead, "Signal name (e.g. MLII, V5) or number (default MLII, else signal 0)");
+  app.add_option("--second-lead", second_lead,
+                 "Also stream this signal (name, number, or 'other': the record's other one) in each block");
   return RunProgram("beatsync-ecg-source", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
     const auto node_config = LoadNodeConfig<EcgSourceConfig>(node);
     if (PrintConfigIfAsked(node, node_config)) return 0;
-    return Run(node, node_config, record, lead);
+    return Run(node, node_config, record, lead, second_lead);
   });
 }

@@ -25,7 +25,7 @@ void TwoLeadOptions::Describe(config::Schema<TwoLeadOptions>& s) {
   s.Field("max_wait_rr", &TwoLeadOptions::max_wait_rr,
           "a second-lead QRS waits for the primary's next beat at most this many RR", config::InRange(0.5, 5.0));
   s.Field("min_rr_fraction", &TwoLeadOptions::min_rr_fraction,
-          "a filled beat lies at least this fraction of RR after the last beat reported", config::InRange(0.1, 1.0));
+          "a filled beat lies at least this fraction of RR from every beat reported", config::InRange(0.1, 1.0));
   s.Field("rhythm_tolerance", &TwoLeadOptions::rhythm_tolerance,
           "... and within this fraction of RR of one RR after the last beat before it", config::InRange(0.0, 2.0));
   s.Field("min_precision", &TwoLeadOptions::min_precision,

@@ -89,7 +89,9 @@ TopicBinding<idl::EcgSamplesPubSubType> EcgSamplesTopic() {
       .Int("first_sample_index", [](const S& s) { return static_cast<std::int64_t>(s.first_sample_index()); })
       .Int("lead", [](const S& s) { return s.lead(); })
       .Int("n_samples", [](const S& s) { return static_cast<std::int64_t>(s.samples_mv().size()); })
-      .Numbers<float>("samples_mv", [](const S& s) -> const std::vector<float>& { return s.samples_mv(); });
+      .Numbers<float>("samples_mv", [](const S& s) -> const std::vector<float>& { return s.samples_mv(); })
+      .Int("second_lead", [](const S& s) { return s.second_lead(); })
+      .Numbers<float>("second_lead_mv", [](const S& s) -> const std::vector<float>& { return s.second_lead_mv(); });
   return b;
 }
 

@@ -74,6 +74,9 @@ TEST(CdrRoundTrip, EcgSamples) {
   s.lead(1);
   s.samples_mv({-0.145f, 0.2f, 1.25f});
   ExpectRoundTrip<EcgSamplesPubSubType>(s);
+  s.second_lead(0);
+  s.second_lead_mv({0.5f, -0.25f, 0.125f});
+  ExpectRoundTrip<EcgSamplesPubSubType>(s);
 }
 
 TEST(CdrRoundTrip, EcgWave) {
@@ -84,6 +87,8 @@ TEST(CdrRoundTrip, EcgWave) {
   s.detected_ns(6);
   s.rr_s(0.8);
   s.amplitude(12.5);
+  ExpectRoundTrip<EcgWavePubSubType>(s);
+  s.revises_previous(true);
   ExpectRoundTrip<EcgWavePubSubType>(s);
 }
 
