@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace beatsync::motion {
@@ -15,6 +16,10 @@ constexpr double kScoreWeight = 0.02;  // EMA weight of a new forecast error (ab
 void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
   s.Field("bin_s", &BeatTemplateConfig::bin_s, "template resolution, s", config::InRange(0.0005, 0.05));
   s.Field("max_beat_s", &BeatTemplateConfig::max_beat_s, "longest beat covered, s", config::InRange(0.5, 4.0));
+  s.Field("local_degree", &BeatTemplateConfig::local_degree,
+          "template per bin: local polynomial fit of this degree (0: kernel mean)", config::IntInRange(0, 2));
+  s.Field("kernel_spacings", &BeatTemplateConfig::kernel_spacings,
+          "kernel half width, in sample spacings of the learned beat", config::InRange(0.1, 5.0));
   s.Field("forgetting", &BeatTemplateConfig::forgetting, "weight of the old template per learned beat",
           config::InRange(0.0, 0.99));
   s.Field("flat_window_s", &BeatTemplateConfig::flat_window_s,
@@ -41,8 +46,9 @@ BeatTemplateEstimator::BeatTemplateEstimator(const BeatTemplateConfig& config, s
   candidates_.push_back({0, config.flat_window_s, {}, {}, 0.0, false});
   candidates_.push_back({1, config.trend_window_s, {}, {}, 0.0, false});
   const std::size_t bins = static_cast<std::size_t>(std::ceil(config.max_beat_s / config.bin_s)) + 1;
-  forward_.num.assign(bins, 0.0);
-  forward_.den.assign(bins, 0.0);
+  forward_.m.assign(bins, {0, 0, 0, 0, 0});
+  forward_.my.assign(bins, {0, 0, 0});
+  forward_.value.assign(bins, std::numeric_limits<double>::quiet_NaN());
   backward_ = forward_;
 }
 
@@ -137,13 +143,13 @@ std::optional<double> BeatTemplateEstimator::Lookup(const Accumulator& a, double
   if (x < 0) return std::nullopt;
   const double pos = x / config_.bin_s;
   const std::size_t i = static_cast<std::size_t>(pos);
-  if (i + 1 >= a.num.size()) return std::nullopt;
+  if (i + 1 >= a.value.size()) return std::nullopt;
   const double f = pos - static_cast<double>(i);
-  const double d0 = a.den[i], d1 = a.den[i + 1];
-  if (d0 <= 1e-9 && d1 <= 1e-9) return std::nullopt;
-  if (d0 <= 1e-9) return a.num[i + 1] / d1;
-  if (d1 <= 1e-9) return a.num[i] / d0;
-  return (1.0 - f) * a.num[i] / d0 + f * a.num[i + 1] / d1;
+  const double v0 = a.value[i], v1 = a.value[i + 1];
+  if (std::isnan(v0) && std::isnan(v1)) return std::nullopt;
+  if (std::isnan(v0)) return v1;
+  if (std::isnan(v1)) return v0;
+  return (1.0 - f) * v0 + f * v1;
 }
 
 std::optional<double> BeatTemplateEstimator::TemplateAt(double t) const {
@@ -196,25 +202,66 @@ void BeatTemplateEstimator::LearnBeat(double r_k, double r_next) {
   }
   if (beat.size() < 4) return;
   for (auto* acc : {&forward_, &backward_}) {
-    for (double& v : acc->num) v *= config_.forgetting;
-    for (double& v : acc->den) v *= config_.forgetting;
+    for (auto& m : acc->m)
+      for (double& v : m) v *= config_.forgetting;
+    for (auto& m : acc->my)
+      for (double& v : m) v *= config_.forgetting;
   }
-  // Each sample spreads over the bins within half a sample spacing (triangular kernel).
+  // Each sample spreads over the bins within the kernel's half width (triangular kernel).
   const double spacing = period / static_cast<double>(beat.size());
-  const double half = std::max(0.5 * spacing, config_.bin_s);
+  const double half = std::max(config_.kernel_spacings * spacing, config_.bin_s);
   for (const auto& [t, v] : beat) {
     for (auto [acc, x] : {std::pair{&forward_, t - r_k}, std::pair{&backward_, r_next - t}}) {
       const long b_lo = static_cast<long>(std::floor((x - half) / config_.bin_s));
       const long b_hi = static_cast<long>(std::ceil((x + half) / config_.bin_s));
-      for (long b = std::max(0L, b_lo); b <= b_hi && b < static_cast<long>(acc->num.size()); ++b) {
-        const double w = 1.0 - std::fabs(static_cast<double>(b) * config_.bin_s - x) / half;
+      for (long b = std::max(0L, b_lo); b <= b_hi && b < static_cast<long>(acc->m.size()); ++b) {
+        const double u = (x - static_cast<double>(b) * config_.bin_s) / half;
+        const double w = 1.0 - std::fabs(u);
         if (w <= 0) continue;
-        acc->num[static_cast<std::size_t>(b)] += w * v;
-        acc->den[static_cast<std::size_t>(b)] += w;
+        auto& m = acc->m[static_cast<std::size_t>(b)];
+        auto& my = acc->my[static_cast<std::size_t>(b)];
+        double uk = 1;
+        for (std::size_t k = 0; k < 5; ++k, uk *= u) {
+          m[k] += w * uk;
+          if (k < 3) my[k] += w * uk * v;
+        }
       }
     }
   }
+  UpdateValues(forward_);
+  UpdateValues(backward_);
   ++beats_learned_;
+}
+
+void BeatTemplateEstimator::UpdateValues(Accumulator& a) const {
+  // The value at each bin: the intercept of a weighted polynomial fit of the samples around it
+  // (degree 0: their kernel mean). A mean flattens a steep stroke sampled 50 ms apart; a local
+  // parabola follows it. Where the samples do not pin the higher terms down (all on one side,
+  // or too few), a lower degree answers.
+  for (std::size_t i = 0; i < a.m.size(); ++i) {
+    const auto& m = a.m[i];
+    const auto& my = a.my[i];
+    double v = std::numeric_limits<double>::quiet_NaN();
+    if (m[0] > 1e-9) {
+      v = my[0] / m[0];
+      for (int degree = std::min(config_.local_degree, 2); degree >= 1; --degree) {
+        const int n = degree + 1;
+        Eigen::Matrix3d A;
+        Eigen::Vector3d rhs;
+        for (int r = 0; r < n; ++r) {
+          rhs(r) = my[static_cast<std::size_t>(r)];
+          for (int c = 0; c < n; ++c) A(r, c) = m[static_cast<std::size_t>(r + c)];
+        }
+        const Eigen::MatrixXd An = A.topLeftCorner(n, n);
+        const Eigen::LDLT<Eigen::MatrixXd> ldlt(An);
+        // Well posed: the samples spread over the kernel (the smallest pivot against the weight).
+        if (ldlt.info() != Eigen::Success || ldlt.vectorD().minCoeff() < 0.02 * m[0]) continue;
+        v = ldlt.solve(rhs.head(n))(0);
+        break;
+      }
+    }
+    a.value[i] = v;
+  }
 }
 
 BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& c) const {

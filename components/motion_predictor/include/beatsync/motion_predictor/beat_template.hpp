@@ -22,6 +22,7 @@
 // at the predicted RR. Nothing is interpolated, so there is no upsampling delay.
 #pragma once
 
+#include <array>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -36,6 +37,8 @@ struct BeatTemplateConfig {
   double bin_s = 0.005;              // template resolution
   double max_beat_s = 2.0;           // longest beat the templates cover
   double forgetting = 0.85;          // weight of the old template when a beat is learned
+  int local_degree = 2;              // template per bin: local polynomial of this degree (0: kernel mean)
+  double kernel_spacings = 1.5;      // kernel half-width, in sample spacings of the learned beat
   double flat_window_s = 0.3;        // weight time constant of the fit with a constant baseline
   double trend_window_s = 0.15;      // weight time constant of the fit with a linear baseline
   double amplitude_prior = 0.05;     // ridge pulling the amplitude s towards 1
@@ -71,9 +74,15 @@ class BeatTemplateEstimator final : public MotionEstimator {
   struct Sample {
     double t, y;
   };
+  // Per bin, the kernel-weighted moments of the samples around it (offsets u = dx / half
+  // width): sum w u^k for k = 0..4 and sum w u^k y for k = 0..2, forgotten per beat; and the
+  // template value there, a local polynomial fit of those (NaN where there are no samples).
   struct Accumulator {
-    std::vector<double> num, den;
+    std::vector<std::array<double, 5>> m;
+    std::vector<std::array<double, 3>> my;
+    std::vector<double> value;
   };
+  void UpdateValues(Accumulator& a) const;
   // Beat boundaries around t: R_k <= t < R_k+1 (R_k+1 predicted if not yet detected).
   bool BeatAround(double t, double* r_k, double* r_next) const;
   double Blend(double tau, double rr) const;
