@@ -61,6 +61,7 @@ void BeatTemplateEstimator::AddWave(const EcgWaveEvent& wave) {
     // a beat ending there has been learned, it is too late: revisions come within 0.2 s plus
     // the detection latency, long before that.)
     r_waves_.pop_back();
+    ++template_epoch_;
     rr_recent_ = rr_recent_before_;
     rr_pred_ = rr_pred_before_;
   }
@@ -80,6 +81,7 @@ void BeatTemplateEstimator::AddWave(const EcgWaveEvent& wave) {
     }
   }
   r_waves_.push_back(wave.wave_time_s);
+  ++template_epoch_;
   while (r_waves_.size() > 16) r_waves_.pop_front();
   LearnCompletedBeats();
   Refit();
@@ -103,7 +105,7 @@ void BeatTemplateEstimator::AddMeasurement(const PoiSample& sample) {
   if (fallback_) fallback_->AddMeasurement(sample);
   if (!sample.valid) return;
   if (!samples_.empty() && sample.t_acquired_s <= samples_.back().t) return;
-  const Sample s{sample.t_acquired_s, sample.value_mm};
+  const Sample s{sample.t_acquired_s, sample.value_mm, 0.0, ~std::uint64_t{0}};
   ScoreCandidates(s);
   samples_.push_back(s);
   const double keep = 3.0 * std::max(config_.max_beat_s, 4.0 * std::max(config_.flat_window_s, config_.trend_window_s));
@@ -230,6 +232,7 @@ void BeatTemplateEstimator::LearnBeat(double r_k, double r_next) {
   }
   UpdateValues(forward_);
   UpdateValues(backward_);
+  ++template_epoch_;
   ++beats_learned_;
 }
 
@@ -264,29 +267,40 @@ void BeatTemplateEstimator::UpdateValues(Accumulator& a) const {
   }
 }
 
+std::optional<double> BeatTemplateEstimator::SampleTemplate(const Sample& s) const {
+  if (s.template_epoch != template_epoch_) {
+    s.template_value = TemplateAt(s.t).value_or(std::numeric_limits<double>::quiet_NaN());
+    s.template_epoch = template_epoch_;
+  }
+  if (std::isnan(s.template_value)) return std::nullopt;
+  return s.template_value;
+}
+
 BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& c) const {
   Fit fit;
   const double t_n = samples_.back().t;
   const int n = c.order + 2;  // baseline polynomial (order + 1 terms) and the template
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  Eigen::Matrix4d A4 = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d rhs4 = Eigen::Vector4d::Zero();
   int used = 0;
   for (auto it = samples_.rbegin(); it != samples_.rend(); ++it) {
     const double u = it->t - t_n;
     if (u < -4.0 * c.window_s) break;
-    const auto T = TemplateAt(it->t);
+    const auto T = SampleTemplate(*it);
     if (!T) continue;
     const double w = std::exp(u / c.window_s);
-    Eigen::VectorXd phi(n);
+    Eigen::Vector4d phi = Eigen::Vector4d::Zero();
     phi(0) = 1.0;
     if (c.order >= 1) phi(1) = u;
     if (c.order >= 2) phi(2) = u * u;
     phi(n - 1) = *T;
-    A += w * phi * phi.transpose();
-    rhs += w * phi * it->y;
+    A4.noalias() += w * phi * phi.transpose();
+    rhs4.noalias() += w * it->y * phi;
     ++used;
   }
   if (used < n + 2) return fit;
+  Eigen::MatrixXd A = A4.topLeftCorner(n, n);
+  Eigen::VectorXd rhs = rhs4.head(n);
   // Ridge: the amplitude stays near 1 unless the data say otherwise.
   const double ridge = config_.amplitude_prior * A.trace() / n;
   A(n - 1, n - 1) += ridge;
@@ -305,7 +319,7 @@ BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& 
   int count = 0;
   for (auto it = samples_.rbegin(); it != samples_.rend(); ++it) {
     if (t_n - it->t > config_.residual_window_s && count >= 3) break;
-    const double r = it->y - fit.Baseline(it->t) - fit.s * TemplateAt(it->t).value_or(0.0);
+    const double r = it->y - fit.Baseline(it->t) - fit.s * SampleTemplate(*it).value_or(0.0);
     const double u = it->t - t_n;
     sw += 1;
     st += u;

@@ -66,6 +66,38 @@ TEST(BeatTemplate, LearnsThePeriodicMotionAndPredictsThroughTheDelay) {
   EXPECT_NEAR(e.predicted_rr(), 0.9, 0.05);
 }
 
+// The template learned from 20 Hz frames of a strictly periodic beat (the same 18 phases every
+// beat), against the true heartbeat part (the motion minus its mean over the beat).
+double TemplateErrorAt20Hz(int local_degree, double kernel_spacings) {
+  Beats b;
+  for (int k = 0; k < 30; ++k) b.r.push_back(0.3 + k * 0.9);
+  BeatTemplateConfig config;
+  config.local_degree = local_degree;
+  config.kernel_spacings = kernel_spacings;
+  BeatTemplateEstimator e(config);
+  for (double t = 0; t < 25; t += 0.05) e.AddMeasurement({t, b.Motion(t), true});
+  for (double r : b.r)
+    if (r < 25) e.AddWave({EcgWaveKind::kQrs, r, r + 0.08, 0, 1});
+  double mean = 0;
+  const double r0 = b.r[20];
+  for (int i = 0; i < 900; ++i) mean += b.Motion(r0 + i * 0.001) / 900;
+  double sq = 0;
+  int n = 0;
+  for (int i = 0; i < 900; ++i, ++n) {
+    const double t = r0 + i * 0.001;
+    const auto v = e.TemplateAt(t);
+    EXPECT_TRUE(v.has_value()) << "no template at " << t;
+    sq += std::pow(v.value_or(0.0) - (b.Motion(t) - mean), 2);
+  }
+  return std::sqrt(sq / n);
+}
+
+TEST(BeatTemplate, ALocalQuadraticTemplateFollowsASteepStrokeAt20Hz) {
+  const double quadratic = TemplateErrorAt20Hz(2, 1.5), mean = TemplateErrorAt20Hz(0, 0.5);
+  EXPECT_LT(quadratic, 0.05) << "RMS, mm, of a 5 mm stroke";
+  EXPECT_GT(mean, 2 * quadratic) << "a kernel mean flattens the stroke between the frames";
+}
+
 TEST(BeatTemplate, FollowsADriftingBaseline) {
   Beats b;
   for (int k = 0; k < 40; ++k) b.r.push_back(0.3 + k * 0.9);

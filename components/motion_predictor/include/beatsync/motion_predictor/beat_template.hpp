@@ -23,6 +23,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -39,7 +40,7 @@ struct BeatTemplateConfig {
   double forgetting = 0.85;          // weight of the old template when a beat is learned
   int local_degree = 2;              // template per bin: local polynomial of this degree (0: kernel mean)
   double kernel_spacings = 1.5;      // kernel half-width, in sample spacings of the learned beat
-  double flat_window_s = 0.3;        // weight time constant of the fit with a constant baseline
+  double flat_window_s = 3.0;        // weight time constant of the fit with a constant baseline
   double trend_window_s = 0.15;      // weight time constant of the fit with a linear baseline
   double amplitude_prior = 0.05;     // ridge pulling the amplitude s towards 1
   double residual_time_s = 0.1;      // the newest residual is carried forward with this decay time
@@ -73,7 +74,12 @@ class BeatTemplateEstimator final : public MotionEstimator {
  private:
   struct Sample {
     double t, y;
+    // TemplateAt(t), cached until the templates or the R waves change (NaN: none).
+    mutable double template_value = 0;
+    mutable std::uint64_t template_epoch = ~std::uint64_t{0};
   };
+  std::optional<double> SampleTemplate(const Sample& s) const;
+  std::uint64_t template_epoch_ = 0;  // bumped whenever TemplateAt could change
   // Per bin, the kernel-weighted moments of the samples around it (offsets u = dx / half
   // width): sum w u^k for k = 0..4 and sum w u^k y for k = 0..2, forgotten per beat; and the
   // template value there, a local polynomial fit of those (NaN where there are no samples).
