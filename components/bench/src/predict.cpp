@@ -1,8 +1,6 @@
 #include "beatsync/bench/predict.hpp"
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 
 namespace beatsync::bench {
 
@@ -75,11 +73,6 @@ PredictReport RunPredictBench(const World& world, const std::vector<NamedEstimat
       estimators[i]->Advance(t, dt);
       if (!scored) continue;
       err_now[i].push_back(estimators[i]->EstimateAt(t) - truth_now);
-      if (getenv("DUMP") && i + 1 == estimators.size()) {
-        const int b = world.heart.BeatIndexAt(t);
-        const auto& beat = world.heart.beats()[static_cast<std::size_t>(b)];
-        std::fprintf(stderr, "DUMP %.4f %.5f %.4f %.4f\n", t, err_now[i].back(), t - beat.r_time_s, beat.rr_s);
-      }
       err_h[i].push_back(estimators[i]->EstimateAt(t + horizon * dt) - truth_h);
     }
   }
