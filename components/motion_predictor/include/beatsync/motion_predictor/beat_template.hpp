@@ -7,16 +7,18 @@
 // between R_k and R_k+1 has
 //   tau_i   = t_i - R_k        (time since the R wave: systole is locked to it), and
 //   sigma_i = R_k+1 - t_i      (time to the next R wave: late diastole and the atrial kick are).
-// Two templates are learned online from completed beats, F(tau) and G(sigma), each the
-// kernel-weighted, exponentially forgotten average of the beat-detrended measurements; the
-// template value at t blends them by the position in the beat (F early, G late), so a longer
+// Two templates are learned online from completed beats, F(tau) and G(sigma), each per 5 ms
+// bin a local quadratic fit of the beat-detrended measurements around it, exponentially
+// forgotten from beat to beat (a mean would flatten the ejection stroke between 20 Hz frames);
+// the template value at t blends them by the position in the beat (F early, G late), so a longer
 // or shorter beat stretches diastole, not systole, as physiology does.
 //
 // At each new measurement a weighted least-squares fit over the recent samples gives
 //   y(t) ~ a + b (t - t_n) + s T(t) + r exp(-(t - t_n) / tau_r)
 // (the baseline, with the breathing trend; this beat's amplitude s; and r, the newest samples'
 // residual, this beat's own deviation from the template, decaying). Two baselines compete, a
-// constant one with a longer window and a linear one with a shorter window; the one whose
+// constant one with a window of several beats (3 s: the amplitude and level are estimated
+// over them) and a linear one with a short window (0.15 s: it follows breathing); the one whose
 // recent forecasts of each new sample were better is used. The estimate at any target time,
 // now or over the horizon, is the fit evaluated there, with the R waves not yet detected placed
 // at the predicted RR. Nothing is interpolated, so there is no upsampling delay.
