@@ -32,7 +32,8 @@ two_lead:  # two-lead detection
   match_s: 0.15  # QRS of the two leads this close are one beat, s
   max_wait_rr: 1.5  # a second-lead QRS waits for the primary's next beat at most this many RR
   min_rr_fraction: 0.6  # a filled beat lies at least this fraction of RR from every beat reported
-  rhythm_tolerance: 0.3  # ... and within this fraction of RR of one RR after the last beat before it
+  rhythm_tolerance: 0.45  # ... and within this fraction of RR of one RR after the last beat before it
   min_precision: 1.0  # fraction of the second lead's recent QRS the primary also had, while beating
+  size_ratio: 2.0  # a filled QRS is within this factor of the second lead's typical QRS size (0: any size)
   quality_beats: 16  # the second lead's agreement is judged over this many primary beats
   min_agreement: 0.8  # fraction of those the second lead must have seen before it may fill a beat

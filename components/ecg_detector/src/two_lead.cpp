@@ -30,6 +30,9 @@ void TwoLeadOptions::Describe(config::Schema<TwoLeadOptions>& s) {
           "... and within this fraction of RR of one RR after the last beat before it", config::InRange(0.0, 2.0));
   s.Field("min_precision", &TwoLeadOptions::min_precision,
           "fraction of the second lead's recent QRS the primary also had, while beating", config::InRange(0.0, 1.0));
+  s.Field("size_ratio", &TwoLeadOptions::size_ratio,
+          "a filled QRS is within this factor of the second lead's typical QRS size (0: any size)",
+          config::InRange(0.0, 100.0));
   s.Field("quality_beats", &TwoLeadOptions::quality_beats,
           "the second lead's agreement is judged over this many primary beats", config::IntInRange(1, 1000));
   s.Field("min_agreement", &TwoLeadOptions::min_agreement,
@@ -148,6 +151,8 @@ void TwoLeadDetector::Decide(double now, std::vector<EcgWaveEvent>* out) {
     const double rr = Rr();
     if (AnyWithin(primary_qrs_, c.wave_time_s, options_.match_s)) {  // the primary has it
       Judge(&precision_, true);
+      matched_amplitude_.push_back(c.amplitude);
+      while (static_cast<int>(matched_amplitude_.size()) > options_.quality_beats) matched_amplitude_.pop_front();
       continue;
     }
     // A second-lead QRS the primary does not have while the primary is beating around it
@@ -160,6 +165,14 @@ void TwoLeadDetector::Decide(double now, std::vector<EcgWaveEvent>* out) {
     const bool precise_enough = Reliable(precision_, options_.min_precision);
     if (before && after) Judge(&precision_, false);
     if (!Reliable(agreement_, options_.min_agreement) || !precise_enough || rr <= 0) continue;
+    // ... and it looks like the second lead's beats: of their size within size_ratio (a
+    // noise burst or a T wave taken for a QRS rarely is).
+    if (options_.size_ratio > 0 && !matched_amplitude_.empty()) {
+      std::vector<double> a(matched_amplitude_.begin(), matched_amplitude_.end());
+      std::nth_element(a.begin(), a.begin() + static_cast<long>(a.size() / 2), a.end());
+      const double typical = a[a.size() / 2];
+      if (c.amplitude < typical / options_.size_ratio || c.amplitude > typical * options_.size_ratio) continue;
+    }
     // In a gap: no beat reported within min_rr_fraction of the RR on either side.
     bool crowded = false;
     for (double r : reported_)

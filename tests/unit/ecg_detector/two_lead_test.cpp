@@ -23,10 +23,11 @@ struct TwoLeadRun {
 
 // Beats every 0.8 s on both leads. The primary loses them between 20 and 30 s (its lead all
 // but flat); the second lead optionally shows a sharp artefact between every two beats.
-TwoLeadRun Detect(bool second_lead_artefacts, std::vector<double>* beats) {
+TwoLeadRun Detect(bool second_lead_artefacts, std::vector<double>* beats, double second_in_gap_mv = 0.8,
+                  const TwoLeadOptions& options = {}) {
   beats->clear();
   for (double r = 0.4; r < kSeconds; r += kRr) beats->push_back(r);
-  TwoLeadDetector det(kFs, DetectorOptions{});
+  TwoLeadDetector det(kFs, DetectorOptions{}, options);
   TwoLeadRun run;
   const std::size_t block = 7;  // about 20 ms
   std::vector<float> a(block), b(block);
@@ -39,7 +40,7 @@ TwoLeadRun Detect(bool second_lead_artefacts, std::vector<double>* beats) {
       for (double r : *beats) {
         if (std::fabs(t - r) > 0.1 && (!second_lead_artefacts || std::fabs(t - r - 0.4) > 0.1)) continue;
         x += Qrs(t, r, t > 20 && t < 30 ? 0.005 : 1.0);
-        y += Qrs(t, r, 0.8);
+        y += Qrs(t, r, t > 20 && t < 30 ? second_in_gap_mv : 0.8);
         if (second_lead_artefacts) y += Qrs(t, r + 0.4, 0.8);
       }
       a[k] = static_cast<float>(x);
@@ -78,6 +79,19 @@ TEST(TwoLead, ASecondLeadThatAddsBeatsFillsNothing) {
   const BeatScore s = ScoreBeats(beats, run.waves, 0.15, 3.0, kSeconds - 1.5);
   EXPECT_EQ(s.fp, 0);
   EXPECT_GE(s.fn, 11);
+}
+
+TEST(TwoLead, AQrsOfAnotherSizeThanTheSecondLeadsBeatsFillsNothing) {
+  // In the gap the second lead's "beats" are four times its usual QRS: not filled.
+  std::vector<double> beats;
+  const TwoLeadRun run = Detect(false, &beats, 3.2);
+  EXPECT_EQ(run.filled, 0);
+  const BeatScore s = ScoreBeats(beats, run.waves, 0.15, 3.0, kSeconds - 1.5);
+  EXPECT_EQ(s.fp, 0);
+  // ... which is the size rule's doing: without it they are filled.
+  TwoLeadOptions any_size;
+  any_size.size_ratio = 0;
+  EXPECT_GE(Detect(false, &beats, 3.2, any_size).filled, 11);
 }
 
 TEST(TwoLead, OptionsValidate) {

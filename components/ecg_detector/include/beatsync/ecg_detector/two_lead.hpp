@@ -14,7 +14,9 @@
 //     `quality_beats` primary beats at least `min_agreement` had a second-lead QRS within
 //     `match_s` (it sees the beats), and of its last `quality_beats` QRS judged while the
 //     primary was beating around them (a primary beat within 1.5 RR on both sides), at least
-//     `min_precision` were the primary's too (it does not add beats).
+//     `min_precision` were the primary's too (it does not add beats); and the QRS is of the
+//     second lead's usual size (within `size_ratio` of the median of its recent QRS that the
+//     primary also had).
 // The primary has decided the stretch when the second-lead QRS is `decide_after_s` old, and
 // (searchback_rr - 1) RR + match_s old for the primary's search-back, the primary holds no
 // candidate before it, and the primary's next beat has come (or `max_wait_rr` RR passed).
@@ -37,9 +39,10 @@ struct TwoLeadOptions {
   double match_s = 0.15;         // QRS of the two leads this close are one beat
   double max_wait_rr = 1.5;      // ... decided at the latest this many RR after it if the primary has no later beat
   double min_rr_fraction = 0.6;  // a filled beat lies at least this fraction of RR from the beats around it
-  double rhythm_tolerance = 0.3; // ... and within this fraction of RR of one RR after the last beat before it
+  double rhythm_tolerance = 0.45; // ... and within this fraction of RR of one RR after the last beat before it
   int quality_beats = 16;        // the second lead's agreement is judged over this many primary beats
   double min_agreement = 0.8;    // ... and must be at least this fraction
+  double size_ratio = 2.0;       // a filled QRS is within this factor of the second lead's typical QRS size
   double min_precision = 1.0;    // of the last quality_beats second-lead QRS judged, this fraction the primary also had
   static void Describe(config::Schema<TwoLeadOptions>& s);
 };
@@ -73,6 +76,7 @@ class TwoLeadDetector {
   std::deque<double> secondary_qrs_;    // recent second-lead QRS times (revisions applied)
   std::deque<EcgWaveEvent> pending_;    // second-lead QRS not decided yet
   std::deque<bool> agreement_;          // per judged primary beat: did the second lead see it
+  std::deque<double> matched_amplitude_;  // sizes of the second lead's recent QRS the primary also had
   std::deque<bool> precision_;          // per judged second-lead QRS: did the primary have it
   std::deque<double> reported_;         // recent QRS reported (in the order reported)
   bool last_reported_primary_ = false;  // the last QRS reported was the primary's last
