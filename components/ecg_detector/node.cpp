@@ -120,7 +120,7 @@ int Run(const NodeOptions& node, const EcgDetectorNodeConfig& cfg) {
       out.amplitude(w.amplitude);
       out.revises_previous(w.revises_previous);
       writer.Write(out);
-      ++counts[static_cast<int>(w.kind)];
+      if (!w.revises_previous) ++counts[static_cast<int>(w.kind)];  // a revision replaces a QRS counted
       if (w.kind == EcgWaveKind::kQrs) latency_ms.push_back((w.detected_s - w.wave_time_s) * 1e3);
     }
   };
