@@ -96,6 +96,9 @@ void EcgPeriodOptions::Describe(config::Schema<EcgPeriodOptions>& s) {
 void EcgPeriodEstimator::AddWave(const EcgWaveEvent& wave) {
   const int k = static_cast<int>(wave.kind);
   ++waves_;
+  // A wave older than the last of its kind (a beat filled from a second lead, decided late)
+  // would make a negative interval: ignored.
+  if (!wave.revises_previous && have_time_[k] && wave.wave_time_s <= last_time_[k]) return;
   if (wave.kind == EcgWaveKind::kQrs) {
     if (wave.revises_previous) {
       // The previous QRS was another wave: forget it.

@@ -41,6 +41,9 @@ void CardiacPhaseTracker::OnWave(const EcgWaveEvent& w) {
         irregular_ = before_qrs_.irregular;
         rr_ = before_qrs_.rr;
       }
+      // A QRS older than the last one (a beat filled from a second lead, decided late) says
+      // nothing about the current beat.
+      if (!w.revises_previous && last_r_ >= 0 && w.wave_time_s <= last_r_) break;
       before_qrs_ = {last_r_, rr_s_, irregular_, rr_};
       if (last_r_ >= 0) {
         const double rr = w.wave_time_s - last_r_;

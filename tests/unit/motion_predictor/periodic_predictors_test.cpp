@@ -94,6 +94,11 @@ TEST(EcgPeriod, ARevisedQrsIsForgotten) {
   EXPECT_NEAR(e.period(), 0.8, 1e-9);
   e.AddWave({EcgWaveKind::kQrs, 3.3, 3.4, 0, 1});
   EXPECT_NEAR(e.period(), 0.9, 1e-9);
+  // A beat reported late and out of order changes nothing.
+  e.AddWave({EcgWaveKind::kQrs, 2.9, 3.5, 0, 1});
+  EXPECT_NEAR(e.period(), 0.9, 1e-9);
+  e.AddWave({EcgWaveKind::kQrs, 4.2, 4.3, 0, 1});
+  EXPECT_NEAR(e.period(), 0.9, 1e-9);
 }
 
 TEST(EcgPeriod, StaysWithinBounds) {

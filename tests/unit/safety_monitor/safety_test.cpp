@@ -120,6 +120,10 @@ TEST(CardiacPhaseTracker, ARevisedQrsIsForgotten) {
   EXPECT_FALSE(c.irregular());
   EXPECT_DOUBLE_EQ(c.rr_s(), 1.0);
   EXPECT_EQ(c.PhaseAt(5.02), CardiacPhase::kIsovolumicContraction);
+  // A beat reported late and out of order changes nothing.
+  c.OnWave(Wave(EcgWaveKind::kQrs, 3.5));
+  EXPECT_FALSE(c.irregular());
+  EXPECT_DOUBLE_EQ(c.rr_s(), 1.0);
 }
 
 TEST(CardiacPhaseTracker, APrematureBeatIsAnIrregularity) {
