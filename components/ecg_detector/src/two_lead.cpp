@@ -148,7 +148,7 @@ void TwoLeadDetector::Decide(double now, std::vector<EcgWaveEvent>* out) {
     if (!next_known && pending_.front().wave_time_s + options_.max_wait_rr * rr_now > now) break;
     EcgWaveEvent c = pending_.front();
     pending_.pop_front();
-    const double rr = Rr();
+    const double rr = rr_now;
     if (AnyWithin(primary_qrs_, c.wave_time_s, options_.match_s)) {  // the primary has it
       Judge(&precision_, true);
       matched_amplitude_.push_back(c.amplitude);
