@@ -37,6 +37,8 @@ std::vector<NamedEstimator> PredictionMethods(const sim::Scenario& sc, const std
   add("CI+PC+ECG", true, "paper 002 sec. IV-B", Upsampling::kHermite, Prediction::kPreviousCycleEcg);
   NamedEstimator own{{"ECG-template", false, ""}, base};
   own.config.kind = motion::EstimatorKind::kBeatTemplate;
+  // Its fits compete on forecasts as far ahead as the sensor's delay: the lead it answers at.
+  own.config.beat_template.score_lead_s = sc.sensor.delay_s;
   for (const auto& s : own_sets) config::ApplyOverride(own.config, s, "--own-set");
   out.push_back(std::move(own));
   return out;

@@ -33,6 +33,10 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
   s.Field("residual_window_s", &BeatTemplateConfig::residual_window_s, "the newest residual is averaged over this, s",
           config::InRange(0.0, 1.0));
   s.Field("residual_slope", &BeatTemplateConfig::residual_slope, "carry the residual's slope forward too");
+  s.Field("residual_hold_s", &BeatTemplateConfig::residual_hold_s,
+          "decay time of the held-residual variant of each fit, s (0: no such variants)", config::InRange(0.0, 10.0));
+  s.Field("score_filter_s", &BeatTemplateConfig::score_filter_s,
+          "forecast errors are low-passed over this before they are compared, s (0: raw)", config::InRange(0.0, 1.0));
   s.Field("score_lead_s", &BeatTemplateConfig::score_lead_s,
           "baselines compete on forecasts this far ahead, s (about the sensor delay)", config::InRange(0.0, 1.0));
   s.Field("min_beats", &BeatTemplateConfig::min_beats, "beats learned before the estimate is ready",
@@ -43,8 +47,15 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
 
 BeatTemplateEstimator::BeatTemplateEstimator(const BeatTemplateConfig& config, std::unique_ptr<MotionEstimator> fallback)
     : config_(config), fallback_(std::move(fallback)) {
-  candidates_.push_back({0, config.flat_window_s, {}, {}, 0.0, false});
-  candidates_.push_back({1, config.trend_window_s, {}, {}, 0.0, false});
+  candidates_.push_back({0, config.flat_window_s, config.residual_time_s, -1, {}, {}, 0.0, 0.0, 0.0, false});
+  candidates_.push_back({1, config.trend_window_s, config.residual_time_s, -1, {}, {}, 0.0, 0.0, 0.0, false});
+  if (config.residual_hold_s > 0) {
+    // The same fits with the newest residual held longer: where the samples are fresh and
+    // dense (a 257 Hz sonomicrometer 4 ms late), this beat's deviation persists over the whole
+    // lead; where they are 100 ms old it has changed. The forecasts decide.
+    candidates_.push_back({0, config.flat_window_s, config.residual_hold_s, 0, {}, {}, 0.0, 0.0, 0.0, false});
+    candidates_.push_back({1, config.trend_window_s, config.residual_hold_s, 1, {}, {}, 0.0, 0.0, 0.0, false});
+  }
   const std::size_t bins = static_cast<std::size_t>(std::ceil(config.max_beat_s / config.bin_s)) + 1;
   forward_.m.assign(bins, {0, 0, 0, 0, 0});
   forward_.my.assign(bins, {0, 0, 0});
@@ -340,7 +351,7 @@ BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& 
 void BeatTemplateEstimator::Refit() {
   if (beats_learned_ < 1 || samples_.empty()) return;
   for (Candidate& c : candidates_) {
-    c.fit = FitCandidate(c);
+    c.fit = c.shares_fit_of >= 0 ? candidates_[static_cast<std::size_t>(c.shares_fit_of)].fit : FitCandidate(c);
     if (!c.fit.valid) continue;
     c.history.push_back(c.fit);
     while (c.history.size() > 2 && c.history.front().t0 < c.fit.t0 - config_.score_lead_s - 1.0) c.history.pop_front();
@@ -362,15 +373,22 @@ void BeatTemplateEstimator::ScoreCandidates(const Sample& s) {
         break;
       }
     if (!past) continue;
-    const double e = s.y - EvaluateFit(*past, s.t);
+    double e = s.y - EvaluateFit(*past, c.residual_time_s, s.t);
+    if (config_.score_filter_s > 0) {
+      // The loop the estimate feeds is a low-pass: a slow error is followed, a fast one is not.
+      const double a = c.scored ? 1.0 - std::exp(-(s.t - c.error_t) / config_.score_filter_s) : 1.0;
+      c.error_lp += a * (e - c.error_lp);
+      e = c.error_lp;
+    }
+    c.error_t = s.t;
     c.error2 = c.scored ? (1.0 - kScoreWeight) * c.error2 + kScoreWeight * e * e : e * e;
     c.scored = true;
   }
 }
 
-double BeatTemplateEstimator::EvaluateFit(const Fit& f, double t) const {
+double BeatTemplateEstimator::EvaluateFit(const Fit& f, double residual_time_s, double t) const {
   const double u = t - f.t0;
-  const double decay = config_.residual_time_s > 0 ? std::exp(-u / config_.residual_time_s) : 0.0;
+  const double decay = residual_time_s > 0 ? std::exp(-u / residual_time_s) : 0.0;
   return f.Baseline(t) + f.s * TemplateAt(t).value_or(0.0) + decay * (f.residual + f.residual_slope * u);
 }
 
@@ -378,7 +396,7 @@ double BeatTemplateEstimator::Evaluate(double t) const {
   const Candidate* best = nullptr;
   for (const Candidate& c : candidates_)
     if (c.fit.valid && (!best || (c.scored && c.error2 < best->error2))) best = &c;
-  return best ? EvaluateFit(best->fit, t) : last_value_;
+  return best ? EvaluateFit(best->fit, best->residual_time_s, t) : last_value_;
 }
 
 void BeatTemplateEstimator::Advance(double t_now, double dt) {

@@ -98,6 +98,69 @@ TEST(BeatTemplate, ALocalQuadraticTemplateFollowsASteepStrokeAt20Hz) {
   EXPECT_GT(mean, 2 * quadratic) << "a kernel mean flattens the stroke between the frames";
 }
 
+// A sonomicrometer's samples (257 Hz, 4 ms late) of beats whose stroke amplitude changes from
+// beat to beat by up to 10 %: within a beat the deviation from the template persists. Returns
+// the RMS, from 10 s on, of the error of the estimate 12.5 ms ahead, low-passed at 10 Hz (the
+// part a tracking loop follows).
+double LowPassedErrorAt257Hz(double residual_hold_s) {
+  Beats b;
+  for (int k = 0; k < 50; ++k) b.r.push_back(0.3 + k * 0.5);
+  auto motion = [&](double t) {
+    auto it = std::upper_bound(b.r.begin(), b.r.end(), t);
+    const double gain = it == b.r.begin() ? 1.0 : 1.0 + 0.1 * std::sin(2.1 * static_cast<double>(it - b.r.begin()));
+    return gain * b.Motion(t);
+  };
+  BeatTemplateConfig config;
+  config.residual_hold_s = residual_hold_s;
+  config.score_lead_s = 0.004;
+  BeatTemplateEstimator e(config);
+  const double dt = 0.0005, frame = 1.0 / 257, delay = 0.004, lead = 0.0125;
+  std::size_t next_r = 0;
+  double next_frame = 0, lp = 0, sq = 0;
+  int n = 0;
+  for (double t = 0; t < 24; t += dt) {
+    while (next_frame + delay <= t) {
+      e.AddMeasurement({next_frame, motion(next_frame), true});
+      next_frame += frame;
+    }
+    while (next_r < b.r.size() && b.r[next_r] + 0.05 <= t) {
+      e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.05, 0, 1});
+      ++next_r;
+    }
+    e.Advance(t, dt);
+    if (!e.ready()) continue;
+    lp += (1.0 - std::exp(-2.0 * std::numbers::pi * 10.0 * dt)) * (e.EstimateAt(t + lead) - motion(t + lead) - lp);
+    if (t >= 10) {
+      sq += lp * lp;
+      ++n;
+    }
+  }
+  return std::sqrt(sq / n);
+}
+
+TEST(BeatTemplate, HoldsThisBeatsDeviationWhereTheSamplesAreFresh) {
+  const double held = LowPassedErrorAt257Hz(0.3), decaying = LowPassedErrorAt257Hz(0.0);
+  EXPECT_LT(held, 0.8 * decaying) << "RMS, mm, of the 10 Hz part of the error 12.5 ms ahead";
+}
+
+TEST(BeatTemplate, TheHeldResidualDoesNotWinThroughAnUltrasoundDelay) {
+  // 34 Hz frames 111 ms late: this beat's deviation has changed by the time it is used.
+  Beats b;
+  for (int k = 0; k < 40; ++k) b.r.push_back(0.3 + k * 0.9 + 0.03 * std::sin(k * 1.3));
+  double rms[2];
+  for (int i = 0; i < 2; ++i) {
+    BeatTemplateConfig config;
+    config.residual_hold_s = i == 0 ? 0.3 : 0.0;
+    BeatTemplateEstimator e(config);
+    std::vector<double> err;
+    RunBeats(e, b, 30, 0.0, &err, 10);
+    double sq = 0;
+    for (double x : err) sq += x * x;
+    rms[i] = std::sqrt(sq / err.size());
+  }
+  EXPECT_LT(rms[0], 1.05 * rms[1]) << "with the held variants " << rms[0] << " mm, without " << rms[1];
+}
+
 TEST(BeatTemplate, FollowsADriftingBaseline) {
   Beats b;
   for (int k = 0; k < 40; ++k) b.r.push_back(0.3 + k * 0.9);

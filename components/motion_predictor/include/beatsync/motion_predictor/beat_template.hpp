@@ -19,7 +19,12 @@
 // residual, this beat's own deviation from the template, decaying). Two baselines compete, a
 // constant one with a window of several beats (3 s: the amplitude and level are estimated
 // over them) and a linear one with a short window (0.15 s: it follows breathing); the one whose
-// recent forecasts of each new sample were better is used. The estimate at any target time,
+// recent forecasts of each new sample were better is used. Each also has a variant that holds
+// the residual longer (residual_hold_s): where the samples are fresh and dense (a 257 Hz
+// sonomicrometer 4 ms late) this beat's deviation persists over the whole lead, where they are
+// 100 ms old it does not. The forecasts are made score_lead_s ahead (the sensor's delay) and
+// compared after a low-pass (score_filter_s): the tracking loop the estimate feeds follows a
+// slow error and filters a fast one. The estimate at any target time,
 // now or over the horizon, is the fit evaluated there, with the R waves not yet detected placed
 // at the predicted RR. Nothing is interpolated, so there is no upsampling delay.
 #pragma once
@@ -46,9 +51,11 @@ struct BeatTemplateConfig {
   double trend_window_s = 0.15;      // weight time constant of the fit with a linear baseline
   double amplitude_prior = 0.05;     // ridge pulling the amplitude s towards 1
   double residual_time_s = 0.1;      // the newest residual is carried forward with this decay time
-  double residual_window_s = 0.02;   // ... fitted by a line over the samples this recent (>= 3)
+  double residual_window_s = 0.008;  // ... fitted by a line over the samples this recent (>= 3)
   bool residual_slope = true;        // ... level and slope (false: level only)
-  double score_lead_s = 0.1;         // the baselines compete on forecasts this far ahead
+  double residual_hold_s = 0.3;      // decay time of the held-residual variants of each fit (0: none)
+  double score_lead_s = 0.1;         // the fits compete on forecasts this far ahead
+  double score_filter_s = 0.016;     // ... on their errors low-passed over this (0: raw)
   int min_beats = 3;                 // beats learned before the estimate counts as ready
   double rr_min_s = 0.25;            // R-R intervals outside these bounds are ignored
   double rr_max_s = 2.5;
@@ -105,15 +112,18 @@ class BeatTemplateEstimator final : public MotionEstimator {
   struct Candidate {
     int order;
     double window_s;
+    double residual_time_s;  // decay of the residual carried forward (0: none)
+    int shares_fit_of;       // the candidate whose fit this one evaluates differently (-1: its own)
     Fit fit;
     std::deque<Fit> history;  // recent fits, for scoring forecasts at score_lead_s
-    double error2 = 0;  // EMA of the squared forecast error of each new sample
+    double error2 = 0;  // EMA of the squared (low-passed) forecast error of each new sample
+    double error_lp = 0, error_t = 0;
     bool scored = false;
   };
   Fit FitCandidate(const Candidate& c) const;
   void Refit();
   void ScoreCandidates(const Sample& s);
-  double EvaluateFit(const Fit& f, double t) const;
+  double EvaluateFit(const Fit& f, double residual_time_s, double t) const;
   double Evaluate(double t) const;
 
   BeatTemplateConfig config_;
