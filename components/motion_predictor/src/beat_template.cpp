@@ -20,6 +20,15 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
           "template per bin: local polynomial fit of this degree (0: kernel mean)", config::IntInRange(0, 2));
   s.Field("kernel_spacings", &BeatTemplateConfig::kernel_spacings,
           "kernel half width, in sample spacings of the learned beat", config::InRange(0.1, 5.0));
+  s.Field("rr_infer_sd_s", &BeatTemplateConfig::rr_infer_sd_s,
+          "the open beat's RR is inferred from its samples so far: prior sd of its deviation from the predicted RR, s "
+          "(0: the predicted RR)",
+          config::InRange(0.0, 1.0));
+  s.Field("rr_infer_noise_mm", &BeatTemplateConfig::rr_infer_noise_mm,
+          "... the measurement noise sd that inference assumes, mm", config::InRange(1e-6, 10.0));
+  s.Field("rr_slope_prior_s", &BeatTemplateConfig::rr_slope_prior_s,
+          "if > 0: each bin also learns its slope on the beat's RR, with this ridge, s (0: no RR term)",
+          config::InRange(0.0, 1.0));
   s.Field("forgetting", &BeatTemplateConfig::forgetting, "weight of the old template per learned beat",
           config::InRange(0.0, 0.99));
   s.Field("flat_window_s", &BeatTemplateConfig::flat_window_s,
@@ -37,12 +46,20 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
           "decay time of the held-residual variant of each fit, s (0: no such variants)", config::InRange(0.0, 10.0));
   s.Field("score_filter_s", &BeatTemplateConfig::score_filter_s,
           "forecast errors are low-passed over this before they are compared, s (0: raw)", config::InRange(0.0, 1.0));
+  s.Field("blend_start", &BeatTemplateConfig::blend_start,
+          "fraction of the beat where the R-locked template starts handing over to the next-R-locked one",
+          config::InRange(0.0, 1.0));
+  s.Field("blend_end", &BeatTemplateConfig::blend_end, "... and where the hand-over is complete",
+          config::InRange(0.0, 1.0));
   s.Field("score_lead_s", &BeatTemplateConfig::score_lead_s,
           "baselines compete on forecasts this far ahead, s (about the sensor delay)", config::InRange(0.0, 1.0));
   s.Field("min_beats", &BeatTemplateConfig::min_beats, "beats learned before the estimate is ready",
           [](const int& b) { return (b >= 1 && b <= 50) ? std::string() : std::string("must be in [1, 50]"); });
   s.Field("rr_min_s", &BeatTemplateConfig::rr_min_s, "shortest accepted R-R interval, s", config::InRange(0.1, 1.0));
   s.Field("rr_max_s", &BeatTemplateConfig::rr_max_s, "longest accepted R-R interval, s", config::InRange(0.5, 5.0));
+  s.Check("blend_end", [](const BeatTemplateConfig& c) {
+    return c.blend_end > c.blend_start ? std::string() : std::string("must be greater than blend_start");
+  });
 }
 
 BeatTemplateEstimator::BeatTemplateEstimator(const BeatTemplateConfig& config, std::unique_ptr<MotionEstimator> fallback)
@@ -60,6 +77,10 @@ BeatTemplateEstimator::BeatTemplateEstimator(const BeatTemplateConfig& config, s
   forward_.m.assign(bins, {0, 0, 0, 0, 0});
   forward_.my.assign(bins, {0, 0, 0});
   forward_.value.assign(bins, std::numeric_limits<double>::quiet_NaN());
+  forward_.ma.assign(bins, {0, 0, 0});
+  forward_.maa.assign(bins, 0.0);
+  forward_.may.assign(bins, 0.0);
+  forward_.rr_slope.assign(bins, 0.0);
   backward_ = forward_;
 }
 
@@ -127,7 +148,7 @@ void BeatTemplateEstimator::AddMeasurement(const PoiSample& sample) {
   Refit();
 }
 
-bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next) const {
+bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next, double rr_shift) const {
   if (r_waves_.empty() || t < r_waves_.front()) return false;
   auto it = std::upper_bound(r_waves_.begin(), r_waves_.end(), t);
   *r_k = *(it - 1);
@@ -137,7 +158,12 @@ bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next) co
   }
   if (rr_pred_ <= 0) return false;
   // Past the last detected R wave: later R waves come at the predicted RR.
-  double r = *r_k;
+  const double first = std::max(rr_pred_ + rr_shift, 0.5 * rr_pred_);
+  if (*r_k + first > t) {
+    *r_next = *r_k + first;
+    return true;
+  }
+  double r = *r_k + first;
   while (r + rr_pred_ <= t) r += rr_pred_;
   *r_k = r;
   *r_next = r + rr_pred_;
@@ -147,31 +173,32 @@ bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next) co
 double BeatTemplateEstimator::Blend(double tau, double rr) const {
   // Weight of the forward (R-locked) template: 1 up to 45 % of the beat, 0 from 85 %.
   const double p = tau / rr;
-  if (p <= 0.45) return 1.0;
-  if (p >= 0.85) return 0.0;
-  return 0.5 + 0.5 * std::cos(std::numbers::pi * (p - 0.45) / 0.4);
+  if (p <= config_.blend_start) return 1.0;
+  if (p >= config_.blend_end) return 0.0;
+  return 0.5 + 0.5 * std::cos(std::numbers::pi * (p - config_.blend_start) / (config_.blend_end - config_.blend_start));
 }
 
-std::optional<double> BeatTemplateEstimator::Lookup(const Accumulator& a, double x) const {
+std::optional<double> BeatTemplateEstimator::Lookup(const Accumulator& a, double x, double rr) const {
   if (x < 0) return std::nullopt;
   const double pos = x / config_.bin_s;
   const std::size_t i = static_cast<std::size_t>(pos);
   if (i + 1 >= a.value.size()) return std::nullopt;
   const double f = pos - static_cast<double>(i);
-  const double v0 = a.value[i], v1 = a.value[i + 1];
+  const double da = rr - rr_ref_;
+  const double v0 = a.value[i] + a.rr_slope[i] * da, v1 = a.value[i + 1] + a.rr_slope[i + 1] * da;
   if (std::isnan(v0) && std::isnan(v1)) return std::nullopt;
   if (std::isnan(v0)) return v1;
   if (std::isnan(v1)) return v0;
   return (1.0 - f) * v0 + f * v1;
 }
 
-std::optional<double> BeatTemplateEstimator::TemplateAt(double t) const {
+std::optional<double> BeatTemplateEstimator::TemplateAt(double t, double rr_shift) const {
   double r_k, r_next;
-  if (!BeatAround(t, &r_k, &r_next)) return std::nullopt;
+  if (!BeatAround(t, &r_k, &r_next, rr_shift)) return std::nullopt;
   const double tau = t - r_k, sigma = r_next - t, rr = r_next - r_k;
   const double w = Blend(tau, rr);
-  const auto f = Lookup(forward_, tau);
-  const auto g = Lookup(backward_, sigma);
+  const auto f = Lookup(forward_, tau, rr);
+  const auto g = Lookup(backward_, sigma, rr);
   if (f && g) return w * *f + (1.0 - w) * *g;
   if (f && w > 0.5) return *f;
   if (g && w <= 0.5) return *g;
@@ -219,7 +246,15 @@ void BeatTemplateEstimator::LearnBeat(double r_k, double r_next) {
       for (double& v : m) v *= config_.forgetting;
     for (auto& m : acc->my)
       for (double& v : m) v *= config_.forgetting;
+    for (auto& m : acc->ma)
+      for (double& v : m) v *= config_.forgetting;
+    for (double& v : acc->maa) v *= config_.forgetting;
+    for (double& v : acc->may) v *= config_.forgetting;
   }
+  // The RR regressor's origin: the beats' forgotten mean RR (moved before this beat is added,
+  // so that the origin stays where the moments are).
+  rr_ref_ = beats_learned_ == 0 ? period : config_.forgetting * rr_ref_ + (1.0 - config_.forgetting) * period;
+  const double da = period - rr_ref_;
   // Each sample spreads over the bins within the kernel's half width (triangular kernel).
   const double spacing = period / static_cast<double>(beat.size());
   const double half = std::max(config_.kernel_spacings * spacing, config_.bin_s);
@@ -231,13 +266,20 @@ void BeatTemplateEstimator::LearnBeat(double r_k, double r_next) {
         const double u = (x - static_cast<double>(b) * config_.bin_s) / half;
         const double w = 1.0 - std::fabs(u);
         if (w <= 0) continue;
-        auto& m = acc->m[static_cast<std::size_t>(b)];
-        auto& my = acc->my[static_cast<std::size_t>(b)];
+        const std::size_t bi = static_cast<std::size_t>(b);
+        auto& m = acc->m[bi];
+        auto& my = acc->my[bi];
+        auto& ma = acc->ma[bi];
         double uk = 1;
         for (std::size_t k = 0; k < 5; ++k, uk *= u) {
           m[k] += w * uk;
-          if (k < 3) my[k] += w * uk * v;
+          if (k < 3) {
+            my[k] += w * uk * v;
+            ma[k] += w * uk * da;
+          }
         }
+        acc->maa[bi] += w * da * da;
+        acc->may[bi] += w * da * v;
       }
     }
   }
@@ -251,30 +293,43 @@ void BeatTemplateEstimator::UpdateValues(Accumulator& a) const {
   // The value at each bin: the intercept of a weighted polynomial fit of the samples around it
   // (degree 0: their kernel mean). A mean flattens a steep stroke sampled 50 ms apart; a local
   // parabola follows it. Where the samples do not pin the higher terms down (all on one side,
-  // or too few), a lower degree answers.
+  // or too few), a lower degree answers. With rr_slope_prior_s, the beat's RR deviation is one
+  // more regressor (ridge: as if the beats' RR spread that much more with no effect).
+  const bool with_rr = config_.rr_slope_prior_s > 0;
   for (std::size_t i = 0; i < a.m.size(); ++i) {
     const auto& m = a.m[i];
     const auto& my = a.my[i];
-    double v = std::numeric_limits<double>::quiet_NaN();
+    double v = std::numeric_limits<double>::quiet_NaN(), d = 0.0;
     if (m[0] > 1e-9) {
       v = my[0] / m[0];
-      for (int degree = std::min(config_.local_degree, 2); degree >= 1; --degree) {
-        const int n = degree + 1;
-        Eigen::Matrix3d A;
-        Eigen::Vector3d rhs;
+      for (int degree = std::min(config_.local_degree, 2); degree >= (with_rr ? 0 : 1); --degree) {
+        const int n = degree + 1, total = n + (with_rr ? 1 : 0);
+        Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+        Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
         for (int r = 0; r < n; ++r) {
           rhs(r) = my[static_cast<std::size_t>(r)];
           for (int c = 0; c < n; ++c) A(r, c) = m[static_cast<std::size_t>(r + c)];
         }
-        const Eigen::MatrixXd An = A.topLeftCorner(n, n);
-        const Eigen::LDLT<Eigen::MatrixXd> ldlt(An);
-        // Well posed: the samples spread over the kernel (the smallest pivot against the weight).
-        if (ldlt.info() != Eigen::Success || ldlt.vectorD().minCoeff() < 0.02 * m[0]) continue;
-        v = ldlt.solve(rhs.head(n))(0);
+        if (with_rr) {
+          for (int r = 0; r < n; ++r) A(r, n) = A(n, r) = a.ma[i][static_cast<std::size_t>(r)];
+          A(n, n) = a.maa[i] + m[0] * config_.rr_slope_prior_s * config_.rr_slope_prior_s;
+          rhs(n) = a.may[i];
+        }
+        if (degree > 0) {
+          // Well posed: the samples spread over the kernel (the smallest pivot against the weight).
+          const Eigen::LDLT<Eigen::MatrixXd> poly(A.topLeftCorner(n, n));
+          if (poly.info() != Eigen::Success || poly.vectorD().minCoeff() < 0.02 * m[0]) continue;
+        }
+        const Eigen::LDLT<Eigen::MatrixXd> ldlt(A.topLeftCorner(total, total));
+        const Eigen::VectorXd x = ldlt.solve(rhs.head(total));
+        if (!x.allFinite()) continue;
+        v = x(0);
+        if (with_rr) d = x(n);
         break;
       }
     }
     a.value[i] = v;
+    a.rr_slope[i] = d;
   }
 }
 
@@ -323,6 +378,22 @@ BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& 
   fit.b = c.order >= 1 ? x(1) : 0.0;
   fit.c = c.order >= 2 ? x(2) : 0.0;
   fit.s = x(n - 1);
+  if (config_.rr_infer_sd_s > 0 && !r_waves_.empty() && t_n > r_waves_.back()) {
+    // This beat's RR, from how its samples so far deviate along the template's RR slope.
+    const double h = 0.005;
+    double sgg = 0, srg = 0;
+    for (auto it = samples_.rbegin(); it != samples_.rend() && it->t > r_waves_.back(); ++it) {
+      const auto T = SampleTemplate(*it);
+      const auto hi = TemplateAt(it->t, h), lo = TemplateAt(it->t, -h);
+      if (!T || !hi || !lo) continue;
+      const double g = fit.s * (*hi - *lo) / (2 * h);
+      const double r = it->y - fit.Baseline(it->t) - fit.s * *T;
+      sgg += g * g;
+      srg += r * g;
+    }
+    const double lambda = std::pow(config_.rr_infer_noise_mm / config_.rr_infer_sd_s, 2);
+    fit.rr_shift = std::clamp(srg / (sgg + lambda), -0.3 * rr_pred_, 0.3 * rr_pred_);
+  }
   // The newest samples' residual: this beat's deviation from the template, which persists
   // for a while (the deviation is smooth over the beat). Its level and slope, by a line
   // through the residuals of the last residual_window_s (at least three samples).
@@ -330,7 +401,8 @@ BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& 
   int count = 0;
   for (auto it = samples_.rbegin(); it != samples_.rend(); ++it) {
     if (t_n - it->t > config_.residual_window_s && count >= 3) break;
-    const double r = it->y - fit.Baseline(it->t) - fit.s * SampleTemplate(*it).value_or(0.0);
+    const double r = it->y - fit.Baseline(it->t) -
+                     fit.s * (fit.rr_shift != 0 ? TemplateAt(it->t, fit.rr_shift) : SampleTemplate(*it)).value_or(0.0);
     const double u = it->t - t_n;
     sw += 1;
     st += u;
@@ -389,7 +461,7 @@ void BeatTemplateEstimator::ScoreCandidates(const Sample& s) {
 double BeatTemplateEstimator::EvaluateFit(const Fit& f, double residual_time_s, double t) const {
   const double u = t - f.t0;
   const double decay = residual_time_s > 0 ? std::exp(-u / residual_time_s) : 0.0;
-  return f.Baseline(t) + f.s * TemplateAt(t).value_or(0.0) + decay * (f.residual + f.residual_slope * u);
+  return f.Baseline(t) + f.s * TemplateAt(t, f.rr_shift).value_or(0.0) + decay * (f.residual + f.residual_slope * u);
 }
 
 double BeatTemplateEstimator::Evaluate(double t) const {

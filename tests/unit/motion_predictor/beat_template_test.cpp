@@ -161,6 +161,96 @@ TEST(BeatTemplate, TheHeldResidualDoesNotWinThroughAnUltrasoundDelay) {
   EXPECT_LT(rms[0], 1.05 * rms[1]) << "with the held variants " << rms[0] << " mm, without " << rms[1];
 }
 
+// Beats whose stroke lasts longer when the beat's own RR is longer (as the simulated heart's
+// systole and relaxation do), RR varying by up to 8 %, sampled at 257 Hz 4 ms late. The R waves
+// are reported 80 ms late.
+struct StretchedBeats {
+  std::vector<double> r;
+  double Motion(double t) const {
+    auto it = std::upper_bound(r.begin(), r.end(), t);
+    if (it == r.begin() || it == r.end()) return 0;
+    const double tau = t - *(it - 1), rr = *it - *(it - 1);
+    const double stroke_s = 0.3 * rr / 0.6;
+    return tau < stroke_s ? 5.0 * std::sin(std::numbers::pi * tau / stroke_s) : 0.0;
+  }
+};
+
+StretchedBeats MakeStretchedBeats() {
+  StretchedBeats b;
+  double t = 0.3;
+  for (int k = 0; k < 80; ++k, t += 0.6 * (1.0 + 0.08 * std::sin(2.3 * k))) b.r.push_back(t);
+  return b;
+}
+
+BeatTemplateConfig StretchConfig(bool rr_slope, bool rr_infer) {
+  BeatTemplateConfig config;
+  config.rr_slope_prior_s = rr_slope ? 0.01 : 0.0;
+  config.rr_infer_sd_s = rr_infer ? 0.001 : 0.0;
+  config.score_lead_s = 0.004;
+  return config;
+}
+
+// RMS of the estimate 25 ms ahead (a controller's horizon) from 15 s on.
+double StretchedBeatsError(bool rr_slope, bool rr_infer) {
+  const StretchedBeats b = MakeStretchedBeats();
+  BeatTemplateEstimator e(StretchConfig(rr_slope, rr_infer));
+  const double dt = 0.001, frame = 1.0 / 257, delay = 0.004;
+  std::size_t next_r = 0;
+  double next_frame = 0, sq = 0;
+  int n = 0;
+  for (double t = 0; t < 40; t += dt) {
+    while (next_frame + delay <= t) {
+      e.AddMeasurement({next_frame, b.Motion(next_frame), true});
+      next_frame += frame;
+    }
+    while (next_r < b.r.size() && b.r[next_r] + 0.08 <= t) {
+      e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.08, 0, 1});
+      ++next_r;
+    }
+    e.Advance(t, dt);
+    if (t < 15 || !e.ready()) continue;
+    sq += std::pow(e.EstimateAt(t + 0.025) - b.Motion(t + 0.025), 2);
+    ++n;
+  }
+  return std::sqrt(sq / n);
+}
+
+TEST(BeatTemplate, LearnsHowTheStrokeDependsOnTheBeatsRr) {
+  // A completed beat 8 % longer than the mean: the template with its RR term follows its
+  // stretched stroke; without, it is the average stroke.
+  const StretchedBeats b = MakeStretchedBeats();
+  double rms[2];
+  for (int i = 0; i < 2; ++i) {
+    BeatTemplateEstimator e(StretchConfig(i == 0, false));
+    for (double t = 0; t < 30; t += 1.0 / 257) e.AddMeasurement({t, b.Motion(t), true});
+    std::size_t k = 0;
+    for (; k < b.r.size() && b.r[k] < 30; ++k) e.AddWave({EcgWaveKind::kQrs, b.r[k], b.r[k] + 0.08, 0, 1});
+    // The longest completed beat well inside the learned span.
+    // The longest completed beat among the last R waves kept (16).
+    std::size_t longest = k - 12;
+    for (std::size_t j = k - 12; j + 2 < k; ++j)
+      if (b.r[j + 1] - b.r[j] > b.r[longest + 1] - b.r[longest]) longest = j;
+    ASSERT_GT(b.r[longest + 1] - b.r[longest], 0.63);
+    double sq = 0, mean = 0;
+    const int steps = 200;
+    const double r0 = b.r[longest], rr = b.r[longest + 1] - r0;
+    for (int j = 0; j < steps; ++j) mean += b.Motion(r0 + rr * j / steps) / steps;
+    for (int j = 0; j < steps; ++j) {
+      const double t = r0 + rr * j / steps;
+      sq += std::pow(e.TemplateAt(t).value_or(1e3) - (b.Motion(t) - mean), 2);
+    }
+    rms[i] = std::sqrt(sq / steps);
+  }
+  EXPECT_LT(rms[0], 0.5 * rms[1]) << "template RMS with the RR term " << rms[0] << " mm, without " << rms[1];
+}
+
+TEST(BeatTemplate, InfersTheOpenBeatsRrFromItsSamples) {
+  // The beat's own RR is known only when its next R wave is detected, after the stroke; its
+  // samples so far show whether the stroke runs long or short.
+  const double with = StretchedBeatsError(true, true), without = StretchedBeatsError(true, false);
+  EXPECT_LT(with, 0.8 * without) << "RMS 25 ms ahead, mm";
+}
+
 TEST(BeatTemplate, FollowsADriftingBaseline) {
   Beats b;
   for (int k = 0; k < 40; ++k) b.r.push_back(0.3 + k * 0.9);

@@ -11,7 +11,14 @@
 // bin a local quadratic fit of the beat-detrended measurements around it, exponentially
 // forgotten from beat to beat (a mean would flatten the ejection stroke between 20 Hz frames);
 // the template value at t blends them by the position in the beat (F early, G late), so a longer
-// or shorter beat stretches diastole, not systole, as physiology does.
+// or shorter beat stretches diastole, not systole, as physiology does. Each bin also learns how
+// its value changes with the beat's RR (a second regressor of its local fit, ridge
+// rr_slope_prior_s), so the templates follow a stroke whose timing depends on the RR.
+//
+// While a beat is open (its next R wave not yet detected) its RR is the predicted one, moved
+// by what the beat's samples so far say: the least-squares shift of the RR along the template's
+// derivative in RR, with a prior (rr_infer_sd_s against rr_infer_noise_mm). A stroke that runs
+// long tells that the beat will.
 //
 // At each new measurement a weighted least-squares fit over the recent samples gives
 //   y(t) ~ a + b (t - t_n) + s T(t) + r exp(-(t - t_n) / tau_r)
@@ -47,6 +54,9 @@ struct BeatTemplateConfig {
   double forgetting = 0.85;          // weight of the old template when a beat is learned
   int local_degree = 2;              // template per bin: local polynomial of this degree (0: kernel mean)
   double kernel_spacings = 1.5;      // kernel half-width, in sample spacings of the learned beat
+  double rr_slope_prior_s = 0.01;    // each bin also learns its value's slope on the beat's RR, this ridge, s (0: not)
+  double rr_infer_sd_s = 0.001;      // this beat's RR is inferred from its samples so far, prior sd, s (0: not)
+  double rr_infer_noise_mm = 0.05;   // ... the samples' noise it assumes
   double flat_window_s = 3.0;        // weight time constant of the fit with a constant baseline
   double trend_window_s = 0.15;      // weight time constant of the fit with a linear baseline
   double amplitude_prior = 0.05;     // ridge pulling the amplitude s towards 1
@@ -54,6 +64,8 @@ struct BeatTemplateConfig {
   double residual_window_s = 0.008;  // ... fitted by a line over the samples this recent (>= 3)
   bool residual_slope = true;        // ... level and slope (false: level only)
   double residual_hold_s = 0.3;      // decay time of the held-residual variants of each fit (0: none)
+  double blend_start = 0.45;         // fraction of the beat where the R-locked template starts handing over
+  double blend_end = 0.85;           // ... to the next-R-locked one, complete here
   double score_lead_s = 0.1;         // the fits compete on forecasts this far ahead
   double score_filter_s = 0.016;     // ... on their errors low-passed over this (0: raw)
   int min_beats = 3;                 // beats learned before the estimate counts as ready
@@ -77,7 +89,9 @@ class BeatTemplateEstimator final : public MotionEstimator {
   bool TemplateReady() const { return beats_learned_ >= config_.min_beats && fit_valid_ && !ecg_lost_; }
 
   // The learned template value at t (for tests and plots), if defined.
-  std::optional<double> TemplateAt(double t) const;
+  std::optional<double> TemplateAt(double t) const { return TemplateAt(t, 0.0); }
+  // ... with the open beat's (not yet detected) R wave moved by rr_shift.
+  std::optional<double> TemplateAt(double t, double rr_shift) const;
   double predicted_rr() const { return rr_pred_; }
 
  private:
@@ -95,18 +109,23 @@ class BeatTemplateEstimator final : public MotionEstimator {
   struct Accumulator {
     std::vector<std::array<double, 5>> m;
     std::vector<std::array<double, 3>> my;
+    // With the beat's RR deviation a = RR - rr_ref as a regressor: sum w u^k a (k = 0..2),
+    // sum w a^2 and sum w a y.
+    std::vector<std::array<double, 3>> ma;
+    std::vector<double> maa, may;
     std::vector<double> value;
+    std::vector<double> rr_slope;  // d value / d RR (0 unless rr_slope_prior_s > 0)
   };
   void UpdateValues(Accumulator& a) const;
   // Beat boundaries around t: R_k <= t < R_k+1 (R_k+1 predicted if not yet detected).
-  bool BeatAround(double t, double* r_k, double* r_next) const;
+  bool BeatAround(double t, double* r_k, double* r_next, double rr_shift = 0.0) const;
   double Blend(double tau, double rr) const;
-  std::optional<double> Lookup(const Accumulator& a, double x) const;
+  std::optional<double> Lookup(const Accumulator& a, double x, double rr) const;
   void LearnBeat(double r_k, double r_next);
   void LearnCompletedBeats();
   struct Fit {
     bool valid = false;
-    double t0 = 0, a = 0, b = 0, c = 0, s = 1, residual = 0, residual_slope = 0;
+    double t0 = 0, a = 0, b = 0, c = 0, s = 1, residual = 0, residual_slope = 0, rr_shift = 0;
     double Baseline(double t) const { return a + b * (t - t0) + c * (t - t0) * (t - t0); }
   };
   struct Candidate {
@@ -137,6 +156,7 @@ class BeatTemplateEstimator final : public MotionEstimator {
   Accumulator forward_, backward_;
   int beats_learned_ = 0;
   double learned_until_ = -1e9;    // R wave up to which beats have been learned
+  double rr_ref_ = 0;              // forgotten mean RR of the learned beats (the RR regressor's origin)
   std::vector<Candidate> candidates_;
   std::unique_ptr<MotionEstimator> fallback_;
   bool ecg_lost_ = false;
