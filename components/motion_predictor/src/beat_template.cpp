@@ -20,15 +20,15 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
           "template per bin: local polynomial fit of this degree (0: kernel mean)", config::IntInRange(0, 2));
   s.Field("kernel_spacings", &BeatTemplateConfig::kernel_spacings,
           "kernel half width, in sample spacings of the learned beat", config::InRange(0.1, 5.0));
+  s.Field("rr_slope_prior_s", &BeatTemplateConfig::rr_slope_prior_s,
+          "each bin also learns its slope on the beat's RR, with this ridge, s (0: no RR term)",
+          config::InRange(0.0, 1.0));
   s.Field("rr_infer_sd_s", &BeatTemplateConfig::rr_infer_sd_s,
           "the open beat's RR is inferred from its samples so far: prior sd of its deviation from the predicted RR, s "
           "(0: the predicted RR)",
           config::InRange(0.0, 1.0));
   s.Field("rr_infer_noise_mm", &BeatTemplateConfig::rr_infer_noise_mm,
           "... the measurement noise sd that inference assumes, mm", config::InRange(1e-6, 10.0));
-  s.Field("rr_slope_prior_s", &BeatTemplateConfig::rr_slope_prior_s,
-          "if > 0: each bin also learns its slope on the beat's RR, with this ridge, s (0: no RR term)",
-          config::InRange(0.0, 1.0));
   s.Field("forgetting", &BeatTemplateConfig::forgetting, "weight of the old template per learned beat",
           config::InRange(0.0, 0.99));
   s.Field("flat_window_s", &BeatTemplateConfig::flat_window_s,
@@ -52,7 +52,7 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
   s.Field("blend_end", &BeatTemplateConfig::blend_end, "... and where the hand-over is complete",
           config::InRange(0.0, 1.0));
   s.Field("score_lead_s", &BeatTemplateConfig::score_lead_s,
-          "baselines compete on forecasts this far ahead, s (about the sensor delay)", config::InRange(0.0, 1.0));
+          "the fits compete on forecasts this far ahead, s (about the sensor delay)", config::InRange(0.0, 1.0));
   s.Field("min_beats", &BeatTemplateConfig::min_beats, "beats learned before the estimate is ready",
           [](const int& b) { return (b >= 1 && b <= 50) ? std::string() : std::string("must be in [1, 50]"); });
   s.Field("rr_min_s", &BeatTemplateConfig::rr_min_s, "shortest accepted R-R interval, s", config::InRange(0.1, 1.0));
@@ -171,7 +171,7 @@ bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next, do
 }
 
 double BeatTemplateEstimator::Blend(double tau, double rr) const {
-  // Weight of the forward (R-locked) template: 1 up to 45 % of the beat, 0 from 85 %.
+  // Weight of the forward (R-locked) template: 1 up to blend_start of the beat, 0 from blend_end.
   const double p = tau / rr;
   if (p <= config_.blend_start) return 1.0;
   if (p >= config_.blend_end) return 0.0;
