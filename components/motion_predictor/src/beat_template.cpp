@@ -44,7 +44,6 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
   s.Field("residual_slope", &BeatTemplateConfig::residual_slope, "carry the residual's slope forward too");
   s.Field("residual_hold_s", &BeatTemplateConfig::residual_hold_s,
           "decay time of the held-residual variant of each fit, s (0: no such variants)", config::InRange(0.0, 10.0));
-  s.Field("plain_variants", &BeatTemplateConfig::plain_variants, "each fit also competes without the residual");
   s.Field("score_filter_s", &BeatTemplateConfig::score_filter_s,
           "forecast errors are low-passed over this before they are compared, s (0: raw)", config::InRange(0.0, 1.0));
   s.Field("blend_start", &BeatTemplateConfig::blend_start,
@@ -73,12 +72,6 @@ BeatTemplateEstimator::BeatTemplateEstimator(const BeatTemplateConfig& config, s
     // lead; where they are 100 ms old it has changed. The forecasts decide.
     candidates_.push_back({0, config.flat_window_s, config.residual_hold_s, 0, {}, {}, 0.0, 0.0, 0.0, false});
     candidates_.push_back({1, config.trend_window_s, config.residual_hold_s, 1, {}, {}, 0.0, 0.0, 0.0, false});
-  }
-  if (config.plain_variants) {
-    // Without the residual: where the template alone is right (a regular heart), the residual
-    // line through the newest samples only passes the sensor's noise on.
-    candidates_.push_back({0, config.flat_window_s, 0.0, 0, {}, {}, 0.0, 0.0, 0.0, false});
-    candidates_.push_back({1, config.trend_window_s, 0.0, 1, {}, {}, 0.0, 0.0, 0.0, false});
   }
   const std::size_t bins = static_cast<std::size_t>(std::ceil(config.max_beat_s / config.bin_s)) + 1;
   forward_.m.assign(bins, {0, 0, 0, 0, 0});

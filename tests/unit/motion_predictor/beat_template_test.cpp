@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <numbers>
-#include <random>
 
 #include "beatsync/motion_predictor/pipeline.hpp"
 
@@ -250,42 +249,6 @@ TEST(BeatTemplate, InfersTheOpenBeatsRrFromItsSamples) {
   // samples so far show whether the stroke runs long or short.
   const double with = StretchedBeatsError(true, true), without = StretchedBeatsError(true, false);
   EXPECT_LT(with, 0.8 * without) << "RMS 25 ms ahead, mm";
-}
-
-TEST(BeatTemplate, WithoutDeviationsTheResidualIsLeftOut) {
-  // A strictly periodic beat seen at 257 Hz through 0.05 mm of white noise: the template is
-  // right, and a residual line through the newest samples would only carry the noise forward.
-  Beats b;
-  for (int k = 0; k < 50; ++k) b.r.push_back(0.3 + k * 0.9);
-  double rms[2];
-  for (int i = 0; i < 2; ++i) {
-    BeatTemplateConfig config;
-    config.plain_variants = i == 0;
-    config.score_lead_s = 0.004;
-    BeatTemplateEstimator e(config);
-    std::mt19937 rng(7);
-    std::normal_distribution<double> noise(0.0, 0.05);
-    const double dt = 0.001, frame = 1.0 / 257, delay = 0.004;
-    std::size_t next_r = 0;
-    double next_frame = 0, sq = 0;
-    int n = 0;
-    for (double t = 0; t < 40; t += dt) {
-      while (next_frame + delay <= t) {
-        e.AddMeasurement({next_frame, b.Motion(next_frame) + noise(rng), true});
-        next_frame += frame;
-      }
-      while (next_r < b.r.size() && b.r[next_r] + 0.08 <= t) {
-        e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.08, 0, 1});
-        ++next_r;
-      }
-      e.Advance(t, dt);
-      if (t < 15 || !e.ready()) continue;
-      sq += std::pow(e.EstimateAt(t) - b.Motion(t), 2);
-      ++n;
-    }
-    rms[i] = std::sqrt(sq / n);
-  }
-  EXPECT_LT(rms[0], 0.5 * rms[1]) << "RMS now, mm, with the plain variants " << rms[0] << ", without " << rms[1];
 }
 
 TEST(BeatTemplate, FollowsADriftingBaseline) {

@@ -31,8 +31,7 @@
 // sonomicrometer 4 ms late) this beat's deviation persists over the whole lead, where they are
 // 100 ms old it does not. The forecasts are made score_lead_s ahead (the sensor's delay) and
 // compared after a low-pass (score_filter_s): the tracking loop the estimate feeds follows a
-// slow error and filters a fast one. A third variant has no residual at all: where the template
-// alone is right, the residual only passes the sensor's noise on. The estimate at any target time,
+// slow error and filters a fast one. The estimate at any target time,
 // now or over the horizon, is the fit evaluated there, with the R waves not yet detected placed
 // at the predicted RR. Nothing is interpolated, so there is no upsampling delay.
 #pragma once
@@ -65,7 +64,6 @@ struct BeatTemplateConfig {
   double residual_window_s = 0.008;  // ... fitted by a line over the samples this recent (>= 3)
   bool residual_slope = true;        // ... level and slope (false: level only)
   double residual_hold_s = 0.3;      // decay time of the held-residual variants of each fit (0: none)
-  bool plain_variants = true;        // each fit also competes without the residual
   double blend_start = 0.45;         // fraction of the beat where the R-locked template starts handing over
   double blend_end = 0.85;           // ... to the next-R-locked one, complete here
   double score_lead_s = 0.1;         // the fits compete on forecasts this far ahead
