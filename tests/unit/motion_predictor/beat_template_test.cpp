@@ -98,6 +98,29 @@ TEST(BeatTemplate, ALocalQuadraticTemplateFollowsASteepStrokeAt20Hz) {
   EXPECT_GT(mean, 2 * quadratic) << "a kernel mean flattens the stroke between the frames";
 }
 
+// Feeds e a sonomicrometer's samples of motion(t) (257 Hz, 4 ms late) and the R waves r,
+// each reported r_latency after it, on a clock of step dt up to `until`; on_tick(t) runs after
+// each Advance.
+template <typename Motion, typename OnTick>
+void RunSonomicrometer(BeatTemplateEstimator& e, const Motion& motion, const std::vector<double>& r, double r_latency,
+                       double dt, double until, const OnTick& on_tick) {
+  const double frame = 1.0 / 257, delay = 0.004;
+  std::size_t next_r = 0;
+  double next_frame = 0;
+  for (double t = 0; t < until; t += dt) {
+    while (next_frame + delay <= t) {
+      e.AddMeasurement({next_frame, motion(next_frame), true});
+      next_frame += frame;
+    }
+    while (next_r < r.size() && r[next_r] + r_latency <= t) {
+      e.AddWave({EcgWaveKind::kQrs, r[next_r], r[next_r] + r_latency, 0, 1});
+      ++next_r;
+    }
+    e.Advance(t, dt);
+    on_tick(t);
+  }
+}
+
 // A sonomicrometer's samples (257 Hz, 4 ms late) of beats whose stroke amplitude changes from
 // beat to beat by up to 10 %: within a beat the deviation from the template persists. Returns
 // the RMS, from 10 s on, of the error of the estimate 12.5 ms ahead, low-passed at 10 Hz (the
@@ -114,27 +137,17 @@ double LowPassedErrorAt257Hz(double residual_hold_s) {
   config.residual_hold_s = residual_hold_s;
   config.score_lead_s = 0.004;
   BeatTemplateEstimator e(config);
-  const double dt = 0.0005, frame = 1.0 / 257, delay = 0.004, lead = 0.0125;
-  std::size_t next_r = 0;
-  double next_frame = 0, lp = 0, sq = 0;
+  const double dt = 0.0005, lead = 0.0125;
+  double lp = 0, sq = 0;
   int n = 0;
-  for (double t = 0; t < 24; t += dt) {
-    while (next_frame + delay <= t) {
-      e.AddMeasurement({next_frame, motion(next_frame), true});
-      next_frame += frame;
-    }
-    while (next_r < b.r.size() && b.r[next_r] + 0.05 <= t) {
-      e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.05, 0, 1});
-      ++next_r;
-    }
-    e.Advance(t, dt);
-    if (!e.ready()) continue;
+  RunSonomicrometer(e, motion, b.r, 0.05, dt, 24, [&](double t) {
+    if (!e.ready()) return;
     lp += (1.0 - std::exp(-2.0 * std::numbers::pi * 10.0 * dt)) * (e.EstimateAt(t + lead) - motion(t + lead) - lp);
     if (t >= 10) {
       sq += lp * lp;
       ++n;
     }
-  }
+  });
   return std::sqrt(sq / n);
 }
 
@@ -194,24 +207,13 @@ BeatTemplateConfig StretchConfig(bool rr_slope, bool rr_infer) {
 double StretchedBeatsError(bool rr_slope, bool rr_infer) {
   const StretchedBeats b = MakeStretchedBeats();
   BeatTemplateEstimator e(StretchConfig(rr_slope, rr_infer));
-  const double dt = 0.001, frame = 1.0 / 257, delay = 0.004;
-  std::size_t next_r = 0;
-  double next_frame = 0, sq = 0;
+  double sq = 0;
   int n = 0;
-  for (double t = 0; t < 40; t += dt) {
-    while (next_frame + delay <= t) {
-      e.AddMeasurement({next_frame, b.Motion(next_frame), true});
-      next_frame += frame;
-    }
-    while (next_r < b.r.size() && b.r[next_r] + 0.08 <= t) {
-      e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.08, 0, 1});
-      ++next_r;
-    }
-    e.Advance(t, dt);
-    if (t < 15 || !e.ready()) continue;
+  RunSonomicrometer(e, [&](double t) { return b.Motion(t); }, b.r, 0.08, 0.001, 40, [&](double t) {
+    if (t < 15 || !e.ready()) return;
     sq += std::pow(e.EstimateAt(t + 0.025) - b.Motion(t + 0.025), 2);
     ++n;
-  }
+  });
   return std::sqrt(sq / n);
 }
 
