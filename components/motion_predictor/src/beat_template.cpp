@@ -342,6 +342,17 @@ std::optional<double> BeatTemplateEstimator::SampleTemplate(const Sample& s) con
   return s.template_value;
 }
 
+std::optional<double> BeatTemplateEstimator::SampleRrDerivative(const Sample& s) const {
+  if (s.rr_derivative_epoch != template_epoch_) {
+    const double h = 0.005;
+    const auto hi = TemplateAt(s.t, h), lo = TemplateAt(s.t, -h);
+    s.rr_derivative = hi && lo ? (*hi - *lo) / (2 * h) : std::numeric_limits<double>::quiet_NaN();
+    s.rr_derivative_epoch = template_epoch_;
+  }
+  if (std::isnan(s.rr_derivative)) return std::nullopt;
+  return s.rr_derivative;
+}
+
 BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& c) const {
   Fit fit;
   const double t_n = samples_.back().t;
@@ -380,13 +391,12 @@ BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& 
   fit.s = x(n - 1);
   if (config_.rr_infer_sd_s > 0 && !r_waves_.empty() && t_n > r_waves_.back()) {
     // This beat's RR, from how its samples so far deviate along the template's RR slope.
-    const double h = 0.005;
     double sgg = 0, srg = 0;
     for (auto it = samples_.rbegin(); it != samples_.rend() && it->t > r_waves_.back(); ++it) {
       const auto T = SampleTemplate(*it);
-      const auto hi = TemplateAt(it->t, h), lo = TemplateAt(it->t, -h);
-      if (!T || !hi || !lo) continue;
-      const double g = fit.s * (*hi - *lo) / (2 * h);
+      const auto dT = SampleRrDerivative(*it);
+      if (!T || !dT) continue;
+      const double g = fit.s * *dT;
       const double r = it->y - fit.Baseline(it->t) - fit.s * *T;
       sgg += g * g;
       srg += r * g;

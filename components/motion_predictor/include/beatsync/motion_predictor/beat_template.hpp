@@ -100,8 +100,12 @@ class BeatTemplateEstimator final : public MotionEstimator {
     // TemplateAt(t), cached until the templates or the R waves change (NaN: none).
     mutable double template_value = 0;
     mutable std::uint64_t template_epoch = ~std::uint64_t{0};
+    // The template's derivative in the open beat's RR there, cached the same way (NaN: none).
+    mutable double rr_derivative = 0;
+    mutable std::uint64_t rr_derivative_epoch = ~std::uint64_t{0};
   };
   std::optional<double> SampleTemplate(const Sample& s) const;
+  std::optional<double> SampleRrDerivative(const Sample& s) const;
   std::uint64_t template_epoch_ = 0;  // bumped whenever TemplateAt could change
   // Per bin, the kernel-weighted moments of the samples around it (offsets u = dx / half
   // width): sum w u^k for k = 0..4 and sum w u^k y for k = 0..2, forgotten per beat; and the
