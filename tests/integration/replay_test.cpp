@@ -60,8 +60,9 @@ TEST_F(Replay, EverySampleRecordedThenReplayedAtTwiceTheSpeed) {
     NodeProcess rec("beatsync-recorder", {"-o", second, "--set", "topics=[ping]"}, Env());
     auto env = Env();
     RealClock clock;
-    // The replay starts playing 2 s from now: time for the second recorder to match it.
-    env.push_back({"BEATSYNC_RUN_EPOCH_NS", std::to_string(clock.SystemNowNs() + 2 * kNsPerSecond)});
+    // The replay starts playing 4 s from now: time for the second recorder to match it (a new
+    // participant can take 3 s; with 2 s the first sample was once lost to a late match).
+    env.push_back({"BEATSYNC_RUN_EPOCH_NS", std::to_string(clock.SystemNowNs() + 4 * kNsPerSecond)});
     NodeProcess replay("beatsync-replay", {"-i", first, "--topics", "ping", "--speed", "2"}, env);
     auto st = replay.WaitExit(30s);
     ASSERT_TRUE(st.has_value()) << replay.AllOutput();
