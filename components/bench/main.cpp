@@ -142,7 +142,7 @@ void WritePlots(const std::string& dir, const TrackReport& r, const std::vector<
 }
 
 int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const std::string& plant_override,
-                    const std::string& design_plant) {
+                    const std::string& design_plant, bool model_oracle) {
   const sim::Scenario sc = args.Load();
   const robot::PlantConfig plant =
       robot::LoadPlant(plant_override.empty() ? sc.loop.plant : plant_override, args.config_dir);
@@ -152,7 +152,12 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
   std::vector<TrackTrace> traces;
   std::optional<robot::PlantConfig> design;
   if (!design_plant.empty()) design = robot::LoadPlant(design_plant, args.config_dir);
-  const TrackReport r = RunTrackBench(world, plant, TrackMethods(sc, plant, args.own_sets), plot_dir.empty() ? nullptr : &traces,
+  std::vector<TrackMethod> methods = TrackMethods(sc, plant, args.own_sets);
+  if (model_oracle) {
+    const std::vector<TrackMethod> bounds = ModelOracleMethods(methods);
+    methods.insert(methods.end(), bounds.begin(), bounds.end());
+  }
+  const TrackReport r = RunTrackBench(world, plant, methods, plot_dir.empty() ? nullptr : &traces,
                                       design ? &*design : nullptr);
   std::FILE* out = args.json_path == "-" ? stderr : stdout;
   std::fprintf(out, "\nClosed-loop tracking, %s (seed %ld, plant %s): error = (tool - POI) - surgeon offset, mm\n",
@@ -162,7 +167,8 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
   for (const auto& row : r.rows) {
     const PaperFigures p = row.paper.value_or(PaperFigures{NAN, NAN, NAN, NAN});
     std::fprintf(out, "%-24s %-5s | %7.3f %7.3f %7.3f %7.3f | %s %s %s %s | %s\n", row.method.c_str(),
-                 row.exact_reference ? "floor" : (row.paper_method ? "yes" : "ours"), row.error.mae, row.error.ise,
+                 row.exact_reference ? "floor" : row.model_oracle ? "bound" : (row.paper_method ? "yes" : "ours"),
+                 row.error.mae, row.error.ise,
                  row.error.peak, row.error.rms, Fig(p.mae_mm).c_str(), Fig(p.ise_mm2).c_str(), Fig(p.peak_mm).c_str(),
                  Fig(p.rms_mm).c_str(), row.paper_ref.c_str());
   }
@@ -175,6 +181,7 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
     jr["method"] = row.method;
     jr["paper_method"] = row.paper_method;
     jr["exact_reference"] = row.exact_reference;
+    jr["model_oracle"] = row.model_oracle;
     jr["input_rms"] = row.input_rms;
     jr["saturated_steps"] = row.saturated_steps;
     if (row.paper)
@@ -246,6 +253,7 @@ int main(int argc, char** argv) {
   predict_args.AddOwnSet(predict);
   bench::ScenarioArgs track_args;
   std::string plot_dir, plant_override, design_plant;
+  bool model_oracle = false;
   auto* track = app.add_subcommand("track", "closed-loop tracking: the papers' tables and ours");
   track_args.Add(track, false);
   track->add_option("--json", track_args.json_path, "Write the table as JSON to PATH (- for stdout)");
@@ -253,6 +261,9 @@ int main(int argc, char** argv) {
   track->add_option("--plot", plot_dir, "Write a PNG per row (surgeon, tool-POI distance, error) into DIR");
   track->add_option("--plant", plant_override, "Plant file instead of the scenario's (config/plant/NAME.yaml or path)");
   track->add_option("--design-plant", design_plant, "Plant file the controllers design on (e.g. written by beatsync-sysid)");
+  track->add_flag("--model-oracle", model_oracle,
+                  "Also run each of our rows with the model oracle's estimate: it knows the simulated heart's model, "
+                  "every R wave and the breathing, and infers only each beat's amplitude and shape (a causal bound)");
   bench::ScenarioArgs image_args;
   std::string tracker_file;
   auto* image = app.add_subcommand("image", "the ultrasound POI tracker on synthetic frames vs their truth");
@@ -278,7 +289,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (predict->parsed()) return bench::RunPredict(predict_args);
-    if (track->parsed()) return bench::RunTrackCommand(track_args, plot_dir, plant_override, design_plant);
+    if (track->parsed()) return bench::RunTrackCommand(track_args, plot_dir, plant_override, design_plant, model_oracle);
     if (image->parsed()) return bench::RunImageCommand(image_args, tracker_file);
     return 2;
   });

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "beatsync/bench/model_oracle.hpp"
 #include "beatsync/bench/predict.hpp"
 #include "beatsync/controller/feedback.hpp"
 #include "beatsync/haptic_master/surgeon_script.hpp"
@@ -194,7 +195,9 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
   robot::SimulatedRobot robot(plant, static_cast<std::uint64_t>(sc.seed),
                               1e-3 * (world.heart.PoiMm(0) + sc.surgeon.initial_offset_mm));
 
-  auto estimator = method.exact_reference ? nullptr : motion::MakeEstimator(method.estimator);
+  std::unique_ptr<motion::MotionEstimator> estimator;
+  if (method.model_oracle) estimator = std::make_unique<ModelOracleEstimator>(world.heart, sc.sensor.noise_mm);
+  else if (!method.exact_reference) estimator = motion::MakeEstimator(method.estimator);
   auto* external = dynamic_cast<motion::PipelineEstimator*>(estimator.get());
   if (external && method.estimator.pipeline.upsampling != motion::Upsampling::kExternal) external = nullptr;
 
@@ -288,6 +291,7 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
   row.method = method.label;
   row.paper_method = method.paper_method;
   row.exact_reference = method.exact_reference;
+  row.model_oracle = method.model_oracle;
   row.paper_ref = method.paper_ref;
   row.paper = method.paper;
   row.error = ComputeErrorMetrics(errors);
@@ -296,6 +300,18 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
   row.input_rms = inputs.empty() ? 0 : std::sqrt(sq / static_cast<double>(inputs.size()));
   row.saturated_steps = saturated;
   return row;
+}
+
+std::vector<TrackMethod> ModelOracleMethods(const std::vector<TrackMethod>& methods) {
+  std::vector<TrackMethod> out;
+  for (const TrackMethod& m : methods) {
+    if (m.paper_method || m.exact_reference || m.model_oracle) continue;
+    TrackMethod o = m;
+    o.label = m.label.substr(0, m.label.find(", ")) + ", model oracle";
+    o.model_oracle = true;
+    out.push_back(o);
+  }
+  return out;
 }
 
 TrackReport RunTrackBench(const World& world, const robot::PlantConfig& plant, const std::vector<TrackMethod>& methods,

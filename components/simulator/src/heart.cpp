@@ -220,31 +220,40 @@ double HeartSimulator::BreathingMm(double t_s, double* phase) const {
   return breathing_scale_mm_ * BreathShape(p);
 }
 
+int HeartSimulator::MotionAt(double t_s, double breath_phase, double* phase, double* gain) const {
+  const double emd = scenario_.heart.motion.emd_s;
+  // The motion of beat n runs from its onset O_n = R_n + emd to O_{n+1}.
+  const int motion_beat = BeatIndexAt(t_s - emd);
+  if (motion_beat < 0) return -1;
+  const Beat& b = beats_[static_cast<std::size_t>(motion_beat)];
+  const double tau = t_s - (b.r_time_s + emd);
+  const double duration = b.rr_s;
+  // Systole keeps roughly its duration (scaling with sqrt(RR), as QT does); diastole absorbs the rest.
+  const double ts = std::min(systole_fraction_ * reference_rr_s_ * std::sqrt(duration / reference_rr_s_),
+                             0.8 * duration);
+  const double fs = systole_fraction_;
+  *phase = tau < ts ? fs * tau / ts : fs + (1.0 - fs) * (tau - ts) / (duration - ts);
+  // Breathing modulates the heartbeat's amplitude (paper 002 sec. I-B, after Cuvillon 2005).
+  *gain = scale_mm_ * (1.0 + scenario_.breathing.amplitude_modulation * std::sin(kTwoPi * breath_phase));
+  return motion_beat;
+}
+
 HeartTruth HeartSimulator::At(double t_s) const {
   HeartTruth out;
   double breath_phase = 0.0;
   out.breathing_mm = BreathingMm(t_s, &breath_phase);
-  const double emd = scenario_.heart.motion.emd_s;
-  // The motion of beat n runs from its onset O_n = R_n + emd to O_{n+1}.
-  const int motion_beat = BeatIndexAt(t_s - emd);
+  double phase = 0.0, gain = 0.0;
+  const int motion_beat = MotionAt(t_s, breath_phase, &phase, &gain);
   if (motion_beat >= 0) {
     const Beat& b = beats_[static_cast<std::size_t>(motion_beat)];
-    const double tau = t_s - (b.r_time_s + emd);
-    const double duration = b.rr_s;
-    // Systole keeps roughly its duration (scaling with sqrt(RR), as QT does); diastole absorbs the rest.
-    const double ts = std::min(systole_fraction_ * reference_rr_s_ * std::sqrt(duration / reference_rr_s_),
-                               0.8 * duration);
-    const double fs = systole_fraction_;
-    const double phase = tau < ts ? fs * tau / ts : fs + (1.0 - fs) * (tau - ts) / (duration - ts);
-    // Breathing modulates the heartbeat's amplitude (paper 002 sec. I-B, after Cuvillon 2005).
-    const double modulation = 1.0 + scenario_.breathing.amplitude_modulation * std::sin(kTwoPi * breath_phase);
     const double g = baseline_ + b.amplitude * (EvalShape(b.shape, phase) - EvalShape(b.shape, 0.0));
-    out.heartbeat_mm = scale_mm_ * modulation * g;
+    out.heartbeat_mm = gain * g;
   } else {
     out.heartbeat_mm = scale_mm_ * baseline_;
   }
   out.poi_mm = scenario_.poi_offset_mm + out.heartbeat_mm + out.breathing_mm;
 
+  const double emd = scenario_.heart.motion.emd_s;
   const int beat = BeatIndexAt(t_s);
   if (beat >= 0) {
     const Beat& b = beats_[static_cast<std::size_t>(beat)];
@@ -264,6 +273,73 @@ HeartTruth HeartSimulator::At(double t_s) const {
     else out.state = CardiacState::kAtrialSystole;
   }
   return out;
+}
+
+PoiRegressor HeartSimulator::RegressorAt(double t_s) const {
+  // heartbeat = gain (baseline + sum_h Re(z_h (e^{i h 2 pi phase} - 1))), as in At().
+  PoiRegressor r;
+  double breath_phase = 0.0;
+  const double breathing = BreathingMm(t_s, &breath_phase);
+  double phase = 0.0, gain = 0.0;
+  r.motion_beat = MotionAt(t_s, breath_phase, &phase, &gain);
+  if (r.motion_beat < 0) {
+    r.offset_mm = scenario_.poi_offset_mm + breathing + scale_mm_ * baseline_;
+    return r;
+  }
+  r.offset_mm = scenario_.poi_offset_mm + breathing + gain * baseline_;
+  const std::size_t harmonics = template_.size() - 1;
+  r.row.resize(2 * harmonics);
+  for (std::size_t h = 1; h <= harmonics; ++h) {
+    const double a = kTwoPi * static_cast<double>(h) * phase;
+    r.row[2 * (h - 1)] = gain * (std::cos(a) - 1.0);
+    r.row[2 * (h - 1) + 1] = -gain * std::sin(a);
+  }
+  return r;
+}
+
+std::vector<double> HeartSimulator::BeatCoefficients(int beat) const {
+  const Beat& b = beats_.at(static_cast<std::size_t>(beat));
+  std::vector<double> z(2 * (b.shape.size() - 1));
+  for (std::size_t h = 1; h < b.shape.size(); ++h) {
+    const std::complex<double> c = b.amplitude * b.shape[h];
+    z[2 * (h - 1)] = c.real();
+    z[2 * (h - 1) + 1] = c.imag();
+  }
+  return z;
+}
+
+BeatCoefficientPrior HeartSimulator::CoefficientPrior(int beat) const {
+  // z_h = a g_h e^{i phi_h} c_h (DrawBeatVariation), a ~ N(1, amplitude_sd), g_h ~ N(1, shape_sd),
+  // phi_h ~ N(0, shape_sd): mean c_h e^{-shape_sd^2 / 2}; about it, dz_h = c_h (da + dg_h + i dphi_h),
+  // so the amplitude moves every harmonic along c_h together and each harmonic moves on its own
+  // by shape_sd |c_h| in every direction. A premature ventricular beat is c_h scaled and turned.
+  const BeatMotionConfig& m = scenario_.heart.motion;
+  const bool ventricular = beats_.at(static_cast<std::size_t>(beat)).type == 'V';
+  const std::size_t harmonics = template_.size() - 1, n = 2 * harmonics;
+  std::vector<std::complex<double>> c(harmonics + 1);
+  for (std::size_t h = 1; h <= harmonics; ++h) {
+    c[h] = template_[h];
+    if (ventricular) c[h] *= 0.6 * std::exp(std::complex<double>(0.0, 0.3 * static_cast<double>(h)));
+  }
+  BeatCoefficientPrior p;
+  p.mean.resize(n);
+  p.covariance.assign(n * n, 0.0);
+  const double mean_factor = std::exp(-0.5 * m.shape_sd * m.shape_sd);
+  std::vector<double> direction(n);
+  for (std::size_t h = 1; h <= harmonics; ++h) {
+    direction[2 * (h - 1)] = c[h].real();
+    direction[2 * (h - 1) + 1] = c[h].imag();
+    p.mean[2 * (h - 1)] = mean_factor * c[h].real();
+    p.mean[2 * (h - 1) + 1] = mean_factor * c[h].imag();
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) p.covariance[i * n + j] = m.amplitude_sd * m.amplitude_sd * direction[i] * direction[j];
+  for (std::size_t h = 1; h <= harmonics; ++h) {
+    const double v = std::norm(c[h]) * m.shape_sd * m.shape_sd;
+    p.covariance[(2 * (h - 1)) * n + 2 * (h - 1)] += v;
+    p.covariance[(2 * (h - 1) + 1) * n + 2 * (h - 1) + 1] += v;
+  }
+  return p;
 }
 
 }  // namespace beatsync::sim

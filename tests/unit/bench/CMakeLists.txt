@@ -1,1 +1,1 @@
-beatsync_add_test(bench_unit_tests SOURCES predict_test.cpp DEPS beatsync_bench)
+beatsync_add_test(bench_unit_tests SOURCES predict_test.cpp model_oracle_test.cpp DEPS beatsync_bench)

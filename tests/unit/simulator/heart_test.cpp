@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <cmath>
 
 #include "beatsync/common/stats.hpp"
@@ -147,6 +149,64 @@ TEST(Ecg, WavesAreOrderedAndTheRPeakIsAtTheRWave) {
   const auto samples = e.Next(360);
   EXPECT_EQ(samples.size(), 360u);
   EXPECT_EQ(e.next_index(), 360u);
+}
+
+TEST(Heart, PoiIsAffineInTheMovingBeatsCoefficients) {
+  // With premature ventricular beats too, whose shape differs.
+  const Scenario s = Load("bebek2007-ecg", {"arrhythmia.pvc_probability=0.2", "duration_s=20"});
+  HeartSimulator h(s);
+  int ventricular = 0;
+  for (double t = 0; t < 20; t += 0.0037) {
+    const PoiRegressor r = h.RegressorAt(t);
+    ASSERT_EQ(r.motion_beat, h.BeatIndexAt(t - s.heart.motion.emd_s)) << "t = " << t;
+    double poi = r.offset_mm;
+    if (r.motion_beat >= 0) {
+      const std::vector<double> z = h.BeatCoefficients(r.motion_beat);
+      ASSERT_EQ(z.size(), r.row.size());
+      for (std::size_t j = 0; j < z.size(); ++j) poi += r.row[j] * z[j];
+      ventricular += h.beats()[static_cast<std::size_t>(r.motion_beat)].type == 'V';
+    } else {
+      EXPECT_TRUE(r.row.empty());
+    }
+    EXPECT_NEAR(poi, h.PoiMm(t), 1e-9) << "t = " << t;
+  }
+  EXPECT_GT(ventricular, 100) << "the check covered premature beats";
+}
+
+// Mean squared Mahalanobis distance of the drawn coefficients of the beats of one type from
+// their prior (its dimension if the prior describes them), and how many beats there were.
+std::pair<double, int> MeanMahalanobis2(const HeartSimulator& h, char type) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t b = 0; b < h.beats().size(); ++b) {
+    if (h.beats()[b].type != type) continue;
+    const BeatCoefficientPrior p = h.CoefficientPrior(static_cast<int>(b));
+    const std::vector<double> z = h.BeatCoefficients(static_cast<int>(b));
+    const auto dim = static_cast<Eigen::Index>(z.size());
+    const Eigen::MatrixXd cov = Eigen::Map<const Eigen::MatrixXd>(p.covariance.data(), dim, dim);
+    const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(z.data(), dim) - Eigen::Map<const Eigen::VectorXd>(p.mean.data(), dim);
+    sum += d.dot(cov.ldlt().solve(d));
+    ++n;
+  }
+  return {n > 0 ? sum / n : 0.0, n};
+}
+
+TEST(Heart, CoefficientPriorDescribesTheDrawnBeats) {
+  const Scenario s = Load("bebek2007-ecg", {"arrhythmia.pvc_probability=0.15", "duration_s=900"});
+  HeartSimulator h(s);
+  const double dim = 2.0 * s.heart.motion.harmonics;
+  const auto [normal, n_normal] = MeanMahalanobis2(h, 'N');
+  const auto [ventricular, n_ventricular] = MeanMahalanobis2(h, 'V');
+  ASSERT_GT(n_normal, 1000);
+  ASSERT_GT(n_ventricular, 150);
+  // chi-square with dim degrees of freedom: mean dim, sd of the mean sqrt(2 dim / n).
+  EXPECT_NEAR(normal, dim, 4 * std::sqrt(2 * dim / n_normal) + 0.3);
+  EXPECT_NEAR(ventricular, dim, 4 * std::sqrt(2 * dim / n_ventricular) + 0.3);
+  // With a larger amplitude spread the common factor dominates (every harmonic moves with it),
+  // and the prior still describes the beats.
+  const Scenario no_common = Load("bebek2007-ecg", {"heart.motion.amplitude_sd=0.1", "duration_s=300"});
+  HeartSimulator h2(no_common);
+  EXPECT_NEAR(MeanMahalanobis2(h2, 'N').first, dim, 2.5);
 }
 
 TEST(Sensor, RateDelayNoiseDropouts) {

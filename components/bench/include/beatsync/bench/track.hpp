@@ -33,6 +33,7 @@ struct TrackMethod {
   LawKind law = LawKind::kProportional;
   Sensing sensing = Sensing::kRegisteredPoi;
   bool exact_reference = false;   // the acausal floor: the true future POI
+  bool model_oracle = false;      // the causal bound: an estimate that knows the world's model (model_oracle.hpp)
   motion::EstimatorConfig estimator;
   control::GpcConfig gpc;
   control::RhmpcConfig rhmpc;
@@ -47,6 +48,7 @@ struct TrackRow {
   std::string method;
   bool paper_method = false;
   bool exact_reference = false;
+  bool model_oracle = false;
   std::string paper_ref;
   std::optional<PaperFigures> paper;
   ErrorMetrics error;
@@ -67,6 +69,9 @@ struct TrackReport {
 // own_sets: overrides of our estimator's config, as for PredictionMethods.
 std::vector<TrackMethod> TrackMethods(const sim::Scenario& scenario, const robot::PlantConfig& plant,
                                       const std::vector<std::string>& own_sets = {});
+
+// Each of our rows again, its estimate replaced by the model oracle ("LQ-MPC, model oracle").
+std::vector<TrackMethod> ModelOracleMethods(const std::vector<TrackMethod>& methods);
 
 // The method labelled `label` (e.g. "LQ-MPC, ECG-template"); throws InputError listing the
 // labels there are. The live predictor and controller run the row the bench runs.

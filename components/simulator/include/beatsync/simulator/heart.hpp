@@ -46,6 +46,21 @@ struct HeartTruth {
   bool arrhythmia = false;  // the current beat is not a normal sinus beat
 };
 
+// The POI at t is affine in the coefficients of the beat whose motion t lies in,
+// z = amplitude * shape (harmonics 1..H, as Re, Im pairs):  POI(t) = offset_mm + row . z.
+struct PoiRegressor {
+  int motion_beat = -1;     // the beat whose motion t lies in (-1: before the first beat's motion)
+  double offset_mm = 0;     // POI offset, breathing and the beat's starting level
+  std::vector<double> row;  // d POI / d z, 2 H entries (empty when motion_beat is -1)
+};
+
+// The distribution a beat's coefficients are drawn from, linearised about its mean (the
+// amplitude and each harmonic's gain and phase are normal with small sd).
+struct BeatCoefficientPrior {
+  std::vector<double> mean;        // 2 H
+  std::vector<double> covariance;  // 2 H x 2 H, row-major
+};
+
 class HeartSimulator {
  public:
   // Draws the beats, breaths and per-beat variation for [0, duration_s + margin).
@@ -65,6 +80,13 @@ class HeartSimulator {
   // The beat template g(phase) (zero mean, unit peak-to-peak) at the initial rate.
   double TemplateAt(double phase) const;
   double systole_fraction() const { return systole_fraction_; }
+  // The POI as an affine function of the coefficients of the beat moving at t (for a causal
+  // bound that knows this model: the bench's model oracle).
+  PoiRegressor RegressorAt(double t_s) const;
+  // Beat `beat`'s coefficients z, as drawn.
+  std::vector<double> BeatCoefficients(int beat) const;
+  // The prior z was drawn from (a premature ventricular beat's differs).
+  BeatCoefficientPrior CoefficientPrior(int beat) const;
 
  private:
   void BuildTemplate();
@@ -72,6 +94,9 @@ class HeartSimulator {
   void DrawBreaths(std::mt19937_64& rng);
   double BreathingMm(double t_s, double* phase) const;
   double EvalShape(const std::vector<std::complex<double>>& c, double phase) const;
+  // The beat whose motion t lies in (-1: none yet), where in its motion (phase in [0, 1) after
+  // the time warp) and the gain on its shape there (scale and breathing's modulation).
+  int MotionAt(double t_s, double breath_phase, double* phase, double* gain) const;
 
   Scenario scenario_;
   std::vector<Beat> beats_;

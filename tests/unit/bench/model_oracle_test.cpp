@@ -1,0 +1,84 @@
+#include "beatsync/bench/model_oracle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "beatsync/bench/track.hpp"
+#include "beatsync/common/error.hpp"
+#include "test_support.hpp"
+
+namespace beatsync::bench {
+namespace {
+
+// RMS error of the oracle's estimate `lead_s` after each measurement's availability, over the
+// measurements after t0; `feed` false: it gets none (its prior alone).
+double RmsErrorAhead(const World& w, double lead_s, bool feed, double t0 = 5.0) {
+  ModelOracleEstimator oracle(w.heart, w.scenario.sensor.noise_mm);
+  double sum = 0;
+  int n = 0;
+  for (const auto& m : w.poi_measurements) {
+    if (feed) oracle.AddMeasurement({m.t_acquired_s, m.value_mm, m.valid});
+    const double t = m.t_available_s + lead_s;
+    if (m.t_acquired_s < t0) continue;
+    const double e = oracle.EstimateAt(t) - w.heart.PoiMm(t);
+    sum += e * e;
+    ++n;
+  }
+  return std::sqrt(sum / n);
+}
+
+TEST(ModelOracle, ExactWhenTheBeatsDoNotVary) {
+  // No amplitude or shape variation: the prior is a point, the estimate the truth (RR
+  // variability and breathing stay: the oracle knows them).
+  const sim::Scenario s = sim::LoadScenario(
+      "bebek2007-ecg", testing::ConfigDir(), {"duration_s=10", "heart.motion.amplitude_sd=0", "heart.motion.shape_sd=0"});
+  const World w(s);
+  EXPECT_LT(RmsErrorAhead(w, 0.02, true, 0.0), 1e-9);
+}
+
+TEST(ModelOracle, InfersTheMovingBeatFromItsSamples) {
+  const sim::Scenario s = sim::LoadScenario("bebek2007-ecg", testing::ConfigDir(), {"duration_s=30"});
+  const World w(s);
+  const double prior_only = RmsErrorAhead(w, 0.01, false);
+  const double now = RmsErrorAhead(w, 0.0, true);
+  const double ahead = RmsErrorAhead(w, 0.01, true);
+  // The beats vary by about 0.3 mm RMS; 257 samples a second of 0.05 mm noise pin most of it.
+  EXPECT_GT(prior_only, 0.15);
+  EXPECT_LT(ahead, 0.3 * prior_only);
+  EXPECT_LT(now, ahead) << "further ahead is less certain";
+  EXPECT_LT(now, s.sensor.noise_mm) << "better than a raw sample";
+}
+
+TEST(ModelOracle, NamesABadNoise) {
+  const sim::Scenario s = sim::LoadScenario("bebek2007-ecg", testing::ConfigDir(), {"duration_s=10"});
+  const sim::HeartSimulator heart(s);
+  try {
+    ModelOracleEstimator oracle(heart, 0.0);
+    FAIL() << "a zero noise was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("noise"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ModelOracle, TrackRowsAreOursAgainAndLieBetweenTheFloorAndOurs) {
+  const sim::Scenario s = sim::LoadScenario("bebek2007-ecg", testing::ConfigDir(), {"duration_s=20"});
+  const robot::PlantConfig plant = robot::LoadPlant(s.loop.plant, testing::ConfigDir());
+  const std::vector<TrackMethod> methods = TrackMethods(s, plant);
+  const std::vector<TrackMethod> bounds = ModelOracleMethods(methods);
+  ASSERT_EQ(bounds.size(), 1u);
+  EXPECT_EQ(bounds[0].label, "RHMPC, model oracle");
+  EXPECT_TRUE(bounds[0].model_oracle);
+  EXPECT_FALSE(bounds[0].paper_method);
+  EXPECT_FALSE(bounds[0].exact_reference);
+  const World w(s);
+  const TrackRow floor = RunTrack(w, plant, FindTrackMethod(methods, "RHMPC, exact reference"));
+  const TrackRow ours = RunTrack(w, plant, FindTrackMethod(methods, "RHMPC, ECG-template"));
+  const TrackRow bound = RunTrack(w, plant, bounds[0]);
+  EXPECT_TRUE(bound.model_oracle);
+  EXPECT_GT(bound.error.mae, floor.error.mae);
+  EXPECT_LT(bound.error.mae, ours.error.mae);
+}
+
+}  // namespace
+}  // namespace beatsync::bench
