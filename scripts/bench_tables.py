@@ -55,7 +55,8 @@ def main():
             print("|---|---|---|---|---|---|---|")
         for i, name in enumerate(rows):
             rs = [run_["rows"][i] for run_ in runs]
-            kind = ("floor" if rs[0].get("exact_reference") else "bound" if rs[0].get("model_oracle")
+            kind = ("floor" if rs[0].get("exact_reference")
+                    else ("bound" if rs[0].get("oracle_knows_breathing", True) else "model") if rs[0].get("model_oracle")
                     else "yes" if rs[0]["paper_method"] else "ours")
             cells = [fmt([r[k] for r in rs]) for k in ("mae_mm", "ise_mm2", "peak_mm", "rms_mm")]
             if args.mode == "predict":
@@ -81,13 +82,13 @@ def main():
             if floors[0]:
                 over = [min(own(run_)) / f[0][args.metric] for run_, f in zip(runs, floors)]
                 print(f"ours / exact-reference floor ({args.metric}), per seed: " + ", ".join(f"{x:.2f}" for x in over))
-            bounds = [[r[args.metric] for r in run_["rows"] if r.get("model_oracle")] for run_ in runs]
-            if bounds[0]:
-                print(f"ours / model-oracle bound ({args.metric}), per seed: " +
-                      ", ".join(f"{min(own(run_)) / min(b):.2f}" for run_, b in zip(runs, bounds)))
+            for name in [r["method"] for r in runs[0]["rows"] if r.get("model_oracle")]:
+                bound = [next(r[args.metric] for r in run_["rows"] if r["method"] == name) for run_ in runs]
+                print(f"ours / {name} ({args.metric}), per seed: " +
+                      ", ".join(f"{min(own(run_)) / b:.2f}" for run_, b in zip(runs, bound)))
                 if floors[0]:
-                    print(f"model-oracle bound / exact-reference floor ({args.metric}), per seed: " +
-                          ", ".join(f"{min(b) / f[0][args.metric]:.2f}" for b, f in zip(bounds, floors)))
+                    print(f"{name} / exact-reference floor ({args.metric}), per seed: " +
+                          ", ".join(f"{b / f[0][args.metric]:.2f}" for b, f in zip(bound, floors)))
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 //   predict --scenario NAME|FILE      open-loop prediction of every estimator vs truth
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -162,12 +163,16 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
   std::FILE* out = args.json_path == "-" ? stderr : stdout;
   std::fprintf(out, "\nClosed-loop tracking, %s (seed %ld, plant %s): error = (tool - POI) - surgeon offset, mm\n",
                r.scenario.c_str(), r.seed, r.plant.c_str());
-  std::fprintf(out, "%-24s %-5s | %7s %7s %7s %7s | %7s %7s %7s %7s | %s\n", "method", "paper", "MAE", "ISE", "peak",
+  int width = 24;
+  for (const auto& row : r.rows) width = std::max(width, static_cast<int>(row.method.size()));
+  std::fprintf(out, "%-*s %-5s | %7s %7s %7s %7s | %7s %7s %7s %7s | %s\n", width, "method", "paper", "MAE", "ISE", "peak",
                "RMS", "MAE*", "ISE*", "peak*", "RMS*", "(* the paper's figure)");
   for (const auto& row : r.rows) {
     const PaperFigures p = row.paper.value_or(PaperFigures{NAN, NAN, NAN, NAN});
-    std::fprintf(out, "%-24s %-5s | %7.3f %7.3f %7.3f %7.3f | %s %s %s %s | %s\n", row.method.c_str(),
-                 row.exact_reference ? "floor" : row.model_oracle ? "bound" : (row.paper_method ? "yes" : "ours"),
+    std::fprintf(out, "%-*s %-5s | %7.3f %7.3f %7.3f %7.3f | %s %s %s %s | %s\n", width, row.method.c_str(),
+                 row.exact_reference ? "floor"
+                 : row.model_oracle  ? (row.oracle_knows_breathing ? "bound" : "model")
+                 : (row.paper_method ? "yes" : "ours"),
                  row.error.mae, row.error.ise,
                  row.error.peak, row.error.rms, Fig(p.mae_mm).c_str(), Fig(p.ise_mm2).c_str(), Fig(p.peak_mm).c_str(),
                  Fig(p.rms_mm).c_str(), row.paper_ref.c_str());
@@ -182,6 +187,7 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
     jr["paper_method"] = row.paper_method;
     jr["exact_reference"] = row.exact_reference;
     jr["model_oracle"] = row.model_oracle;
+    if (row.model_oracle) jr["oracle_knows_breathing"] = row.oracle_knows_breathing;
     jr["input_rms"] = row.input_rms;
     jr["saturated_steps"] = row.saturated_steps;
     if (row.paper)
@@ -263,7 +269,8 @@ int main(int argc, char** argv) {
   track->add_option("--design-plant", design_plant, "Plant file the controllers design on (e.g. written by beatsync-sysid)");
   track->add_flag("--model-oracle", model_oracle,
                   "Also run each of our rows with the model oracle's estimate: it knows the simulated heart's model, "
-                  "every R wave and the breathing, and infers only each beat's amplitude and shape (a causal bound)");
+                  "every R wave and the breathing, and infers only each beat's amplitude and shape (a causal bound); "
+                  "and with the oracle that estimates the breathing too");
   bench::ScenarioArgs image_args;
   std::string tracker_file;
   auto* image = app.add_subcommand("image", "the ultrasound POI tracker on synthetic frames vs their truth");

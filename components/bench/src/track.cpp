@@ -196,7 +196,12 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
                               1e-3 * (world.heart.PoiMm(0) + sc.surgeon.initial_offset_mm));
 
   std::unique_ptr<motion::MotionEstimator> estimator;
-  if (method.model_oracle) estimator = std::make_unique<ModelOracleEstimator>(world.heart, sc.sensor.noise_mm);
+  if (method.model_oracle) {
+    ModelOracleConfig oracle;
+    oracle.noise_mm = sc.sensor.noise_mm;
+    oracle.knows_breathing = method.oracle_knows_breathing;
+    estimator = std::make_unique<ModelOracleEstimator>(world.heart, oracle);
+  }
   else if (!method.exact_reference) estimator = motion::MakeEstimator(method.estimator);
   auto* external = dynamic_cast<motion::PipelineEstimator*>(estimator.get());
   if (external && method.estimator.pipeline.upsampling != motion::Upsampling::kExternal) external = nullptr;
@@ -292,6 +297,7 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
   row.paper_method = method.paper_method;
   row.exact_reference = method.exact_reference;
   row.model_oracle = method.model_oracle;
+  row.oracle_knows_breathing = method.oracle_knows_breathing;
   row.paper_ref = method.paper_ref;
   row.paper = method.paper;
   row.error = ComputeErrorMetrics(errors);
@@ -309,6 +315,9 @@ std::vector<TrackMethod> ModelOracleMethods(const std::vector<TrackMethod>& meth
     TrackMethod o = m;
     o.label = m.label.substr(0, m.label.find(", ")) + ", model oracle";
     o.model_oracle = true;
+    out.push_back(o);
+    o.label += ", breathing estimated";
+    o.oracle_knows_breathing = false;
     out.push_back(o);
   }
   return out;

@@ -282,6 +282,7 @@ PoiRegressor HeartSimulator::RegressorAt(double t_s) const {
   const double breathing = BreathingMm(t_s, &breath_phase);
   double phase = 0.0, gain = 0.0;
   r.motion_beat = MotionAt(t_s, breath_phase, &phase, &gain);
+  r.breathing_mm = breathing;
   if (r.motion_beat < 0) {
     r.offset_mm = scenario_.poi_offset_mm + breathing + scale_mm_ * baseline_;
     return r;

@@ -13,8 +13,11 @@ namespace {
 
 // RMS error of the oracle's estimate `lead_s` after each measurement's availability, over the
 // measurements after t0; `feed` false: it gets none (its prior alone).
-double RmsErrorAhead(const World& w, double lead_s, bool feed, double t0 = 5.0) {
-  ModelOracleEstimator oracle(w.heart, w.scenario.sensor.noise_mm);
+double RmsErrorAhead(const World& w, double lead_s, bool feed, double t0 = 5.0, bool knows_breathing = true) {
+  ModelOracleConfig config;
+  config.noise_mm = w.scenario.sensor.noise_mm;
+  config.knows_breathing = knows_breathing;
+  ModelOracleEstimator oracle(w.heart, config);
   double sum = 0;
   int n = 0;
   for (const auto& m : w.poi_measurements) {
@@ -50,15 +53,45 @@ TEST(ModelOracle, InfersTheMovingBeatFromItsSamples) {
   EXPECT_LT(now, s.sensor.noise_mm) << "better than a raw sample";
 }
 
-TEST(ModelOracle, NamesABadNoise) {
+TEST(ModelOracle, EstimatesTheBreathingFromTheSamplesWhenAsked) {
+  // Beats that do not vary: knowing the breathing, the oracle is exact; estimating it, it is
+  // off by what a quadratic through 0.05 mm samples leaves (early in a beat it has only the
+  // 0.1 s before it), far less than the breathing.
+  const sim::Scenario s = sim::LoadScenario(
+      "bebek2007-ecg", testing::ConfigDir(), {"duration_s=20", "heart.motion.amplitude_sd=0", "heart.motion.shape_sd=0"});
+  const World w(s);
+  const double estimated = RmsErrorAhead(w, 0.01, true, 5.0, false);
+  EXPECT_LT(RmsErrorAhead(w, 0.01, true, 5.0, true), 1e-9);
+  EXPECT_GT(estimated, 1e-4);
+  EXPECT_LT(estimated, 0.1);
+  EXPECT_GT(s.breathing.rms_mm, 25 * estimated);
+  // With the beats varying too, estimating the breathing costs something, not everything.
+  const sim::Scenario full = sim::LoadScenario("bebek2007-ecg", testing::ConfigDir(), {"duration_s=20"});
+  const World wf(full);
+  const double knows = RmsErrorAhead(wf, 0.01, true, 5.0, true);
+  const double estimates = RmsErrorAhead(wf, 0.01, true, 5.0, false);
+  EXPECT_GT(estimates, knows);
+  EXPECT_LT(estimates, 2 * knows);
+}
+
+TEST(ModelOracle, NamesABadConfig) {
   const sim::Scenario s = sim::LoadScenario("bebek2007-ecg", testing::ConfigDir(), {"duration_s=10"});
   const sim::HeartSimulator heart(s);
-  try {
-    ModelOracleEstimator oracle(heart, 0.0);
-    FAIL() << "a zero noise was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("noise"), std::string::npos) << e.what();
-  }
+  auto message = [&](const ModelOracleConfig& c) -> std::string {
+    try {
+      ModelOracleEstimator oracle(heart, c);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  ModelOracleConfig zero_noise;
+  zero_noise.noise_mm = 0.0;
+  EXPECT_NE(message(zero_noise).find("noise"), std::string::npos) << message(zero_noise);
+  ModelOracleConfig negative_lookback;
+  negative_lookback.breathing_lookback_s = -0.1;
+  EXPECT_NE(message(negative_lookback).find("breathing_lookback_s"), std::string::npos) << message(negative_lookback);
+  EXPECT_EQ(message(ModelOracleConfig{}), "");
 }
 
 TEST(ModelOracle, TrackRowsAreOursAgainAndLieBetweenTheFloorAndOurs) {
@@ -66,18 +99,25 @@ TEST(ModelOracle, TrackRowsAreOursAgainAndLieBetweenTheFloorAndOurs) {
   const robot::PlantConfig plant = robot::LoadPlant(s.loop.plant, testing::ConfigDir());
   const std::vector<TrackMethod> methods = TrackMethods(s, plant);
   const std::vector<TrackMethod> bounds = ModelOracleMethods(methods);
-  ASSERT_EQ(bounds.size(), 1u);
+  ASSERT_EQ(bounds.size(), 2u);
   EXPECT_EQ(bounds[0].label, "RHMPC, model oracle");
-  EXPECT_TRUE(bounds[0].model_oracle);
-  EXPECT_FALSE(bounds[0].paper_method);
-  EXPECT_FALSE(bounds[0].exact_reference);
+  EXPECT_EQ(bounds[1].label, "RHMPC, model oracle, breathing estimated");
+  EXPECT_TRUE(bounds[0].oracle_knows_breathing);
+  EXPECT_FALSE(bounds[1].oracle_knows_breathing);
+  for (const TrackMethod& b : bounds) {
+    EXPECT_TRUE(b.model_oracle);
+    EXPECT_FALSE(b.paper_method);
+    EXPECT_FALSE(b.exact_reference);
+  }
   const World w(s);
   const TrackRow floor = RunTrack(w, plant, FindTrackMethod(methods, "RHMPC, exact reference"));
   const TrackRow ours = RunTrack(w, plant, FindTrackMethod(methods, "RHMPC, ECG-template"));
   const TrackRow bound = RunTrack(w, plant, bounds[0]);
+  const TrackRow looser = RunTrack(w, plant, bounds[1]);
   EXPECT_TRUE(bound.model_oracle);
   EXPECT_GT(bound.error.mae, floor.error.mae);
-  EXPECT_LT(bound.error.mae, ours.error.mae);
+  EXPECT_GT(looser.error.mae, bound.error.mae) << "knowing less";
+  EXPECT_LT(looser.error.mae, ours.error.mae);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "beatsync/bench/model_oracle.hpp"
 #include "beatsync/bench/world.hpp"
 #include "beatsync/common/stats.hpp"
 #include "beatsync/controller/gpc.hpp"
@@ -34,6 +35,7 @@ struct TrackMethod {
   Sensing sensing = Sensing::kRegisteredPoi;
   bool exact_reference = false;   // the acausal floor: the true future POI
   bool model_oracle = false;      // the causal bound: an estimate that knows the world's model (model_oracle.hpp)
+  bool oracle_knows_breathing = true;  // ... and the breathing (false: it estimates it)
   motion::EstimatorConfig estimator;
   control::GpcConfig gpc;
   control::RhmpcConfig rhmpc;
@@ -49,6 +51,7 @@ struct TrackRow {
   bool paper_method = false;
   bool exact_reference = false;
   bool model_oracle = false;
+  bool oracle_knows_breathing = true;
   std::string paper_ref;
   std::optional<PaperFigures> paper;
   ErrorMetrics error;
@@ -70,7 +73,10 @@ struct TrackReport {
 std::vector<TrackMethod> TrackMethods(const sim::Scenario& scenario, const robot::PlantConfig& plant,
                                       const std::vector<std::string>& own_sets = {});
 
-// Each of our rows again, its estimate replaced by the model oracle ("LQ-MPC, model oracle").
+// Each of our rows again, its estimate replaced by the model oracle ("LQ-MPC, model oracle": no
+// causal estimate does better in that world), and by the model oracle that estimates the
+// breathing ("LQ-MPC, model oracle, breathing estimated": what a model-based estimate reaches
+// knowing less; not a bound).
 std::vector<TrackMethod> ModelOracleMethods(const std::vector<TrackMethod>& methods);
 
 // The method labelled `label` (e.g. "LQ-MPC, ECG-template"); throws InputError listing the

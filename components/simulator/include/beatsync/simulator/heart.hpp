@@ -51,6 +51,7 @@ struct HeartTruth {
 struct PoiRegressor {
   int motion_beat = -1;     // the beat whose motion t lies in (-1: before the first beat's motion)
   double offset_mm = 0;     // POI offset, breathing and the beat's starting level
+  double breathing_mm = 0;  // the breathing's part of offset_mm
   std::vector<double> row;  // d POI / d z, 2 H entries (empty when motion_beat is -1)
 };
 
