@@ -58,12 +58,9 @@ TEST_F(Replay, EverySampleRecordedThenReplayedAtTwiceTheSpeed) {
   EXPECT_EQ(a.lost, 0);
   {
     NodeProcess rec("beatsync-recorder", {"-o", second, "--set", "topics=[ping]"}, Env());
-    auto env = Env();
-    RealClock clock;
-    // The replay starts playing 4 s from now: time for the second recorder to match it (a new
-    // participant can take 3 s; with 2 s the first sample was once lost to a late match).
-    env.push_back({"BEATSYNC_RUN_EPOCH_NS", std::to_string(clock.SystemNowNs() + 4 * kNsPerSecond)});
-    NodeProcess replay("beatsync-replay", {"-i", first, "--topics", "ping", "--speed", "2"}, env);
+    // The replay holds its first sample until the second recorder has matched (a new
+    // participant can take 3 s; a replay that started 2 s after launch once lost its first sample).
+    NodeProcess replay("beatsync-replay", {"-i", first, "--topics", "ping", "--speed", "2", "--wait-for-readers", "1"}, Env());
     auto st = replay.WaitExit(30s);
     ASSERT_TRUE(st.has_value()) << replay.AllOutput();
     EXPECT_TRUE(st->Success()) << replay.AllOutput();
