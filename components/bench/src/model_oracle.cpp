@@ -57,7 +57,7 @@ void ModelOracleEstimator::AddMeasurement(const motion::PoiSample& sample) {
       for (Sample& s : window_) {
         if (s.beat < 0 || s.beat != previous_beat_) continue;
         const sim::PoiRegressor p = heart_.RegressorAt(s.t);
-        s.earlier_heartbeat = p.offset_mm - p.breathing_mm + AsVector(p.row).dot(previous_mean_);
+        s.known_mm = p.offset_mm - p.breathing_mm + AsVector(p.row).dot(previous_mean_);
       }
       for (Sample& s : window_) s.beat = -1;  // earlier: their heartbeat is fixed now
       // The normal equations anew: the noise against the unit prior on w, the earlier samples.
@@ -98,7 +98,7 @@ void ModelOracleEstimator::AccumulateWithBreathing(const Sample& s) {
   phi(0) = 1.0;
   phi(1) = u;
   phi(2) = u * u;
-  double target = s.y - s.earlier_heartbeat;
+  double target = s.y - s.known_mm;
   if (s.beat >= 0 && s.beat == beat_) {
     const sim::PoiRegressor r = heart_.RegressorAt(s.t);
     const Eigen::Map<const Eigen::VectorXd> h = AsVector(r.row);

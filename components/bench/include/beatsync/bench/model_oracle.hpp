@@ -54,13 +54,13 @@ class ModelOracleEstimator final : public motion::MotionEstimator {
   ModelOracleConfig config_;
   double noise_var_;
   int beat_ = -1;            // the beat whose coefficients are being inferred
-  Eigen::VectorXd mean_;     // their posterior mean
+  Eigen::VectorXd mean_;     // their posterior mean (breathing estimated: their prior mean)
   Eigen::MatrixXd covariance_;
-  // Breathing estimated: the samples fitted (t, y, their heartbeat if from an earlier beat),
-  // the quadratic's origin and coefficients.
+  // Breathing estimated: the samples fitted, the quadratic's origin and coefficients.
   struct Sample {
-    double t, y, earlier_heartbeat;
-    int beat;
+    double t, y;
+    double known_mm;  // what the fit does not estimate: the offset, and an earlier beat's heartbeat
+    int beat;         // the moving beat's index, or -1 for an earlier beat's sample
   };
   std::deque<Sample> window_;
   Eigen::VectorXd previous_mean_;  // the previous beat's posterior mean
