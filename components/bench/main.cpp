@@ -155,8 +155,8 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
   if (!design_plant.empty()) design = robot::LoadPlant(design_plant, args.config_dir);
   std::vector<TrackMethod> methods = TrackMethods(sc, plant, args.own_sets);
   if (model_oracle) {
-    const std::vector<TrackMethod> bounds = ModelOracleMethods(methods);
-    methods.insert(methods.end(), bounds.begin(), bounds.end());
+    const std::vector<TrackMethod> oracles = ModelOracleMethods(methods);
+    methods.insert(methods.end(), oracles.begin(), oracles.end());
   }
   const TrackReport r = RunTrackBench(world, plant, methods, plot_dir.empty() ? nullptr : &traces,
                                       design ? &*design : nullptr);

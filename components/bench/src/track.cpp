@@ -201,8 +201,9 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
     oracle.noise_mm = sc.sensor.noise_mm;
     oracle.knows_breathing = method.oracle_knows_breathing;
     estimator = std::make_unique<ModelOracleEstimator>(world.heart, oracle);
+  } else if (!method.exact_reference) {
+    estimator = motion::MakeEstimator(method.estimator);
   }
-  else if (!method.exact_reference) estimator = motion::MakeEstimator(method.estimator);
   auto* external = dynamic_cast<motion::PipelineEstimator*>(estimator.get());
   if (external && method.estimator.pipeline.upsampling != motion::Upsampling::kExternal) external = nullptr;
 

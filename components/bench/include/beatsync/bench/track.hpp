@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "beatsync/bench/model_oracle.hpp"
 #include "beatsync/bench/world.hpp"
 #include "beatsync/common/stats.hpp"
 #include "beatsync/controller/gpc.hpp"
