@@ -19,8 +19,10 @@ function(beatsync_add_library name)
 endfunction()
 
 # beatsync_add_executable(NAME SOURCES... [DEPS ...])
+# Its symbols are exported (-rdynamic) so that a crashing node's stack report names functions.
 function(beatsync_add_executable name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  set_target_properties(${name} PROPERTIES ENABLE_EXPORTS ON)
   target_link_libraries(${name} PRIVATE beatsync_warnings ${ARG_DEPS})
 endfunction()

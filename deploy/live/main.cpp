@@ -155,7 +155,10 @@ int Run(const LiveOptions& o) {
   for (const auto& c : report.cpu) j["cpu_percent"][c.node] = {{"mean", c.mean_percent}, {"max", c.max_percent}};
   j["nodes_died"] = died;
   j["nodes"] = nlohmann::json::array();
-  for (const auto& n : launched.nodes) j["nodes"].push_back({{"name", n.name}, {"ended", n.ended}, {"clean", n.clean}});
+  for (const auto& n : launched.nodes) {
+    j["nodes"].push_back({{"name", n.name}, {"ended", n.ended}, {"clean", n.clean}});
+    if (!n.clean) j["nodes"].back()["last_stderr"] = n.last_stderr;
+  }
   j["samples_lost"] = report.samples_lost;
   j["retracting_states"] = report.retracting_states;
   j["deadline_misses_unexplained"] = report.deadline_misses_unexplained();

@@ -47,7 +47,7 @@ nodes:
     pass_name: false
   - name: quitter
     executable: /bin/sh
-    args: ["-c", "echo about to fail; exit 7"]
+    args: ["-c", "echo about to fail; echo why it fails >&2; exit 7"]
     pass_name: false
 )");
   NodeProcess launch("beatsync-launch", {manifest, "--duration", "20"}, Env());
@@ -56,6 +56,25 @@ nodes:
   EXPECT_EQ(st->code, 1) << launch.AllOutput();
   EXPECT_TRUE(AnyLine(launch.stderr_lines(), "quitter died", "exit 7")) << launch.AllOutput();
   EXPECT_TRUE(AnyLine(launch.stdout_lines(), "[quitter] about to fail")) << launch.AllOutput();
+  // After the outcome table, each node that did not end cleanly: its last stderr lines again.
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "quitter ended exit 7; its last 1 stderr line(s)")) << launch.AllOutput();
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "launch:   [quitter] why it fails")) << launch.AllOutput();
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "sleeper ended killed by SIGTERM and wrote nothing on stderr"))
+      << launch.AllOutput();
+}
+
+// A node that crashes says so on stderr with its stack, function names included, and still
+// ends by the signal (the launcher's and the tests' verdicts rest on that).
+TEST_F(Launcher, ACrashingNodeReportsTheSignalAndItsStack) {
+  NodeProcess ping("beatsync-ping", {"sub"}, Env());
+  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(ping.process().Signal(SIGSEGV));
+  auto st = ping.WaitExit(10s);
+  ASSERT_TRUE(st.has_value()) << ping.AllOutput();
+  EXPECT_FALSE(st->exited) << st->Describe();
+  EXPECT_EQ(st->signal, SIGSEGV) << st->Describe();
+  EXPECT_TRUE(AnyLine(ping.stderr_lines(), "SIGSEGV; stack")) << ping.AllOutput();
+  EXPECT_TRUE(AnyLine(ping.stderr_lines(), "beatsync-ping(main+")) << ping.AllOutput();
 }
 
 TEST_F(Launcher, SigtermStopsEveryNode) {

@@ -1,13 +1,16 @@
 #include "beatsync/common/node.hpp"
 
+#include <execinfo.h>
 #include <pthread.h>
 #include <sched.h>
+#include <unistd.h>
 #include <malloc.h>
 #include <sys/mman.h>
 
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <thread>
@@ -28,6 +31,40 @@ std::string EnvOr(const char* name, const std::string& fallback) {
 
 volatile std::sig_atomic_t g_shutdown = 0;
 extern "C" void OnSignal(int) { g_shutdown = 1; }
+
+// What a node that crashes says last: the signal and the stack, on stderr, with only
+// async-signal-safe calls; then the default action (the exit status still names the signal).
+char g_fatal_prefix[96] = "node";
+extern "C" void OnFatalSignal(int sig) {
+  const char* what = sig == SIGSEGV ? "SIGSEGV" : sig == SIGABRT ? "SIGABRT" : sig == SIGBUS ? "SIGBUS"
+                   : sig == SIGFPE  ? "SIGFPE"  : sig == SIGILL  ? "SIGILL"  : "fatal signal";
+  auto put = [](const char* s) { (void)!write(STDERR_FILENO, s, std::strlen(s)); };
+  put(g_fatal_prefix);
+  put(": ");
+  put(what);
+  put("; stack (resolve with addr2line -Cfe on this build):\n");
+  void* frames[64];
+  backtrace_symbols_fd(frames, backtrace(frames, 64), STDERR_FILENO);
+  std::signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+void InstallFatalSignalReport(const std::string& name) {
+  std::snprintf(g_fatal_prefix, sizeof g_fatal_prefix, "%s (pid %d)", name.c_str(), static_cast<int>(getpid()));
+  void* warm[1];
+  backtrace(warm, 1);  // the first call loads libgcc; not inside a signal handler
+  // The main thread's handler runs on a stack of its own, so that an overflow there is reported too.
+  static char alt_stack[64 * 1024];
+  stack_t ss{};
+  ss.ss_sp = alt_stack;
+  ss.ss_size = sizeof alt_stack;
+  sigaltstack(&ss, nullptr);
+  struct sigaction sa {};
+  sa.sa_handler = OnFatalSignal;
+  sa.sa_flags = SA_ONSTACK | SA_RESETHAND;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGSEGV, SIGABRT, SIGBUS, SIGFPE, SIGILL}) sigaction(sig, &sa, nullptr);
+}
 }  // namespace
 
 std::string DefaultConfigDir() { return EnvOr("BEATSYNC_CONFIG_DIR", BEATSYNC_DEFAULT_CONFIG_DIR); }
@@ -70,6 +107,7 @@ void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& defa
 void StartNode(const NodeOptions& options) {
   InitLogging(options.name, options.log_level);
   Shutdown::Install();
+  InstallFatalSignalReport(options.name);
   if (options.rt_priority <= 0) return;
   // Locked memory: no page fault in the loop. Then FIFO scheduling, inherited by every thread
   // created from here on (Fast DDS's included), so a DDS thread holding a shared-memory port is

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -23,13 +24,22 @@ struct Running {
   std::unique_ptr<ChildProcess> process;
   std::optional<ExitStatus> status;
   bool died = false;  // ended before the launcher asked it to stop
+  // Its newest stderr lines, repeated after the outcome table if it did not end cleanly: a
+  // crash's own message (an assertion, an uncaught exception) is otherwise lost among the
+  // other nodes' output.
+  std::deque<std::string> last_stderr;
 };
+
+constexpr std::size_t kLastStderrLines = 20;
 
 void Forward(Running& r, std::chrono::milliseconds timeout) {
   for (auto& [is_err, line] : r.process->ReadLines(timeout)) {
     std::FILE* out = is_err ? stderr : stdout;
     std::fprintf(out, "[%s] %s\n", r.entry->name.c_str(), line.c_str());
     std::fflush(out);
+    if (!is_err) continue;
+    r.last_stderr.push_back(line);
+    if (r.last_stderr.size() > kLastStderrLines) r.last_stderr.pop_front();
   }
 }
 
@@ -156,7 +166,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
       const std::int64_t until = clock.SteadyNowNs() + SecondsToNs(n->start_delay_s);
       while (!Shutdown::Requested() && clock.SteadyNowNs() < until) PumpOutput(nodes, std::chrono::milliseconds(20));
     }
-    Running r{n, ChildProcess::Spawn(spawn[i]), std::nullopt, false};
+    Running r{n, ChildProcess::Spawn(spawn[i]), std::nullopt, false, {}};
     Report("launch: started %s (pid %d)\n", n->name.c_str(), static_cast<int>(r.process->pid()));
     nodes.push_back(std::move(r));
   }
@@ -207,11 +217,22 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
     o.died = r.died;
     o.clean = !r.died && r.status && r.status->Success();
     o.ended = r.status ? r.status->Describe() : "?";
+    if (!o.clean) o.last_stderr.assign(r.last_stderr.begin(), r.last_stderr.end());
     if (r.status && !r.status->exited && r.status->signal == SIGKILL) killed_any = true;
     if (!o.clean && !r.died && r.entry->required) failed = true;
     std::fprintf(stderr, "launch: %-28s %-8d %s%s\n", o.name.c_str(), o.pid, o.ended.c_str(),
                  r.died ? " (died while running)" : "");
     result.nodes.push_back(o);
+  }
+  for (const NodeOutcome& o : result.nodes) {
+    if (o.clean) continue;
+    if (o.last_stderr.empty()) {
+      std::fprintf(stderr, "launch: %s ended %s and wrote nothing on stderr\n", o.name.c_str(), o.ended.c_str());
+      continue;
+    }
+    std::fprintf(stderr, "launch: %s ended %s; its last %zu stderr line(s):\n", o.name.c_str(), o.ended.c_str(),
+                 o.last_stderr.size());
+    for (const auto& line : o.last_stderr) std::fprintf(stderr, "launch:   [%s] %s\n", o.name.c_str(), line.c_str());
   }
   if (killed_any) {
     // A SIGKILLed Fast DDS process leaves its shared-memory segments behind.

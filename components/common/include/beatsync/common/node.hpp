@@ -41,7 +41,8 @@ void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& defa
 int DefaultDomain();
 
 // What every node does first, after parsing its command line and before it creates its
-// participant or any thread: logging, SIGINT/SIGTERM handling, and with --rt-priority N > 0
+// participant or any thread: logging, SIGINT/SIGTERM handling, a fatal signal's report (the
+// signal and the stack on stderr, then the default action), and with --rt-priority N > 0
 // real-time scheduling (SCHED_FIFO at N, memory locked) that every thread it starts inherits.
 // Without the privilege for that it warns and runs with normal scheduling.
 void StartNode(const NodeOptions& options);

@@ -27,6 +27,7 @@ struct NodeOutcome {
   bool died = false;          // ended before it was asked to stop
   bool clean = false;         // stopped when asked, exit code 0
   std::string ended;          // how it ended, e.g. "exit 0", "signal 9"
+  std::vector<std::string> last_stderr;  // if not clean: its newest stderr lines (a crash's message)
 };
 
 struct LaunchResult {
