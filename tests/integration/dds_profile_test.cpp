@@ -16,6 +16,7 @@
 #include "beatsync/common/dds/participant.hpp"
 #include "beatsync/common/dds/reader.hpp"
 #include "beatsync/common/dds/writer.hpp"
+#include "beatsync/common/node.hpp"
 #include "beatsync/idl/DiagnosticsPubSubTypes.h"
 #include "beatsync/idl/EcgPubSubTypes.h"
 #include "beatsync/idl/ImagingPubSubTypes.h"
@@ -218,6 +219,39 @@ TEST(DdsProfile, SampleAndEventsFlowInProcess) {
   bool deadline = false;
   for (const auto& e : events.Drain()) deadline = deadline || e.kind == StreamEventKind::kDeadlineMissed;
   EXPECT_TRUE(deadline);
+}
+
+// A node's sample handler that throws (a tracker's OpenCV assertion, say) does not take the
+// process down inside Fast DDS: the node is told to stop, with exit code 1, and the reader
+// and its participant still close cleanly.
+TEST(DdsProfile, AHandlerThatThrowsStopsTheNodeWithExitCodeOne) {
+  RealClock clock;
+  ASSERT_FALSE(Shutdown::Requested());
+  auto p = Participant::Create(SingleHost(kDomainQos, "throws"));
+  std::atomic<int> calls{0};
+  ReaderOptions<idl::PingPubSubType> ro;
+  ro.on_sample = [&](const idl::Ping&, const ReceiveInfo&) {
+    ++calls;
+    throw std::runtime_error("frame 7: ROI outside the image");
+  };
+  {
+    Reader<idl::PingPubSubType> reader(*p, "ping", ro);
+    Writer<idl::PingPubSubType> writer(*p, "ping", clock, {"throws.writer", "", {}});
+    for (int i = 0; i < 200 && reader.matched() == 0; ++i) std::this_thread::sleep_for(10ms);
+    ASSERT_EQ(reader.matched(), 1);
+    idl::Ping s;
+    for (int i = 0; i < 3; ++i) {
+      s.header().stamp_acquired_ns(clock.SystemNowNs());
+      ASSERT_TRUE(writer.Write(s));
+      std::this_thread::sleep_for(5ms);
+    }
+    for (int i = 0; i < 100 && calls < 3; ++i) std::this_thread::sleep_for(10ms);
+    EXPECT_EQ(calls.load(), 3);  // every sample still reached the handler
+  }
+  EXPECT_TRUE(Shutdown::Requested());
+  EXPECT_TRUE(Shutdown::Failed());
+  CLI::App app;
+  EXPECT_EQ(RunProgram("throws", app, [] { return 0; }), 1);
 }
 
 }  // namespace

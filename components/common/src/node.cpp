@@ -7,6 +7,7 @@
 #include <malloc.h>
 #include <sys/mman.h>
 
+#include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -30,6 +31,7 @@ std::string EnvOr(const char* name, const std::string& fallback) {
 }
 
 volatile std::sig_atomic_t g_shutdown = 0;
+std::atomic<bool> g_failed{false};
 extern "C" void OnSignal(int) { g_shutdown = 1; }
 
 // What a node that crashes says last: the signal and the stack, on stderr, with only
@@ -154,7 +156,12 @@ ScopedFifoPriority::~ScopedFifoPriority() {
 
 int RunProgram(const std::string& name, CLI::App& app, const std::function<int()>& body) {
   try {
-    return body();
+    const int rc = body();
+    if (Shutdown::Failed() && rc == 0) {
+      std::cerr << name << ": error: stopped after a failure reported above" << std::endl;
+      return 1;
+    }
+    return rc;
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const config::ConfigError& e) {
@@ -183,6 +190,13 @@ void Shutdown::Install() {
 bool Shutdown::Requested() { return g_shutdown != 0; }
 
 void Shutdown::Request() { g_shutdown = 1; }
+
+void Shutdown::RequestAfterFailure() {
+  g_failed = true;
+  g_shutdown = 1;
+}
+
+bool Shutdown::Failed() { return g_failed.load(); }
 
 bool Shutdown::WaitFor(std::chrono::nanoseconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;

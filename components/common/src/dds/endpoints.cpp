@@ -1,13 +1,37 @@
 #include <fastdds/dds/core/status/StatusMask.hpp>
 
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/reader.hpp"
 #include "beatsync/common/dds/writer.hpp"
+#include "beatsync/common/node.hpp"
 
 namespace beatsync::dds::detail {
 
 namespace {
 std::int64_t SteadyNow() { return RealClock().SteadyNowNs(); }
+
+// Runs a node's callback on Fast DDS's thread. An exception must not escape into Fast DDS
+// (std::terminate: an abort that leaves the shared-memory segments behind and says little):
+// it is reported with its topic, and the node stops with exit code 1.
+std::atomic<int> g_callback_failures_reported{0};
+
+template <typename F>
+void Guarded(const std::string& topic, const char* callback, F&& f) {
+  std::atomic<int>& reported = g_callback_failures_reported;
+  try {
+    f();
+    return;
+  } catch (const std::exception& e) {
+    if (reported++ < 5) spdlog::critical("topic '{}': {} threw: {}; stopping", topic, callback, e.what());
+  } catch (...) {
+    if (reported++ < 5) spdlog::critical("topic '{}': {} threw a non-standard exception; stopping", topic, callback);
+  }
+  Shutdown::RequestAfterFailure();
+}
 }  // namespace
 
 std::int64_t ToNs(const eprosima::fastrtps::rtps::Time_t& t) {
@@ -41,7 +65,7 @@ void WriterEventListener::Emit(StreamEvent e) {
   e.on_reader = false;
   e.steady_ns = SteadyNow();
   e.matched_count = matched.load();
-  if (cb_) cb_(e);
+  if (cb_) Guarded(topic_, "the writer's event handler", [&] { cb_(e); });
 }
 
 void WriterEventListener::on_publication_matched(eprosima::fastdds::dds::DataWriter*,
@@ -87,11 +111,11 @@ void ReaderEventListener::Emit(StreamEvent e) {
   e.steady_ns = SteadyNow();
   e.matched_count = matched.load();
   e.alive_count = alive.load();
-  if (cb_) cb_(e);
+  if (cb_) Guarded(topic_, "the reader's event handler", [&] { cb_(e); });
 }
 
 void ReaderEventListener::on_data_available(eprosima::fastdds::dds::DataReader* reader) {
-  if (on_data_) on_data_(reader);
+  if (on_data_) Guarded(topic_, "the sample handler", [&] { on_data_(reader); });
 }
 
 void ReaderEventListener::on_subscription_matched(eprosima::fastdds::dds::DataReader*,

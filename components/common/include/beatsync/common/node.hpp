@@ -85,7 +85,8 @@ bool PrintConfigIfAsked(const NodeOptions& options, const T& value) {
 
 // Runs main's body (which parses `app`'s command line) and turns InputError (ConfigError,
 // DdsError, ...), CLI11 errors and any std::exception into one line on stderr: exit code 2 for
-// bad input, 1 for a failure at run time. --help prints the usage and exits 0.
+// bad input, 1 for a failure at run time (also after Shutdown::RequestAfterFailure). --help
+// prints the usage and exits 0.
 int RunProgram(const std::string& name, CLI::App& app, const std::function<int()>& body);
 
 // SIGINT/SIGTERM handling for a node's main loop.
@@ -95,6 +96,10 @@ class Shutdown {
   static void Install();
   static bool Requested();
   static void Request();
+  // A failure off the main thread (a DDS callback that threw): requests the shutdown, and
+  // RunProgram then exits 1 however the body returned. The caller has said what failed.
+  static void RequestAfterFailure();
+  static bool Failed();
   // Waits up to `timeout` for a request; true if one arrived.
   static bool WaitFor(std::chrono::nanoseconds timeout);
 };
