@@ -167,9 +167,10 @@ int RunDatabase(const std::string& db, const std::string& list, int lead, int se
   return 0;
 }
 
-int RunSynthetic(const std::string& config_dir, const std::vector<double>& noise_levels, double rate, std::int64_t seeds) {
-  std::printf("P and T waves on the simulated ECG (%g Hz, 60 s per seed, %lld seeds, bowthorpe2016-us heart)\n", rate,
-              static_cast<long long>(seeds));
+int RunSynthetic(const std::string& config_dir, const std::string& scenario, const std::vector<double>& noise_levels,
+                 double rate, std::int64_t seeds, const DetectorOptions& options) {
+  std::printf("P and T waves on the simulated ECG (%g Hz, 60 s per seed, %lld seeds, %s heart)\n", rate,
+              static_cast<long long>(seeds), scenario.c_str());
   std::printf("%-9s | %-34s | %-34s | %-20s\n", "noise mV", "P: Se %, error mean +- sd ms", "T: Se %, error mean +- sd ms",
               "QRS: Se %, +P %");
   for (double noise : noise_levels) {
@@ -177,11 +178,11 @@ int RunSynthetic(const std::string& config_dir, const std::vector<double>& noise
     BeatScore q;
     for (std::int64_t seed = 1; seed <= seeds; ++seed) {
       const sim::Scenario sc = sim::LoadScenario(
-          "bowthorpe2016-us", config_dir,
+          scenario, config_dir,
           {"ecg.noise_mv=" + std::to_string(noise), "ecg.sample_rate_hz=" + std::to_string(rate), "duration_s=60"}, seed);
       sim::HeartSimulator heart(sc);
       sim::EcgSynthesizer ecg(sc, heart);
-      EcgDetector det(rate);
+      EcgDetector det(rate, options);
       std::vector<EcgWaveEvent> waves;
       const auto x = ecg.Next(static_cast<std::size_t>(60 * rate));
       det.Push(x.data(), x.size(), 0.0, &waves);
@@ -241,18 +242,22 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_path, "Write the scores as JSON (- for stdout)");
   app.add_option("--set", sets, "Override one detector option: key=value (repeatable), e.g. threshold_fraction=0.25");
   app.add_flag("--errors", list_errors, "JSON: list each record's missed beats (fn_s) and false detections (fp_s)");
-  app.add_flag("--synthetic", synthetic, "Score P and T waves on the simulated ECG instead");
-  app.add_option("--noise", noise, "Synthetic: noise levels, mV")->capture_default_str();
-  app.add_option("--rate", rate, "Synthetic: sampling rate, Hz")->capture_default_str();
-  app.add_option("--seeds", seeds, "Synthetic: seeds per noise level")->capture_default_str();
+  auto* synthetic_flag = app.add_flag("--synthetic", synthetic, "Score P and T waves on the simulated ECG instead");
+  app.add_option("--noise", noise, "Synthetic: noise levels, mV")->capture_default_str()->needs(synthetic_flag);
+  app.add_option("--rate", rate, "Synthetic: sampling rate, Hz")->capture_default_str()->needs(synthetic_flag);
+  app.add_option("--seeds", seeds, "Synthetic: seeds per noise level")->capture_default_str()->needs(synthetic_flag);
+  std::string scenario = "bowthorpe2016-us";
+  app.add_option("--scenario", scenario, "Synthetic: the scenario whose heart beats (name or YAML file)")
+      ->capture_default_str()
+      ->needs(synthetic_flag);
   app.add_option("--config-dir", config_dir, "Root of config/")->capture_default_str();
   return RunProgram("beatsync-ecg-eval", app, [&] {
     app.parse(argc, argv);
-    if (synthetic) return ecg::RunSynthetic(config_dir, noise, rate, seeds);
+    ecg::DetectorOptions options;
+    for (const auto& a : sets) config::ApplyOverride(options, a);
+    if (synthetic) return ecg::RunSynthetic(config_dir, scenario, noise, rate, seeds, options);
     if (db.empty()) throw InputError("give --db DIR (or --synthetic)");
     try {
-      ecg::DetectorOptions options;
-      for (const auto& a : sets) config::ApplyOverride(options, a);
       ecg::TwoLeadOptions two_lead;
       for (const auto& a : two_lead_sets) config::ApplyOverride(two_lead, a, "--two-lead-set");
       int second = -1;

@@ -315,6 +315,7 @@ void EcgDetector::AcceptQrs(const Pair& p, double now, bool searchback, std::vec
     const double rr = rr_s_ > 0 ? rr_s_ : 0.8;
     t_window_end_ = t_r + 0.1 + 0.35 * std::sqrt(rr);
     t_best_.reset();
+    t_wave_end_ = -1;
     p_window_start_ = t_window_end_;
     p_window_end_ = t_r + rr - 0.06;
     p_found_ = false;
@@ -370,6 +371,10 @@ void EcgDetector::DetectPT(const Maximum& m) {
   const Maximum* partner = nullptr;
   for (const Maximum& a : pt_window_) {
     if (a.value * m.value >= 0 || m.t - a.t > kPtPairWindowS) continue;
+    // A P wave's edges both come after the T wave: at a fast rate the T window ends close to
+    // the P wave, and the T wave's falling edge with the P wave's rising one is a pair too
+    // (65 ms early at 120 bpm).
+    if (in_p && a.t <= (t_wave_end_ > 0 ? t_wave_end_ : p_window_start_)) continue;
     if (!partner || std::fabs(a.value) > std::fabs(partner->value)) partner = &a;
   }
   if (partner) {
@@ -403,6 +408,7 @@ void EcgDetector::CloseTWindow(double /*now*/, std::vector<EcgWaveEvent>* out) {
   if (t_best_ && t_best_strength_ >= options_.pt_threshold_fraction * t_level_) {
     t_level_ += options_.level_adaptation * (t_best_strength_ - t_level_);
     out->push_back({EcgWaveKind::kT, ZeroCrossingTime(*t_best_, kQrsScale), current_input_t_, rr_s_, t_best_strength_});
+    t_wave_end_ = t_best_->b.t;
   }
   t_best_.reset();
   t_window_end_ = -1;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "beatsync/simulator/ecg.hpp"
 #include "test_support.hpp"
@@ -15,8 +16,9 @@ struct Score {
   double mean_err_ms = 0, mean_latency_ms = 0;
 };
 
-Score Detect(double rate_hz, double noise_mv, EcgWaveKind kind, std::int64_t seed = 1) {
-  sim::Scenario s = sim::LoadScenario("bowthorpe2016-us", testing::ConfigDir(),
+Score Detect(double rate_hz, double noise_mv, EcgWaveKind kind, std::int64_t seed = 1,
+             const std::string& scenario = "bowthorpe2016-us") {
+  sim::Scenario s = sim::LoadScenario(scenario, testing::ConfigDir(),
                                       {"ecg.sample_rate_hz=" + std::to_string(rate_hz),
                                        "ecg.noise_mv=" + std::to_string(noise_mv), "duration_s=40"},
                                       seed);
@@ -71,6 +73,18 @@ TEST(Detector, FindsTAndPWaves) {
   const Score p = Detect(360, 0.015, EcgWaveKind::kP);
   EXPECT_GE(p.matched, 0.9 * p.truth);
   EXPECT_LT(std::fabs(p.mean_err_ms), 15.0);
+}
+
+// At 120 bpm the T wave ends close to the next P wave. The P wave is its own pair of maxima,
+// not the T wave's falling edge with the P wave's rising one (that pair is 65 ms early).
+TEST(Detector, TimesPWavesAtAFastHeartRate) {
+  const Score p = Detect(360, 0.015, EcgWaveKind::kP, 1, "bebek2007-ecg");
+  EXPECT_GT(p.truth, 60);
+  EXPECT_GE(p.matched, 0.95 * p.truth);
+  EXPECT_LE(p.detected, p.matched + 1) << "P waves reported where there is none";
+  EXPECT_LT(std::fabs(p.mean_err_ms), 5.0);
+  const Score t = Detect(360, 0.015, EcgWaveKind::kT, 1, "bebek2007-ecg");
+  EXPECT_GE(t.matched, 0.98 * t.truth);
 }
 
 TEST(Detector, SurvivesNoise) {

@@ -144,6 +144,7 @@ class EcgDetector {
   std::optional<Pair> t_best_;
   double t_window_end_ = -1;
   double p_window_start_ = -1, p_window_end_ = -1;
+  double t_wave_end_ = -1;  // the reported T wave's later maximum (-1: none since the last QRS)
   bool p_found_ = false;
   double t_level_ = 0, p_level_ = 0;
   double t_best_strength_ = 0;
