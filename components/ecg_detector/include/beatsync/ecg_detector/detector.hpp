@@ -17,7 +17,9 @@
 //      large and clearly steeper than the QRS just reported revises it (that was a P wave):
 //      it is reported with revises_previous, and consumers drop the previous QRS;
 //   4. T: the largest W_{2^4} pair in a window after the QRS that scales with sqrt(RR);
-//      P: a W_{2^4} pair in the window before the expected next QRS.
+//      P: the largest W_{2^4} pair in the window from there to 60 ms before the expected
+//      next QRS, both of its maxima after the T wave's (else the T wave's falling edge with
+//      the P wave's rising one is a pair: 65 ms early on the simulated heart at 120 bpm).
 // Every wave carries its estimated time and the time it was decided.
 #pragma once
 
