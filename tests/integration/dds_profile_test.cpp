@@ -188,6 +188,21 @@ TEST(DdsProfile, MissingProfilesAreClearErrors) {
   EXPECT_THROW(Participant::Create(nodir), DdsError);
 }
 
+// The reader's matched count after up to 2 s for a writer to match.
+int MatchedAfterWaiting(const Reader<idl::PingPubSubType>& reader) {
+  for (int i = 0; i < 200 && reader.matched() == 0; ++i) std::this_thread::sleep_for(10ms);
+  return reader.matched();
+}
+
+// Writes `count` pings 5 ms apart, each stamped now; `last` is the last one as written.
+void WritePings(Writer<idl::PingPubSubType>& writer, RealClock& clock, int count, idl::Ping* last) {
+  for (int i = 0; i < count; ++i) {
+    last->header().stamp_acquired_ns(clock.SystemNowNs());
+    ASSERT_TRUE(writer.Write(*last));
+    std::this_thread::sleep_for(5ms);
+  }
+}
+
 TEST(DdsProfile, SampleAndEventsFlowInProcess) {
   RealClock clock;
   auto p = Participant::Create(SingleHost(kDomainQos, "flow"));
@@ -202,14 +217,9 @@ TEST(DdsProfile, SampleAndEventsFlowInProcess) {
   ro.on_event = events.Callback();
   Reader<idl::PingPubSubType> reader(*p, "ping", ro);
   Writer<idl::PingPubSubType> writer(*p, "ping", clock, {"flow.writer", "", {}});
-  for (int i = 0; i < 200 && reader.matched() == 0; ++i) std::this_thread::sleep_for(10ms);
-  ASSERT_EQ(reader.matched(), 1);
+  ASSERT_EQ(MatchedAfterWaiting(reader), 1);
   idl::Ping s;
-  for (int i = 0; i < 10; ++i) {
-    s.header().stamp_acquired_ns(clock.SystemNowNs());
-    ASSERT_TRUE(writer.Write(s));
-    std::this_thread::sleep_for(5ms);
-  }
+  ASSERT_NO_FATAL_FAILURE(WritePings(writer, clock, 10, &s));
   for (int i = 0; i < 100 && got < 10; ++i) std::this_thread::sleep_for(10ms);
   EXPECT_EQ(got.load(), 10);
   EXPECT_EQ(last_seq.load(), 9u);
@@ -237,14 +247,9 @@ TEST(DdsProfile, AHandlerThatThrowsStopsTheNodeWithExitCodeOne) {
   {
     Reader<idl::PingPubSubType> reader(*p, "ping", ro);
     Writer<idl::PingPubSubType> writer(*p, "ping", clock, {"throws.writer", "", {}});
-    for (int i = 0; i < 200 && reader.matched() == 0; ++i) std::this_thread::sleep_for(10ms);
-    ASSERT_EQ(reader.matched(), 1);
+    ASSERT_EQ(MatchedAfterWaiting(reader), 1);
     idl::Ping s;
-    for (int i = 0; i < 3; ++i) {
-      s.header().stamp_acquired_ns(clock.SystemNowNs());
-      ASSERT_TRUE(writer.Write(s));
-      std::this_thread::sleep_for(5ms);
-    }
+    ASSERT_NO_FATAL_FAILURE(WritePings(writer, clock, 3, &s));
     for (int i = 0; i < 100 && calls < 3; ++i) std::this_thread::sleep_for(10ms);
     EXPECT_EQ(calls.load(), 3);  // every sample still reached the handler
   }

@@ -47,8 +47,7 @@ extern "C" void OnFatalSignal(int sig) {
   put("; stack (resolve with addr2line -Cfe on this build):\n");
   void* frames[64];
   backtrace_symbols_fd(frames, backtrace(frames, 64), STDERR_FILENO);
-  std::signal(sig, SIG_DFL);
-  raise(sig);
+  raise(sig);  // SA_RESETHAND restored the default action
 }
 
 void InstallFatalSignalReport(const std::string& name) {
