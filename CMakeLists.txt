@@ -30,6 +30,7 @@ find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio imgcodecs)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # Where nodes and tools find config/ when BEATSYNC_CONFIG_DIR is not set.

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "beatsync/imaging/tracker.hpp"
+#include "beatsync/simulator/ultrasound.hpp"
 
 namespace {
 

@@ -1,5 +1,8 @@
 #include "live_latency.hpp"
 
+#include "beatsync/bench/simulated_site.hpp"
+#include "beatsync/system/system.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -54,6 +57,7 @@ int RunLiveLatency(const LiveLatencyArgs& a) {
   //    same load, same priority as the controllers.
   {
     const sim::Scenario sc = sim::LoadScenario("bowthorpe2016-us", DefaultConfigDir());
+    const system::SystemConfig sys = system::LoadSystem(sc.system, DefaultConfigDir());
     launch::Manifest m = SingleHost();
     const std::string pingpong_json = fs::absolute(a.output_dir + "/pingpong.json").string();
     launch::NodeEntry echo;
@@ -69,12 +73,14 @@ int RunLiveLatency(const LiveLatencyArgs& a) {
     launch::LaunchOptions lo;
     lo.duration_s = a.duration_s;
     const std::string rec = fs::absolute(a.output_dir + "/chain.sqlite").string();
-    lo.vars = {{"RECORDING", rec}, {"SIM_DURATION", std::to_string(static_cast<int>(a.duration_s + 15))}};
+    lo.vars = SimulatedSiteVars(sc, DefaultConfigDir(), "", a.output_dir + "/chain");
+    lo.vars["RECORDING"] = rec;
+    lo.vars["SIM_DURATION"] = std::to_string(static_cast<int>(a.duration_s + 15));
     std::fprintf(stderr, "live-latency: the chain (bowthorpe2016-us) with a ping-pong pair, %.0f s\n", a.duration_s);
     const auto launched = launch::RunManifest(m, lo);
     if (launched.exit_code != 0) throw std::runtime_error("the chain run failed (a node died); see its output above");
     recorder::ReportOptions ro;
-    ro.tracking_start_s = sc.loop.tracking_start_s;
+    ro.tracking_start_s = sys.loop.tracking_start_s;
     ro.end_s = a.duration_s;
     const auto report = recorder::AnalyseRecording(rec, ro);
     std::ifstream pp(pingpong_json);
@@ -102,22 +108,27 @@ int RunLiveLatency(const LiveLatencyArgs& a) {
   //    model), the rates the loop does not need at 2 kHz lowered.
   if (a.loop_duration_s > 0) {
     const sim::Scenario sc = sim::LoadScenario("bebek2007-ecg", DefaultConfigDir());
+    const system::SystemConfig sys = system::LoadSystem(sc.system, DefaultConfigDir());
     launch::Manifest m = SingleHost();
     launch::LaunchOptions lo;
     lo.duration_s = a.loop_duration_s;
     const std::string rec = fs::absolute(a.output_dir + "/loop-2khz.sqlite").string();
-    lo.vars = {{"RECORDING", rec}, {"SCENARIO", "bebek2007-ecg"}, {"METHOD", "RHMPC, ECG-template"}, {"POI_SOURCE", "direct"},
-               {"TRUTH_RATE_HZ", "1000"}, {"PREDICTION_RATE_HZ", "500"}, {"SURGEON_RATE_HZ", "100"},
-               {"SIM_DURATION", std::to_string(static_cast<int>(a.loop_duration_s + 15))}};
+    lo.vars = SimulatedSiteVars(sc, DefaultConfigDir(), "", a.output_dir + "/loop-2khz");
+    lo.vars.insert_or_assign("RECORDING", rec);
+    lo.vars.insert_or_assign("POI_SOURCE", "direct");
+    lo.vars.insert_or_assign("TRUTH_RATE_HZ", "1000");
+    lo.vars.insert_or_assign("PREDICTION_RATE_HZ", "500");
+    lo.vars.insert_or_assign("SURGEON_RATE_HZ", "100");
+    lo.vars.insert_or_assign("SIM_DURATION", std::to_string(static_cast<int>(a.loop_duration_s + 15)));
     std::fprintf(stderr, "live-latency: the 2 kHz loop (bebek2007-ecg), %.0f s\n", a.loop_duration_s);
     const auto launched = launch::RunManifest(m, lo);
     recorder::ReportOptions ro;
-    ro.tracking_start_s = sc.loop.tracking_start_s;
+    ro.tracking_start_s = sys.loop.tracking_start_s;
     ro.end_s = a.loop_duration_s;
     const auto report = recorder::AnalyseRecording(rec, ro);
     std::int64_t ticks = 0;
-    const Summary jitter = LoopJitter(rec, report.epoch_ns, sc.loop.control_rate_hz, &ticks);
-    const double expected = (report.last_s - std::max(0.0, report.first_s)) * sc.loop.control_rate_hz;
+    const Summary jitter = LoopJitter(rec, report.epoch_ns, sys.loop.control_rate_hz, &ticks);
+    const double expected = (report.last_s - std::max(0.0, report.first_s)) * sys.loop.control_rate_hz;
     std::printf("\n2 kHz loop, bebek2007-ecg, %.0f s: robot ticks %lld of %.0f (%.1f %%); tick lateness p50 %.0f us, p99 %.0f us, max %.0f us\n",
                 a.loop_duration_s, static_cast<long long>(ticks), expected, 100.0 * static_cast<double>(ticks) / std::max(expected, 1.0),
                 jitter.p50, jitter.p99, jitter.max);

@@ -30,6 +30,7 @@ struct ScenarioArgs {
   std::string config_dir = DefaultConfigDir();
   std::string json_path;
   std::vector<std::string> own_sets;  // overrides of our estimator's config (predict, track)
+  std::vector<std::string> system_sets;  // overrides of the scenario's system (loop, sensor timing)
 
   void AddOwnSet(CLI::App* cmd) {
     cmd->add_option("--own-set", own_sets,
@@ -43,6 +44,8 @@ struct ScenarioArgs {
     else
       cmd->add_option("--scenario", scenario, "Scenario name (config/scenarios/NAME.yaml) or YAML file")->required();
     cmd->add_option("--set", sets, "Override one scenario field: path.to.field=value (repeatable)");
+    cmd->add_option("--system-set", system_sets,
+                    "Override one field of the scenario's system: path.to.field=value, e.g. loop.horizon_steps=10 (repeatable)");
     cmd->add_option("--seed", seed, "Random seed (overrides the scenario's)")->check(CLI::NonNegativeNumber);
     cmd->add_option("--duration", duration_s, "Simulated duration, s (overrides the scenario's)")
         ->check(CLI::PositiveNumber);
@@ -53,6 +56,7 @@ struct ScenarioArgs {
     if (duration_s > 0) all.push_back("duration_s=" + std::to_string(duration_s));
     return sim::LoadScenario(scenario, config_dir, all, seed);
   }
+  World LoadWorld() const { return bench::LoadWorld(Load(), config_dir, system_sets); }
 };
 
 void WriteJson(const std::string& path, const nlohmann::json& j) {
@@ -71,17 +75,17 @@ nlohmann::json MetricsJson(const ErrorMetrics& m) {
 }
 
 int RunPredict(const ScenarioArgs& args) {
-  const sim::Scenario sc = args.Load();
+  const World world = args.LoadWorld();
+  const sim::Scenario& sc = world.scenario;
   std::fprintf(stderr, "predict: %s seed %lld, %.0f s simulated\n", sc.name.c_str(), static_cast<long long>(sc.seed),
                sc.duration_s);
-  const World world(sc);
-  const PredictReport r = RunPredictBench(world, PredictionMethods(sc, args.own_sets));
+  const PredictReport r = RunPredictBench(world, PredictionMethods(world, OwnMethods(world, args.config_dir), args.own_sets));
   const bool to_stdout = args.json_path == "-";
   std::FILE* out = to_stdout ? stderr : stdout;
   std::fprintf(out, "\nOpen-loop prediction, %s (seed %ld): error of the POI estimate vs truth, mm\n", r.scenario.c_str(),
                r.seed);
   std::fprintf(out, "estimate made now, from data available now; and at the horizon (%d steps of %.4g s)\n",
-               sc.loop.horizon_steps, 1.0 / sc.loop.control_rate_hz);
+               world.system.loop.horizon_steps, 1.0 / world.system.loop.control_rate_hz);
   std::fprintf(out, "%-14s %-6s | %8s %8s %8s %8s | %8s %8s\n", "method", "paper", "MAE", "ISE", "peak", "RMS", "MAE@H",
                "RMS@H");
   for (const auto& row : r.rows)
@@ -144,16 +148,16 @@ void WritePlots(const std::string& dir, const TrackReport& r, const std::vector<
 
 int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const std::string& plant_override,
                     const std::string& design_plant, bool model_oracle) {
-  const sim::Scenario sc = args.Load();
+  const World world = args.LoadWorld();
+  const sim::Scenario& sc = world.scenario;
   const robot::PlantConfig plant =
-      robot::LoadPlant(plant_override.empty() ? sc.loop.plant : plant_override, args.config_dir);
+      robot::LoadPlant(plant_override.empty() ? world.system.loop.plant : plant_override, args.config_dir);
   std::fprintf(stderr, "track: %s seed %lld, %.0f s simulated, plant %s\n", sc.name.c_str(),
                static_cast<long long>(sc.seed), sc.duration_s, plant.name.c_str());
-  const World world(sc);
   std::vector<TrackTrace> traces;
   std::optional<robot::PlantConfig> design;
   if (!design_plant.empty()) design = robot::LoadPlant(design_plant, args.config_dir);
-  std::vector<TrackMethod> methods = TrackMethods(sc, plant, args.own_sets);
+  std::vector<TrackMethod> methods = TrackMethods(world, plant, OwnMethods(world, args.config_dir), args.own_sets);
   if (model_oracle) {
     const std::vector<TrackMethod> oracles = ModelOracleMethods(methods);
     methods.insert(methods.end(), oracles.begin(), oracles.end());

@@ -4,4 +4,4 @@ beatsync_add_library(beatsync_control
   DEPS beatsync_common beatsync_robot Eigen3::Eigen)
 
 # beatsync-controller: the node (primary or hot standby on robot/command).
-beatsync_add_executable(beatsync-controller SOURCES node.cpp DEPS beatsync_bench beatsync_health beatsync_idl)
+beatsync_add_executable(beatsync-controller SOURCES node.cpp DEPS beatsync_method beatsync_health beatsync_idl)

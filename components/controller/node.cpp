@@ -1,16 +1,16 @@
-// beatsync-controller: one control cycle per robot/state sample. The law (a row of the
-// scenario's tracking table, configured as the bench configures it) tracks the surgeon's offset
+// beatsync-controller: one control cycle per robot/state sample. The law (the method file's,
+// resolved in the system as the bench resolves it: system::LawFor) tracks the surgeon's offset
 // plus the predicted POI motion over its horizon, and writes robot/command. Run twice: the
 // primary (--role primary, ownership strength 100) and a hot standby (--role backup, 50); the
 // robot applies the strongest live writer's command. Both run the same law on the same inputs,
 // and their observers propagate with the input the robot reports it held, so the standby is in
-// step when it takes over. The primary also writes haptic/feedback for the surgeon.
+// step when it takes over. The law starts from the first measured position it receives. The
+// primary also writes haptic/feedback for the surgeon.
 #include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <optional>
 
-#include "beatsync/bench/track.hpp"
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/health.hpp"
 #include "beatsync/common/dds/participant.hpp"
@@ -25,20 +25,19 @@
 #include "beatsync/idl/RobotPubSubTypes.h"
 #include "beatsync/idl/SafetyPubSubTypes.h"
 #include "beatsync/idl/TeleopPubSubTypes.h"
-#include "beatsync/simulator/scenario_options.hpp"
+#include "beatsync/system/method.hpp"
+#include "beatsync/system/options.hpp"
 
 namespace beatsync {
 namespace {
 
 struct ControllerConfig {
-  std::string method = "LQ-MPC, ECG-template";  // the tracking-table row whose law runs
-  std::string design_plant;          // plant file the law designs on (empty: the scenario's plant)
+  std::string design_plant;          // plant file the law designs on (empty: the system's plant)
   double feedback_stiffness_n_per_mm = 0.2;  // haptic/feedback: force per mm of tool past the POI
   double max_prediction_age_s = 0.05;        // older predictions: the command goes out, with a warning
 
   static void Describe(config::Schema<ControllerConfig>& s) {
-    s.Field("method", &ControllerConfig::method, "tracking-table row whose law runs", config::NotEmpty());
-    s.Field("design_plant", &ControllerConfig::design_plant, "plant file the law designs on (empty: the scenario's)");
+    s.Field("design_plant", &ControllerConfig::design_plant, "plant file the law designs on (empty: the system's)");
     s.Field("feedback_stiffness_n_per_mm", &ControllerConfig::feedback_stiffness_n_per_mm,
             "haptic force per mm of tool past the POI", config::InRange(0.0, 100.0));
     s.Field("max_prediction_age_s", &ControllerConfig::max_prediction_age_s, "warn above this prediction age, s",
@@ -69,14 +68,15 @@ struct Prediction {
   }
 };
 
-int Run(const NodeOptions& node, const ControllerConfig& cfg, const sim::Scenario& sc, const std::string& role) {
-  const auto plant = robot::LoadPlant(sc.loop.plant, node.config_dir);
+int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::SystemConfig& sys,
+        const system::MethodConfig& method, const std::string& role) {
+  const auto plant = robot::LoadPlant(sys.loop.plant, node.config_dir);
   const auto design = cfg.design_plant.empty() ? plant : robot::LoadPlant(cfg.design_plant, node.config_dir);
-  const bench::TrackMethod method = bench::FindTrackMethod(bench::TrackMethods(sc, plant), cfg.method);
-  if (method.exact_reference) throw InputError("method '" + cfg.method + "' uses the true future POI; it cannot run live");
-  const double dt = 1.0 / sc.loop.control_rate_hz;
-  const double initial_m = 1e-3 * (sim::HeartSimulator(sc).PoiMm(0) + sc.surgeon.initial_offset_mm);
-  control::TrackingLaw law(bench::LawConfigFor(method, sc), plant, design, dt, initial_m);
+  const control::TrackingLawConfig law_config = system::LawFor(method, sys);
+  if (law_config.law == control::LawKind::kSmithOne || law_config.law == control::LawKind::kSmithTwo)
+    throw InputError("method '" + method.label + "': the Smith predictors need the delayed tool-POI distance, which the live controller does not subscribe to");
+  const double dt = 1.0 / sys.loop.control_rate_hz;
+  std::optional<control::TrackingLaw> law;  // built on the first robot/state, from its position
   const bool primary = role == "primary";
 
   RealClock clock;
@@ -90,7 +90,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const sim::Scenari
 
   std::mutex mutex;
   std::optional<Prediction> prediction;
-  double surgeon_offset_m = 1e-3 * sc.surgeon.initial_offset_mm;
+  std::optional<double> surgeon_offset_m;
   idl::SafetyModeKind mode = idl::MODE_RETRACT;
   std::vector<double> compute_us, age_ms;
   std::uint64_t cycles = 0, stale = 0;
@@ -117,12 +117,17 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const sim::Scenari
   };
   idl::RobotCommand command;
   command.law(method.label);
+  std::uint64_t waited = 0;
   idl::HapticFeedback fb;
   dds::ReaderOptions<idl::RobotStatePubSubType> state_options;
   state_options.on_sample = [&](const idl::RobotState& s, const dds::ReceiveInfo&) {
     const std::int64_t start = clock.SteadyNowNs();
     std::lock_guard<std::mutex> lock(mutex);
-    if (!prediction) return;  // nothing to track yet; the robot holds on its own
+    if (!law) law.emplace(law_config, plant, design, dt, s.position_m());
+    if (!prediction || !surgeon_offset_m) {  // nothing to track yet; the robot holds on its own
+      if (++waited == 1) spdlog::info("robot/state arrives; waiting for motion/predicted and surgeon/command");
+      return;
+    }
     const std::int64_t t_ns = s.header().stamp_acquired_ns();
     const double age = NsToSeconds(t_ns - prediction->t0_ns);
     age_ms.push_back(age * 1e3);
@@ -130,16 +135,16 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const sim::Scenari
       spdlog::warn("prediction {:.0f} ms old at robot/state seq {}", age * 1e3, s.header().seq());
     control::LawInputs in;
     in.measured_position_m = s.position_m();
-    in.surgeon_offset_m = surgeon_offset_m;
+    in.surgeon_offset_m = *surgeon_offset_m;
     in.poi_m = [&](double offset_s) { return prediction->At(t_ns + SecondsToNs(offset_s)); };
     in.applied_last_input = s.command_current_a();
-    const double u = law.Update(in);
+    const double u = law->Update(in);
     const double poi_now = prediction->At(t_ns);
     command.header().stamp_acquired_ns(t_ns);
     command.motion_seq(prediction->seq);
     command.state_seq(s.header().seq());
     command.current_a(u);
-    command.reference_m(surgeon_offset_m + poi_now);
+    command.reference_m(*surgeon_offset_m + poi_now);
     writer.Write(command);
     if (feedback) {
       // The surgeon feels the tool pressing past the POI (tool - POI > 0), and the safety mode.
@@ -157,8 +162,9 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const sim::Scenari
   dds::Reader<idl::SurgeonCommandPubSubType> surgeon_reader(*participant, "surgeon/command", surgeon_options);
   dds::Reader<idl::SafetyModePubSubType> mode_reader(*participant, "safety/mode", mode_options);
   dds::Reader<idl::RobotStatePubSubType> state_reader(*participant, "robot/state", state_options);
-  spdlog::info("{}: law {} ('{}'), {} reference steps of {:.2f} ms, plant '{}', design '{}'", role,
-               control::ToString(law.config().law), method.label, law.reference_steps(), dt * 1e3, plant.name, design.name);
+  spdlog::info("{}: system '{}', method '{}': law {}, {} reference steps of {:.2f} ms, plant '{}', design '{}'", role,
+               sys.name, method.label, control::ToString(law_config.law), control::ReferenceSteps(law_config), dt * 1e3,
+               plant.name, design.name);
   health.Set(dds::NodeStatus::kOk, role);
   while (!Shutdown::Requested()) Shutdown::WaitFor(std::chrono::milliseconds(100));
   std::lock_guard<std::mutex> lock(mutex);
@@ -175,10 +181,12 @@ int main(int argc, char** argv) {
   using namespace beatsync;
   CLI::App app{"beatsync-controller: robot/state + motion/predicted + surgeon/command -> robot/command"};
   NodeOptions node;
-  sim::ScenarioOptions scenario;
+  system::SystemOptions system_options;
+  system::MethodOptions method_options;
   std::string role = "primary";
   AddNodeOptions(app, node, "controller");
-  scenario.Add(app, true);
+  system_options.Add(app, true);
+  method_options.Add(app);
   app.add_option("--role", role, "primary (ownership strength 100) or backup (50)")
       ->check(CLI::IsMember({"primary", "backup"}))
       ->capture_default_str();
@@ -187,6 +195,8 @@ int main(int argc, char** argv) {
     StartNode(node);
     const auto node_config = LoadNodeConfig<ControllerConfig>(node);
     if (PrintConfigIfAsked(node, node_config)) return 0;
-    return Run(node, node_config, scenario.Load(node.config_dir), role);
+    const system::SystemConfig sys = *system_options.LoadIfGiven(node.config_dir);
+    const system::MethodConfig method = system::LoadMethod(method_options.NameIn(sys), node.config_dir, method_options.sets);
+    return Run(node, node_config, sys, method, role);
   });
 }

@@ -1,6 +1,7 @@
 // beatsync-haptic-master: the surgeon's side. Publishes surgeon/command (the commanded offset
-// of the tool from the POI) at the control rate from one of three sources: the scenario's
-// scripted surgeon (minimum-jerk moves), a recording's surgeon/command (replay), or a Linux
+// of the tool from the POI) at the control rate from one of three sources: a scripted surgeon
+// (minimum-jerk moves; its own `script`, or a script file such as beatsync-live writes from a
+// scenario), a recording's surgeon/command (replay), or a Linux
 // input device (evdev). Reads haptic/feedback and reports the force the surgeon would feel.
 #include <fcntl.h>
 #include <unistd.h>
@@ -23,7 +24,7 @@
 #include "beatsync/haptic_master/surgeon_script.hpp"
 #include "beatsync/idl/TeleopPubSubTypes.h"
 #include "beatsync/recorder/sqlite_store.hpp"
-#include "beatsync/simulator/scenario_options.hpp"
+#include "beatsync/system/options.hpp"
 
 namespace beatsync {
 namespace {
@@ -31,11 +32,13 @@ namespace {
 enum class SurgeonSource { kScript, kReplay, kEvdev };
 
 struct HapticMasterConfig {
-  SurgeonSource source = SurgeonSource::kScript;  // script (the scenario's), replay, evdev
-  double rate_hz = 0.0;          // surgeon/command rate; 0: the scenario's control rate
+  SurgeonSource source = SurgeonSource::kScript;  // script, replay, evdev
+  double rate_hz = 0.0;          // surgeon/command rate; 0: the system's control rate
   double lead_s = 0.002;         // publish this long before each control tick
   std::string replay_path;       // source replay: a recording (SQLite) with a surgeon_command table
   haptic::EvdevConfig evdev;     // source evdev: the device and its mapping
+  haptic::SurgeonScriptConfig script;  // source script: the moves
+  std::string script_file;       // source script: a file of the script's shape replacing `script`
 
   static void Describe(config::Schema<HapticMasterConfig>& s) {
     s.Enum("source", &HapticMasterConfig::source, "where the offset comes from",
@@ -45,6 +48,8 @@ struct HapticMasterConfig {
     s.Field("lead_s", &HapticMasterConfig::lead_s, "publish this long before each tick, s", config::InRange(0.0, 0.1));
     s.Field("replay_path", &HapticMasterConfig::replay_path, "recording to replay (source replay)");
     s.Group("evdev", &HapticMasterConfig::evdev, "input device (source evdev)");
+    s.Group("script", &HapticMasterConfig::script, "scripted surgeon (source script)");
+    s.Field("script_file", &HapticMasterConfig::script_file, "script file replacing `script` (source script)");
     s.Check("replay_path", [](const HapticMasterConfig& c) -> std::string {
       return c.source == SurgeonSource::kReplay && c.replay_path.empty() ? "is required for source replay" : "";
     });
@@ -87,11 +92,9 @@ class RecordedSurgeon {
   std::vector<bool> engaged_;
 };
 
-int Run(const NodeOptions& node, const HapticMasterConfig& cfg, const sim::ScenarioOptions& scenario_options) {
-  std::optional<sim::Scenario> sc;
-  if (scenario_options.given()) sc = scenario_options.Load(node.config_dir);
-  const double rate = cfg.rate_hz > 0 ? cfg.rate_hz : (sc ? sc->loop.control_rate_hz : 0.0);
-  if (rate <= 0) throw InputError("no rate: give --scenario or --set rate_hz=...");
+int Run(const NodeOptions& node, const HapticMasterConfig& cfg, const std::optional<system::SystemConfig>& sys) {
+  const double rate = cfg.rate_hz > 0 ? cfg.rate_hz : (sys ? sys->loop.control_rate_hz : 0.0);
+  if (rate <= 0) throw InputError("no rate: give --system or --set rate_hz=...");
   const double dt = 1.0 / rate;
   const double lead = std::min(cfg.lead_s, 0.4 * dt);
 
@@ -101,10 +104,7 @@ int Run(const NodeOptions& node, const HapticMasterConfig& cfg, const sim::Scena
   int fd = -1;
   switch (cfg.source) {
     case SurgeonSource::kScript: {
-      if (!sc) throw InputError("source script needs --scenario (the script is the scenario's surgeon section)");
-      std::vector<haptic::SurgeonMove> moves;
-      for (const auto& m : sc->surgeon.moves) moves.push_back({m.t_s, m.target_mm, m.move_s});
-      script.emplace(sc->surgeon.initial_offset_mm, moves);
+      script.emplace(cfg.script_file.empty() ? cfg.script : config::LoadFile<haptic::SurgeonScriptConfig>(cfg.script_file));
       break;
     }
     case SurgeonSource::kReplay:
@@ -187,14 +187,14 @@ int main(int argc, char** argv) {
   using namespace beatsync;
   CLI::App app{"beatsync-haptic-master: the surgeon's offset onto surgeon/command"};
   NodeOptions node;
-  sim::ScenarioOptions scenario;
+  system::SystemOptions system_options;
   AddNodeOptions(app, node, "haptic-master");
-  scenario.Add(app, false);
+  system_options.Add(app, false);
   return RunProgram("beatsync-haptic-master", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
     const auto node_config = LoadNodeConfig<HapticMasterConfig>(node);
     if (PrintConfigIfAsked(node, node_config)) return 0;
-    return Run(node, node_config, scenario);
+    return Run(node, node_config, system_options.LoadIfGiven(node.config_dir));
   });
 }

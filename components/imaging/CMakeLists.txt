@@ -1,7 +1,8 @@
 # beatsync_imaging: the POI tracker on B-mode frames and the frame sources (OpenCV, no DDS).
-find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio imgcodecs)
+# beatsync_registration: the image-to-robot geometry (the tracker's and the simulated scanner's).
+beatsync_add_library(beatsync_registration SOURCES src/registration.cpp DEPS beatsync_common opencv_core)
 beatsync_add_library(beatsync_imaging SOURCES src/tracker.cpp src/frame_source.cpp
-  DEPS beatsync_simulator opencv_core opencv_imgproc opencv_videoio)
+  DEPS beatsync_registration opencv_core opencv_imgproc opencv_videoio)
 
 # beatsync-imaging: the node (us/frame or a file/device -> us/poi).
 beatsync_add_executable(beatsync-imaging SOURCES node.cpp DEPS beatsync_imaging beatsync_health beatsync_idl)

@@ -15,7 +15,6 @@
 #include "beatsync/idl/ImagingPubSubTypes.h"
 #include "beatsync/imaging/frame_source.hpp"
 #include "beatsync/imaging/tracker.hpp"
-#include "beatsync/simulator/scenario_options.hpp"
 
 namespace beatsync {
 namespace {
@@ -27,6 +26,7 @@ struct ImagingConfig {
   std::string source_path;                 // file path or /dev/videoN for file and v4l2
   double source_latency_s = 0.0;           // acquisition-to-capture latency of a file or device source
   double axis_offset_mm = 0.0;             // robot-frame position = registered axis position - this
+  std::string calibration_file;            // a scanner calibration (registration + axis offset) replacing both
   imaging::TrackerConfig tracker;          // the tracker and its registration
 
   static void Describe(config::Schema<ImagingConfig>& s) {
@@ -37,6 +37,8 @@ struct ImagingConfig {
             config::InRange(0.0, 2.0));
     s.Field("axis_offset_mm", &ImagingConfig::axis_offset_mm, "robot frame = registered axis position - this, mm",
             config::InRange(-1e4, 1e4));
+    s.Field("calibration_file", &ImagingConfig::calibration_file,
+            "scanner calibration file (registration, axis_offset_mm) replacing tracker.registration and axis_offset_mm");
     s.Group("tracker", &ImagingConfig::tracker, "POI tracker (paper 000 sec. IV-A)");
     s.Check("source_path", [](const ImagingConfig& c) -> std::string {
       if (c.source != SourceKind::kTopic && c.source_path.empty()) return "is required for source file and v4l2";
@@ -150,10 +152,7 @@ int main(int argc, char** argv) {
   using namespace beatsync;
   CLI::App app{"beatsync-imaging: B-mode frames -> POI tracker -> us/poi"};
   NodeOptions node;
-  sim::ScenarioOptions scenario;
   AddNodeOptions(app, node, "imaging");
-  scenario.Add(app, false);
-  app.footer("With --scenario, the registration is the simulated scanner's (the scenario's image section).");
   return RunProgram("beatsync-imaging", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
@@ -163,10 +162,10 @@ int main(int argc, char** argv) {
     cv::setNumThreads(0);
     auto cfg = LoadNodeConfig<ImagingConfig>(node);
     if (PrintConfigIfAsked(node, cfg)) return 0;
-    if (scenario.given()) {
-      const sim::Scenario sc = scenario.Load(node.config_dir);
-      cfg.tracker.registration = sc.image.registration;
-      cfg.axis_offset_mm = sc.image.poi_mean_mm - sc.poi_offset_mm;
+    if (!cfg.calibration_file.empty()) {
+      const auto calibration = config::LoadFile<imaging::ScannerCalibration>(cfg.calibration_file);
+      cfg.tracker.registration = calibration.registration;
+      cfg.axis_offset_mm = calibration.axis_offset_mm;
     }
     ImagingNode imaging(node, cfg);
     int rc = 0;

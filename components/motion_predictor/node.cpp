@@ -1,11 +1,10 @@
 // beatsync-motion-predictor: us/poi (delayed, slow) and ecg/wave -> the estimator of the
-// chosen method -> motion/predicted at the control rate: the POI now and over the controller's
-// horizon. The method is a row of the scenario's tracking table ("LQ-MPC, ECG-template",
-// "GPC, CI+EKF(f)", ...), configured exactly as the bench configures it.
+// method -> motion/predicted at the control rate: the POI now and over the controller's
+// horizon. The method is a method file (config/methods/, the system's by default), resolved in
+// the system as the bench resolves it (system::EstimatorFor, system::LawFor).
 #include <algorithm>
 #include <mutex>
 
-#include "beatsync/bench/track.hpp"
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/health.hpp"
 #include "beatsync/common/dds/participant.hpp"
@@ -18,19 +17,18 @@
 #include "beatsync/idl/EcgPubSubTypes.h"
 #include "beatsync/idl/ImagingPubSubTypes.h"
 #include "beatsync/idl/MotionPubSubTypes.h"
-#include "beatsync/simulator/scenario_options.hpp"
+#include "beatsync/system/method.hpp"
+#include "beatsync/system/options.hpp"
 
 namespace beatsync {
 namespace {
 
 struct PredictorConfig {
-  std::string method = "LQ-MPC, ECG-template";  // the tracking-table row whose estimator runs
   int horizon_steps = 0;       // predicted control periods after now (0: the law's horizon + 2 publication periods)
   double rate_hz = 0.0;        // publication rate (0: the control rate); the controller interpolates between
   double lead_s = 0.002;       // publish this long before each control tick (at most 40% of a period)
 
   static void Describe(config::Schema<PredictorConfig>& s) {
-    s.Field("method", &PredictorConfig::method, "tracking-table row whose estimator runs", config::NotEmpty());
     s.Field("horizon_steps", &PredictorConfig::horizon_steps, "predicted samples after now (0: the law's + 2)",
             config::IntInRange(0, 5000));
     s.Field("rate_hz", &PredictorConfig::rate_hz, "publication rate, Hz (0: the control rate)",
@@ -49,23 +47,16 @@ EcgWaveKind FromIdl(idl::EcgWaveKind k) {
   return EcgWaveKind::kQrs;
 }
 
-int Run(const NodeOptions& node, const PredictorConfig& cfg, const sim::Scenario& sc) {
-  const auto plant = robot::LoadPlant(sc.loop.plant, node.config_dir);
-  const bench::TrackMethod method = bench::FindTrackMethod(bench::TrackMethods(sc, plant), cfg.method);
-  if (method.exact_reference) throw InputError("method '" + cfg.method + "' uses the true future POI; it cannot run live");
-  const auto law = bench::LawConfigFor(method, sc);
+int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::SystemConfig& sys,
+        const system::MethodConfig& method) {
   // Samples are one control period apart; a prediction goes out every `every` periods and
   // reaches past the law's horizon by two publication periods (the controller uses the newest).
-  const double dt = 1.0 / sc.loop.control_rate_hz;
-  const long every = cfg.rate_hz > 0 ? std::max(1L, std::lround(sc.loop.control_rate_hz / cfg.rate_hz)) : 1L;
-  int horizon = cfg.horizon_steps;
-  if (horizon == 0) {
-    horizon = 2 * static_cast<int>(every);
-    if (law.law == control::LawKind::kRhmpc) horizon += law.rhmpc.horizon;
-    if (law.law == control::LawKind::kGpc) horizon += law.gpc.d + law.gpc.nu;
-  }
+  const double dt = 1.0 / sys.loop.control_rate_hz;
+  const long every = cfg.rate_hz > 0 ? std::max(1L, std::lround(sys.loop.control_rate_hz / cfg.rate_hz)) : 1L;
+  const int horizon = cfg.horizon_steps > 0 ? cfg.horizon_steps
+                                            : system::PredictionSteps(system::LawFor(method, sys), 2 * static_cast<int>(every));
   const double lead = std::min(cfg.lead_s, 0.4 * dt * static_cast<double>(every));
-  auto estimator = motion::MakeEstimator(method.estimator);
+  auto estimator = motion::MakeEstimator(system::EstimatorFor(method, sys.sensor));
 
   RealClock clock;
   RunClock run(clock);
@@ -167,14 +158,18 @@ int main(int argc, char** argv) {
   using namespace beatsync;
   CLI::App app{"beatsync-motion-predictor: us/poi + ecg/wave -> motion/predicted"};
   NodeOptions node;
-  sim::ScenarioOptions scenario;
+  system::SystemOptions system_options;
+  system::MethodOptions method_options;
   AddNodeOptions(app, node, "motion-predictor");
-  scenario.Add(app, true);
+  system_options.Add(app, true);
+  method_options.Add(app);
   return RunProgram("beatsync-motion-predictor", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
     const auto node_config = LoadNodeConfig<PredictorConfig>(node);
     if (PrintConfigIfAsked(node, node_config)) return 0;
-    return Run(node, node_config, scenario.Load(node.config_dir));
+    const system::SystemConfig sys = *system_options.LoadIfGiven(node.config_dir);
+    const system::MethodConfig method = system::LoadMethod(method_options.NameIn(sys), node.config_dir, method_options.sets);
+    return Run(node, node_config, sys, method);
   });
 }

@@ -23,8 +23,7 @@
 #include "beatsync/idl/SafetyPubSubTypes.h"
 #include "beatsync/robot/excitation.hpp"
 #include "beatsync/robot/plant.hpp"
-#include "beatsync/simulator/heart.hpp"
-#include "beatsync/simulator/scenario_options.hpp"
+#include "beatsync/system/options.hpp"
 
 namespace beatsync {
 namespace {
@@ -32,18 +31,19 @@ namespace {
 enum class RobotMode { kTrack, kExcitation };
 
 struct RobotConfig {
-  std::string plant;                 // plant file (config/plant/NAME.yaml or a path); empty: the scenario's
+  std::string plant;                 // plant file (config/plant/NAME.yaml or a path); empty: the system's
   RobotMode mode = RobotMode::kTrack;  // track: follow robot/command; excitation: a sysid experiment
-  double rate_hz = 0.0;              // robot/state rate; 0: the scenario's control rate
+  double rate_hz = 0.0;              // robot/state rate; 0: the system's control rate
   double watchdog_s = 0.05;          // no command for this long while following: retract
   bool follow_safety_mode = true;    // follow commands only while safety/mode is TRACKING
   double retract_distance_m = 0.01;  // retract this far back from where the tool was
   double hold_bandwidth_hz = 2.0;    // the local hold/retract position loop's bandwidth
-  double initial_position_m = std::numeric_limits<double>::quiet_NaN();  // NaN: the scenario's start
+  double initial_position_m = 0.0;   // sim backend: where the simulated tool starts, m
+  std::uint64_t seed = 1;            // sim backend: the encoder noise's random seed
   robot::ExcitationConfig excitation;  // mode excitation
 
   static void Describe(config::Schema<RobotConfig>& s) {
-    s.Field("plant", &RobotConfig::plant, "plant file (empty: the scenario's loop.plant)");
+    s.Field("plant", &RobotConfig::plant, "plant file (empty: the system's loop.plant)");
     s.Enum("mode", &RobotConfig::mode, "track (follow robot/command) or excitation (sysid experiment)",
            {{"track", RobotMode::kTrack}, {"excitation", RobotMode::kExcitation}});
     s.Field("rate_hz", &RobotConfig::rate_hz, "robot/state rate, Hz (0: the control rate)", config::InRange(0.0, 20000.0));
@@ -53,7 +53,9 @@ struct RobotConfig {
     s.Field("retract_distance_m", &RobotConfig::retract_distance_m, "retract this far back, m", config::InRange(0.0, 0.1));
     s.Field("hold_bandwidth_hz", &RobotConfig::hold_bandwidth_hz, "local position loop bandwidth, Hz",
             config::InRange(0.1, 50.0));
-    s.Field("initial_position_m", &RobotConfig::initial_position_m, "start position, m (unset: the scenario's)");
+    s.Field("initial_position_m", &RobotConfig::initial_position_m, "sim backend: where the simulated tool starts, m",
+            config::InRange(-1.0, 1.0));
+    s.Field("seed", &RobotConfig::seed, "sim backend: encoder noise seed");
     s.Group("excitation", &RobotConfig::excitation, "system-identification experiment (mode excitation)");
   }
 };
@@ -199,19 +201,13 @@ class SimRobot {
   int retractions_ = 0;
 };
 
-int Run(const NodeOptions& node, const RobotConfig& cfg, const sim::ScenarioOptions& scenario_options) {
-  std::optional<sim::Scenario> sc;
-  if (scenario_options.given()) sc = scenario_options.Load(node.config_dir);
-  const std::string plant_name = !cfg.plant.empty() ? cfg.plant : (sc ? sc->loop.plant : "");
-  if (plant_name.empty()) throw InputError("no plant: give --scenario or --set plant=NAME");
+int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<system::SystemConfig>& sys) {
+  const std::string plant_name = !cfg.plant.empty() ? cfg.plant : (sys ? sys->loop.plant : "");
+  if (plant_name.empty()) throw InputError("no plant: give --system or --set plant=NAME");
   const auto plant = robot::LoadPlant(plant_name, node.config_dir);
-  double initial = cfg.initial_position_m;
-  if (std::isnan(initial)) {
-    // Where the bench's robot starts: at the POI plus the surgeon's initial offset.
-    initial = sc ? 1e-3 * (sim::HeartSimulator(*sc).PoiMm(0) + sc->surgeon.initial_offset_mm) : 0.0;
-  }
-  const double rate = cfg.rate_hz > 0 ? cfg.rate_hz : (sc ? sc->loop.control_rate_hz : 0.0);
-  if (rate <= 0) throw InputError("no rate: give --scenario or --set rate_hz=...");
+  const double initial = cfg.initial_position_m;
+  const double rate = cfg.rate_hz > 0 ? cfg.rate_hz : (sys ? sys->loop.control_rate_hz : 0.0);
+  if (rate <= 0) throw InputError("no rate: give --system or --set rate_hz=...");
   const double dt = 1.0 / rate;
 
   RealClock clock;
@@ -220,7 +216,7 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const sim::ScenarioOpti
   dds::HealthPublisher health(*participant, node.name);
   dds::Writer<idl::RobotStatePubSubType> writer(*participant, "robot/state", clock, {node.name, "", {}});
   std::mutex mutex;
-  SimRobot robot(cfg, plant, initial, sc ? static_cast<std::uint64_t>(sc->seed) : 1);
+  SimRobot robot(cfg, plant, initial, cfg.seed);
   std::vector<double> tick_late_us, command_latency_us;
 
   dds::ReaderOptions<idl::RobotCommandPubSubType> cmd_options;
@@ -288,14 +284,14 @@ int main(int argc, char** argv) {
   using namespace beatsync;
   CLI::App app{"beatsync-robot: the robot (sim backend: the continuous plant on real time)"};
   NodeOptions node;
-  sim::ScenarioOptions scenario;
+  system::SystemOptions system_options;
   AddNodeOptions(app, node, "robot");
-  scenario.Add(app, false);
+  system_options.Add(app, false);
   return RunProgram("beatsync-robot", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
     const auto node_config = LoadNodeConfig<RobotConfig>(node);
     if (PrintConfigIfAsked(node, node_config)) return 0;
-    return Run(node, node_config, scenario);
+    return Run(node, node_config, system_options.LoadIfGiven(node.config_dir));
   });
 }

@@ -29,6 +29,7 @@
 #include "beatsync/simulator/ecg.hpp"
 #include "beatsync/simulator/heart.hpp"
 #include "beatsync/simulator/scenario_options.hpp"
+#include "beatsync/system/system.hpp"
 #include "beatsync/simulator/sensor.hpp"
 #include "beatsync/simulator/ultrasound.hpp"
 
@@ -38,7 +39,7 @@ namespace {
 enum class PoiSource { kImage, kDirect };
 
 struct SimulatorConfig {
-  double truth_rate_hz = 0.0;     // sim/truth rate; 0: the scenario's control rate
+  double truth_rate_hz = 0.0;     // sim/truth rate; 0: the control rate of the scenario's system
   // image: B-mode frames on us/frame (the imaging node finds the POI); direct: the sensor
   // model's measurement straight onto us/poi (sonomicrometry, paper 002), no frames.
   PoiSource poi_source = PoiSource::kImage;
@@ -222,15 +223,16 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
   if (frames_on) renderer = std::make_unique<FrameRenderer>(sc, run);
   std::deque<sim::SensorSample> direct;  // direct measurements waiting for their availability
   // The scanner's view: a robot-frame position s appears at s + offset along the image's axis.
-  const double image_offset_mm = sc.image.poi_mean_mm - sc.poi_offset_mm;
-  ToolPosition tool(heart.PoiMm(0) + sc.surgeon.initial_offset_mm);
+  const double image_offset_mm = sim::ScannerCalibrationOf(sc).axis_offset_mm;
+  ToolPosition tool(sim::ToolStartMm(heart, sc));
   dds::ReaderOptions<idl::RobotStatePubSubType> robot_options;
   robot_options.on_sample = [&](const idl::RobotState& s, const dds::ReceiveInfo&) {
     tool.Update(run.ToSeconds(s.header().stamp_acquired_ns()), s.position_m(), s.velocity_m_s());
   };
   dds::Reader<idl::RobotStatePubSubType> robot_reader(*participant, "robot/state", robot_options);
 
-  const double truth_dt = 1.0 / (cfg.truth_rate_hz > 0 ? cfg.truth_rate_hz : sc.loop.control_rate_hz);
+  const double truth_dt =
+      1.0 / (cfg.truth_rate_hz > 0 ? cfg.truth_rate_hz : system::LoadSystem(sc.system, node.config_dir).loop.control_rate_hz);
   const std::size_t block = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(sc.ecg.block_s * ecg.sample_rate_hz())));
   const double end_s = sc.duration_s;
   spdlog::info("scenario {} seed {}: heart {} bpm, frames {} Hz released after {:.1f} ms, ECG {} Hz in blocks of {}, "

@@ -29,8 +29,7 @@ sensor:
 surgeon:
   # The robot follows the heart; no surgeon offset.
   initial_offset_mm: 0
-loop:
-  plant: phantom-axis
-  control_rate_hz: 2000
-  horizon_steps: 50
-  tracking_start_s: 5
+
+# The system it runs under: the loop (plant, control rate, horizon), the nominal sensor
+# timing and the method the live nodes run (config/system/bebek2007-ecg.yaml).
+system: bebek2007-ecg

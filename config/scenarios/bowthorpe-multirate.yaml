@@ -29,8 +29,9 @@ surgeon:
     - {t_s: 1, target_mm: -6, move_s: 2}
     - {t_s: 9, target_mm: -3, move_s: 1}
     - {t_s: 15, target_mm: -6, move_s: 1.5}
-loop:
-  plant: voice-coil
-  control_rate_hz: 100
-  horizon_steps: 5
-  tracking_start_s: 5
+
+# The system it runs under: the loop (plant, control rate, horizon), the nominal sensor
+# timing and the method the live nodes run (config/system/bowthorpe-multirate.yaml).
+system: bowthorpe-multirate
+# The bench's own rows beside the paper's (config/methods/).
+bench_methods: [p-ecg-template, lq-mpc-ecg-template]

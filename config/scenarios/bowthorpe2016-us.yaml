@@ -29,9 +29,9 @@ surgeon:
     - {t_s: 20, target_mm: -2, move_s: 1.5}
     - {t_s: 35, target_mm: -5, move_s: 2.0}
     - {t_s: 48, target_mm: -3, move_s: 1.5}
-loop:
-  plant: voice-coil
-  control_rate_hz: 100
-  # GPC costs the output over N1 = d + 1 .. N2 = d + N_u = 7 steps: the prediction must reach that far.
-  horizon_steps: 7
-  tracking_start_s: 5
+
+# The system it runs under: the loop (plant, control rate, horizon), the nominal sensor
+# timing and the method the live nodes run (config/system/bowthorpe2016-us.yaml).
+system: bowthorpe2016-us
+# The bench's own rows beside the paper's (config/methods/).
+bench_methods: [gpc-ecg-template, lq-mpc-ecg-template]

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "beatsync/bench/simulated_site.hpp"
 #include "beatsync/bench/track.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/process.hpp"
@@ -26,7 +27,7 @@ struct LiveOptions {
   std::string scenario = "bowthorpe2016-us";
   double duration_s = 30;
   std::int64_t seed = -1;
-  std::string method = "LQ-MPC, ECG-template";
+  std::string method;  // method file (empty: the scenario's system's)
   std::string manifest = std::string(BEATSYNC_SOURCE_DIR) + "/deploy/manifests/single-host.yaml";
   std::string output_dir;
   std::string json_path;
@@ -49,16 +50,16 @@ struct BenchSameSeed {
 };
 
 // The bench's closed loop for the same scenario, seed, method and window.
-BenchSameSeed RunBench(const sim::Scenario& sc, const std::string& method_label, double t0, double t1,
-                       const std::string& csv_path) {
-  const auto plant = robot::LoadPlant(sc.loop.plant, DefaultConfigDir());
-  const bench::World world(sc);
-  const auto method = bench::FindTrackMethod(bench::TrackMethods(sc, plant), method_label);
+BenchSameSeed RunBench(const sim::Scenario& sc, const std::string& config_dir, const std::string& method_file, double t0,
+                       double t1, const std::string& csv_path) {
+  const bench::World world = bench::LoadWorld(sc, config_dir);
+  const auto plant = robot::LoadPlant(world.system.loop.plant, config_dir);
+  const auto method = bench::OwnTrackMethod(world, system::LoadMethod(method_file, config_dir));
   bench::TrackTrace trace;
   bench::RunTrack(world, plant, method, &trace);
   std::vector<double> e;
   std::ofstream csv(csv_path);
-  csv << "# bench " << method_label << " | " << sc.name << " seed " << sc.seed << "\n";
+  csv << "# bench " << method.label << " | " << sc.name << " seed " << sc.seed << "\n";
   csv << "t_s,error_mm\n";
   for (std::size_t i = 0; i < trace.t_s.size(); ++i) {
     if (trace.t_s[i] < t0 || trace.t_s[i] > t1) continue;
@@ -71,9 +72,12 @@ BenchSameSeed RunBench(const sim::Scenario& sc, const std::string& method_label,
 int Run(const LiveOptions& o) {
   // The scenario is loaded here first, so a bad name or file fails before anything starts.
   sim::Scenario sc = sim::LoadScenario(o.scenario, o.config_dir, {}, o.seed);
-  if (o.duration_s <= sc.loop.tracking_start_s)
-    throw InputError("--duration " + std::to_string(o.duration_s) + " s: must exceed the scenario's warm-up (loop.tracking_start_s = " +
-                     std::to_string(sc.loop.tracking_start_s) + " s)");
+  const system::SystemConfig sys = system::LoadSystem(sc.system, o.config_dir);
+  const std::string method_file = o.method.empty() ? sys.method : o.method;
+  const system::MethodConfig method = system::LoadMethod(method_file, o.config_dir);
+  if (o.duration_s <= sys.loop.tracking_start_s)
+    throw InputError("--duration " + config::FormatDouble(o.duration_s) + " s: must exceed the warm-up of system '" + sys.name +
+                     "' (loop.tracking_start_s = " + config::FormatDouble(sys.loop.tracking_start_s) + " s)");
   const std::string dir = o.output_dir.empty() ? "runs/" + sc.name + "-" + Timestamp() : o.output_dir;
   std::filesystem::create_directories(dir);
   const std::string recording = dir + "/recording.sqlite";
@@ -83,16 +87,19 @@ int Run(const LiveOptions& o) {
   launch::Manifest manifest = config::LoadFile<launch::Manifest>(o.manifest);
   launch::LaunchOptions lo;
   lo.duration_s = o.duration_s;
-  lo.vars = {{"SCENARIO", o.scenario}, {"SEED", std::to_string(sc.seed)}, {"METHOD", o.method},
-             {"SIM_DURATION", std::to_string(static_cast<int>(sim_duration))}, {"RECORDING", recording}};
+  lo.vars = bench::SimulatedSiteVars(sc, o.config_dir, method_file, dir);
+  lo.vars["SCENARIO"] = o.scenario;
+  lo.vars["SIM_DURATION"] = std::to_string(static_cast<int>(sim_duration));
+  lo.vars["RECORDING"] = recording;
   for (const auto& v : o.vars) lo.vars.insert_or_assign(launch::ParseAssignment(v, "--var").first, launch::ParseAssignment(v, "--var").second);
-  std::fprintf(stderr, "live: %s seed %lld for %.0f s, method '%s'; recording %s\n", sc.name.c_str(),
-               static_cast<long long>(sc.seed), o.duration_s, o.method.c_str(), recording.c_str());
+  std::fprintf(stderr, "live: %s seed %lld for %.0f s, system '%s', method '%s' (%s); recording %s\n", sc.name.c_str(),
+               static_cast<long long>(sc.seed), o.duration_s, sys.name.c_str(), method.label.c_str(), method_file.c_str(),
+               recording.c_str());
   const launch::LaunchResult launched = launch::RunManifest(manifest, lo);
   if (Shutdown::Requested()) std::fprintf(stderr, "live: interrupted; reporting what was recorded\n");
 
   recorder::ReportOptions ro;
-  ro.tracking_start_s = sc.loop.tracking_start_s;
+  ro.tracking_start_s = sys.loop.tracking_start_s;
   ro.end_s = o.duration_s;
   const recorder::RunReport report = recorder::AnalyseRecording(recording, ro);
   std::cout << recorder::FormatReport(report);
@@ -100,7 +107,7 @@ int Run(const LiveOptions& o) {
   std::optional<BenchSameSeed> bench;
   if (o.bench) {
     sim::Scenario bsc = sim::LoadScenario(o.scenario, o.config_dir, {"duration_s=" + std::to_string(sim_duration)}, sc.seed);
-    bench = RunBench(bsc, o.method, report.window_start_s, report.window_end_s, dir + "/bench_error.csv");
+    bench = RunBench(bsc, o.config_dir, method_file, report.window_start_s, report.window_end_s, dir + "/bench_error.csv");
     std::printf("\nBench, same scenario, seed, method and window: MAE %.3f  ISE %.3f  peak %.3f  RMS %.3f mm;"
                 " live / bench MAE = %.2f\n",
                 bench->metrics.mae, bench->metrics.ise, bench->metrics.peak, bench->metrics.rms,
@@ -128,7 +135,9 @@ int Run(const LiveOptions& o) {
   nlohmann::json j;
   j["scenario"] = sc.name;
   j["seed"] = sc.seed;
-  j["method"] = o.method;
+  j["system"] = sys.name;
+  j["method"] = method.label;
+  j["method_file"] = method_file;
   j["duration_s"] = o.duration_s;
   j["window_s"] = {report.window_start_s, report.window_end_s};
   j["tracking"] = {{"mae_mm", report.tracking.mae}, {"ise_mm2", report.tracking.ise}, {"peak_mm", report.tracking.peak},
@@ -192,17 +201,27 @@ int main(int argc, char** argv) {
   using namespace beatsync;
   CLI::App app{"beatsync-live: the whole system live, then the report from its recording"};
   LiveOptions o;
-  app.add_option("--scenario", o.scenario, "Scenario name (config/scenarios/NAME.yaml) or YAML file")->capture_default_str();
-  app.add_option("--duration", o.duration_s, "Run time, s")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--seed", o.seed, "Random seed (overrides the scenario's)")->check(CLI::NonNegativeNumber);
-  app.add_option("--method", o.method, "Tracking-table row the predictor and controllers run")->capture_default_str();
-  app.add_option("--manifest", o.manifest, "Deployment manifest")->check(CLI::ExistingFile)->capture_default_str();
-  app.add_option("--output-dir", o.output_dir, "Where the recording and plots go (default runs/SCENARIO-TIME)");
-  app.add_option("--json", o.json_path, "Also write the summary as JSON here");
+  // The last of a repeated option counts: scripts/main.sh gives defaults that its own
+  // arguments, after them, override.
+  app.add_option("--scenario", o.scenario, "Scenario name (config/scenarios/NAME.yaml) or YAML file")->capture_default_str()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--duration", o.duration_s, "Run time, s")->check(CLI::PositiveNumber)->capture_default_str()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--seed", o.seed, "Random seed (overrides the scenario's)")->check(CLI::NonNegativeNumber)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--method", o.method, "Method file the predictor and controllers run: config/methods/NAME.yaml or a YAML file (default: the scenario's system's)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--manifest", o.manifest, "Deployment manifest")->check(CLI::ExistingFile)->capture_default_str()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--output-dir", o.output_dir, "Where the recording and plots go (default runs/SCENARIO-TIME)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--json", o.json_path, "Also write the summary as JSON here")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_flag("!--no-plots", o.plots, "Do not write PNG plots");
   app.add_flag("!--no-bench", o.bench, "Do not run the bench for comparison");
   app.add_option("--var", o.vars, "Set a manifest variable NAME=value (repeatable)");
-  app.add_option("--config-dir", o.config_dir, "Root of config/")->capture_default_str();
+  app.add_option("--config-dir", o.config_dir, "Root of config/")->capture_default_str()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   return RunProgram("beatsync-live", app, [&] {
     app.parse(argc, argv);
     Shutdown::Install();

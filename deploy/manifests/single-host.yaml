@@ -15,12 +15,23 @@ name: single-host
 description: beatsync on one host, simulated heart and robot, every topic recorded
 epoch_delay_s: 3.0
 stop_grace_s: 5.0
+# The nodes of the loop read the system (config/system/) and their own parameters; only the
+# simulator reads the scenario. beatsync-live sets the simulated site's variables from the
+# scenario (its system, where its tool starts, its scanner's calibration and scripted
+# surgeon, written into the run's folder); run alone, the defaults are bowthorpe2016-us's system
+# with the nodes' own defaults for the rest.
 variables:
   - SCENARIO=bowthorpe2016-us
   - SEED=1
   - SIM_DURATION=3600
   - RECORDING=beatsync-run.sqlite
-  - METHOD=LQ-MPC, ECG-template
+  - SYSTEM=bowthorpe2016-us
+  - METHOD=lq-mpc-ecg-template
+  # The simulated tool's start (the robot's sim backend), m; a scanner calibration file for the
+  # imaging node and a surgeon script file for the haptic master (empty: their own defaults).
+  - TOOL_START_M=-0.02
+  - SCANNER_CALIBRATION=
+  - SURGEON_SCRIPT=
   # image: the simulator renders B-mode frames and the imaging node tracks them; direct: the
   # simulator puts the sensor model's measurement on us/poi (sonomicrometry, bebek2007-ecg)
   # and the imaging node idles.
@@ -33,7 +44,7 @@ variables:
 nodes:
   - name: robot
     executable: beatsync-robot
-    args: [--scenario, "${SCENARIO}", --seed, "${SEED}", --scenario-duration, "${SIM_DURATION}"]
+    args: [--system, "${SYSTEM}", --set, "initial_position_m=${TOOL_START_M}", --set, "seed=${SEED}"]
     role: robot-cart
     rt_priority: 40
   - name: simulator
@@ -43,7 +54,7 @@ nodes:
     rt_priority: 39
   - name: imaging
     executable: beatsync-imaging
-    args: [--scenario, "${SCENARIO}", --seed, "${SEED}", --scenario-duration, "${SIM_DURATION}"]
+    args: [--set, "calibration_file=${SCANNER_CALIBRATION}"]
     role: imaging-cart
     rt_priority: 30
   - name: ecg-detector
@@ -53,22 +64,22 @@ nodes:
     rt_priority: 30
   - name: motion-predictor
     executable: beatsync-motion-predictor
-    args: [--scenario, "${SCENARIO}", --seed, "${SEED}", --scenario-duration, "${SIM_DURATION}", --set, "method=${METHOD}", --set, "rate_hz=${PREDICTION_RATE_HZ}"]
+    args: [--system, "${SYSTEM}", --method, "${METHOD}", --set, "rate_hz=${PREDICTION_RATE_HZ}"]
     role: robot-cart
     rt_priority: 35
   - name: controller-primary
     executable: beatsync-controller
-    args: [--scenario, "${SCENARIO}", --seed, "${SEED}", --scenario-duration, "${SIM_DURATION}", --role, primary, --set, "method=${METHOD}"]
+    args: [--system, "${SYSTEM}", --method, "${METHOD}", --role, primary]
     role: robot-cart
     rt_priority: 38
   - name: controller-backup
     executable: beatsync-controller
-    args: [--scenario, "${SCENARIO}", --seed, "${SEED}", --scenario-duration, "${SIM_DURATION}", --role, backup, --set, "method=${METHOD}"]
+    args: [--system, "${SYSTEM}", --method, "${METHOD}", --role, backup]
     role: robot-cart
     rt_priority: 38
   - name: haptic-master
     executable: beatsync-haptic-master
-    args: [--scenario, "${SCENARIO}", --seed, "${SEED}", --scenario-duration, "${SIM_DURATION}", --set, "rate_hz=${SURGEON_RATE_HZ}"]
+    args: [--system, "${SYSTEM}", --set, "rate_hz=${SURGEON_RATE_HZ}", --set, "script_file=${SURGEON_SCRIPT}"]
     role: robot-cart
     rt_priority: 35
   - name: safety-monitor
@@ -78,7 +89,7 @@ nodes:
     rt_priority: 36
   - name: recorder
     executable: beatsync-recorder
-    args: [--output, "${RECORDING}", --meta, "scenario=${SCENARIO}", --meta, "seed=${SEED}", --meta, "method=${METHOD}",
+    args: [--output, "${RECORDING}", --meta, "scenario=${SCENARIO}", --meta, "seed=${SEED}", --meta, "system=${SYSTEM}", --meta, "method=${METHOD}",
            --meta, "scenario_duration_s=${SIM_DURATION}", --meta, "manifest=single-host"]
     role: robot-cart
     rt_priority: 37

@@ -4,13 +4,20 @@
 
 namespace beatsync::bench {
 
-std::vector<NamedEstimator> PredictionMethods(const sim::Scenario& sc, const std::vector<std::string>& own_sets) {
+std::string EstimatorLabel(const std::string& method_label) {
+  const auto comma = method_label.find(", ");
+  return comma == std::string::npos ? method_label : method_label.substr(comma + 2);
+}
+
+std::vector<NamedEstimator> PredictionMethods(const World& world, const std::vector<system::MethodConfig>& own,
+                                              const std::vector<std::string>& own_sets) {
   using motion::Prediction;
   using motion::Upsampling;
+  const sim::Scenario& sc = world.scenario;
   motion::EstimatorConfig base;
   base.kind = motion::EstimatorKind::kPipeline;
-  base.pipeline.sensor_delay_s = sc.sensor.delay_s;
-  base.pipeline.sensor_period_s = 1.0 / sc.sensor.rate_hz;
+  base.pipeline.sensor_delay_s = world.system.sensor.delay_s;
+  base.pipeline.sensor_period_s = 1.0 / world.system.sensor.rate_hz;
   // "Predetermined" cycle length for previous motion: the initial rate, as measured before the run.
   base.pipeline.initial_period_s = 60.0 / sc.heart.rate_bpm;
   base.pipeline.previous_cycle.period_s = 60.0 / sc.heart.rate_bpm;
@@ -35,20 +42,24 @@ std::vector<NamedEstimator> PredictionMethods(const sim::Scenario& sc, const std
   add("CI+EKF(f)", true, "paper 000 sec. IV-C", Upsampling::kHermite, Prediction::kEkf, true);
   add("CI+PC", true, "paper 002 sec. IV-A", Upsampling::kHermite, Prediction::kPreviousCycle);
   add("CI+PC+ECG", true, "paper 002 sec. IV-B", Upsampling::kHermite, Prediction::kPreviousCycleEcg);
-  NamedEstimator own{{"ECG-template", false, ""}, base};
-  own.config.kind = motion::EstimatorKind::kBeatTemplate;
-  // Its fits compete on forecasts as far ahead as the sensor's delay: the lead it answers at.
-  own.config.beat_template.score_lead_s = sc.sensor.delay_s;
-  for (const auto& s : own_sets) config::ApplyOverride(own.config, s, "--own-set");
-  out.push_back(std::move(own));
+  const std::size_t papers = out.size();
+  for (const system::MethodConfig& m : own) {
+    const std::string label = EstimatorLabel(m.label);
+    bool seen = false;
+    for (std::size_t i = papers; i < out.size(); ++i) seen = seen || out[i].spec.label == label;
+    if (seen) continue;
+    NamedEstimator e{{label, false, ""}, system::EstimatorFor(m, world.system.sensor)};
+    for (const auto& s : own_sets) config::ApplyOverride(e.config, s, "--own-set");
+    out.push_back(std::move(e));
+  }
   return out;
 }
 
 PredictReport RunPredictBench(const World& world, const std::vector<NamedEstimator>& methods) {
   const auto wall_start = std::chrono::steady_clock::now();
   const sim::Scenario& sc = world.scenario;
-  const double dt = 1.0 / sc.loop.control_rate_hz;
-  const int horizon = sc.loop.horizon_steps;
+  const double dt = 1.0 / world.system.loop.control_rate_hz;
+  const int horizon = world.system.loop.horizon_steps;
   PredictReport report;
   report.scenario = sc.name;
   report.seed = static_cast<long>(sc.seed);
@@ -68,7 +79,7 @@ PredictReport RunPredictBench(const World& world, const std::vector<NamedEstimat
       for (auto& e : estimators) e->AddWave(world.waves[next_wave]);
       ++next_wave;
     }
-    const bool scored = t >= sc.loop.tracking_start_s && t + horizon * dt <= sc.duration_s;
+    const bool scored = t >= world.system.loop.tracking_start_s && t + horizon * dt <= sc.duration_s;
     const double truth_now = scored ? world.heart.PoiMm(t) : 0.0;
     const double truth_h = scored ? world.heart.PoiMm(t + horizon * dt) : 0.0;
     for (std::size_t i = 0; i < estimators.size(); ++i) {

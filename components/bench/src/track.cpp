@@ -17,74 +17,65 @@ namespace beatsync::bench {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-motion::EstimatorConfig Pipeline(const sim::Scenario& sc, motion::Upsampling up, motion::Prediction pr) {
+motion::EstimatorConfig Pipeline(const World& world, motion::Upsampling up, motion::Prediction pr) {
   motion::EstimatorConfig c;
-  for (const auto& m : PredictionMethods(sc))
+  for (const auto& m : PredictionMethods(world, {}))
     if (m.config.kind == motion::EstimatorKind::kPipeline && m.config.pipeline.upsampling == up &&
         m.config.pipeline.prediction == pr && !m.config.pipeline.frequency_from_motion)
       c = m.config;
   return c;
 }
 
-motion::EstimatorConfig Own(const sim::Scenario& sc, const std::vector<std::string>& own_sets) {
-  for (const auto& m : PredictionMethods(sc, own_sets))
-    if (m.config.kind == motion::EstimatorKind::kBeatTemplate) return m.config;
-  return {};
-}
-
-// RHMPC weights per plant, chosen on the exact-reference row of a training seed (docs/results.md).
-control::RhmpcConfig RhmpcFor(const robot::PlantConfig& plant, int horizon) {
+// Paper 002's RHMPC as the paper rows run it: the loop's horizon, Q2 = 1e7 per m^2 against R = 1
+// per A^2 (or N^2), the weights of our own LQ-MPC files: on seed 99's exact-reference row both
+// plants track to 0.02-0.05 mm with no saturation; ten times more halves that error again but
+// saturates the actuator (docs/results.md).
+control::RhmpcConfig PaperRhmpc(int horizon) {
   control::RhmpcConfig r;
   r.horizon = horizon;
-  r.input_limit = plant.input_limit;
-  // Q2 = 1e7 per m^2 against R = 1 per A^2 (or N^2): on seed 99's exact-reference row both
-  // plants track to 0.02-0.05 mm with no saturation; ten times more halves that error again but
-  // saturates the actuator (docs/results.md).
   r.q_output = 1e7;
   r.q_rest = 0.0;
   r.r = 1.0;
-  (void)plant;
   return r;
 }
 }  // namespace
 
-std::vector<TrackMethod> TrackMethods(const sim::Scenario& sc, const robot::PlantConfig& plant,
+TrackMethod OwnTrackMethod(const World& world, const system::MethodConfig& method, const std::vector<std::string>& own_sets) {
+  TrackMethod m;
+  m.label = method.label;
+  m.estimator = system::EstimatorFor(method, world.system.sensor);
+  for (const auto& s : own_sets) config::ApplyOverride(m.estimator, s, "--own-set");
+  m.law = system::LawFor(method, world.system);
+  return m;
+}
+
+std::vector<TrackMethod> TrackMethods(const World& world, const robot::PlantConfig& plant,
+                                      const std::vector<system::MethodConfig>& own,
                                       const std::vector<std::string>& own_sets) {
   using motion::Prediction;
   using motion::Upsampling;
+  (void)plant;  // the input limits are the plant's (TrackingLaw applies them)
   std::vector<TrackMethod> rows;
-  // Our LQ-MPC on the voice coil looks 20 control periods ahead (the paper GPC looks d + N_u = 7):
-  // with the 20 ms drive delay a shorter horizon cannot act in time (docs/results.md).
-  const int own_horizon = plant.model == robot::PlantModel::kVoiceCoil ? std::max(20, sc.loop.horizon_steps)
-                                                                        : sc.loop.horizon_steps;
-  auto base = [&](std::string label, bool paper, std::string ref, std::optional<PaperFigures> fig) {
-    TrackMethod m;
-    m.label = std::move(label);
-    m.paper_method = paper;
+  const int loop_horizon = std::max(world.system.loop.horizon_steps, 1);
+  // A paper's row: its law as the paper configures it, resolved in the system as ours are.
+  auto paper = [&](std::string label, std::string ref, std::optional<PaperFigures> fig, LawKind law) {
+    system::MethodConfig c;
+    c.label = label;
+    c.law.law = law;
+    c.law.rhmpc = PaperRhmpc(loop_horizon);
+    TrackMethod m = OwnTrackMethod(world, c);
+    m.paper_method = true;
     m.paper_ref = std::move(ref);
     m.paper = fig;
-    m.gpc.input_limit = plant.input_limit;
-    m.rhmpc = RhmpcFor(plant, std::max(sc.loop.horizon_steps, 1));
     return m;
   };
-  switch (sc.paper) {
+  switch (world.scenario.paper) {
     case sim::PaperTable::kBowthorpe2016: {
-      auto m = base("GPC, CI+EKF(f)", true, "paper 000 Table I", PaperFigures{1.27, 3.17, 7.18, kNaN});
-      m.law = LawKind::kGpc;
-      m.estimator = Pipeline(sc, Upsampling::kHermite, Prediction::kEkf);
+      auto m = paper("GPC, CI+EKF(f)", "paper 000 Table I", PaperFigures{1.27, 3.17, 7.18, kNaN}, LawKind::kGpc);
+      m.estimator = Pipeline(world, Upsampling::kHermite, Prediction::kEkf);
       m.estimator.pipeline.frequency_from_motion = true;
       m.estimator.pipeline.ekf.amplitude_prior_falls_with_harmonic = true;
       rows.push_back(m);
-      auto g = base("GPC, ECG-template", false, "", std::nullopt);
-      g.gpc.d = 2;
-      g.law = LawKind::kGpc;
-      g.estimator = Own(sc, own_sets);
-      rows.push_back(g);
-      auto l = base("LQ-MPC, ECG-template", false, "", std::nullopt);
-      l.law = LawKind::kRhmpc;
-      l.rhmpc.horizon = own_horizon;
-      l.estimator = Own(sc, own_sets);
-      rows.push_back(l);
       break;
     }
     case sim::PaperTable::kBowthorpeMultirate: {
@@ -109,55 +100,35 @@ std::vector<TrackMethod> TrackMethods(const sim::Scenario& sc, const robot::Plan
           {"SP II F, CI+EKF", LawKind::kSmithTwo, Upsampling::kHermite, Prediction::kEkf, Sensing::kRegisteredPoi, {1.65, 4.39, 6.28, kNaN}},
       };
       for (const R& r : table) {
-        auto m = base(r.label, true, "paper 001 Table III", r.fig);
-        m.law = r.law;
+        auto m = paper(r.label, "paper 001 Table III", r.fig, r.law);
         m.sensing = r.sensing;
-        m.estimator = Pipeline(sc, r.up == Upsampling::kExternal ? Upsampling::kHermite : r.up, r.pr);
+        m.estimator = Pipeline(world, r.up == Upsampling::kExternal ? Upsampling::kHermite : r.up, r.pr);
         m.estimator.pipeline.upsampling = r.up;
         rows.push_back(m);
       }
-      auto p = base("P, ECG-template", false, "", std::nullopt);
-      p.law = LawKind::kProportional;
-      p.estimator = Own(sc, own_sets);
-      rows.push_back(p);
-      auto l = base("LQ-MPC, ECG-template", false, "", std::nullopt);
-      l.law = LawKind::kRhmpc;
-      l.rhmpc.horizon = own_horizon;
-      l.estimator = Own(sc, own_sets);
-      rows.push_back(l);
       break;
     }
     case sim::PaperTable::kBebek2007: {
-      auto exact = base("RHMPC, exact reference", true, "paper 002 Table I", PaperFigures{kNaN, kNaN, 1.732, 0.295});
-      exact.law = LawKind::kRhmpc;
+      // Paper 002's receding-horizon MPC is our LQ-MPC law (one label per law).
+      auto exact = paper("LQ-MPC, exact reference", "paper 002 Table I (RHMPC)", PaperFigures{kNaN, kNaN, 1.732, 0.295}, LawKind::kRhmpc);
       exact.exact_reference = true;
       rows.push_back(exact);
-      auto pc = base("RHMPC, CI+PC", true, "paper 002 Table I", PaperFigures{kNaN, kNaN, 3.826, 0.726});
-      pc.law = LawKind::kRhmpc;
-      pc.estimator = Pipeline(sc, Upsampling::kHermite, Prediction::kPreviousCycle);
+      auto pc = paper("LQ-MPC, CI+PC", "paper 002 Table I (RHMPC)", PaperFigures{kNaN, kNaN, 3.826, 0.726}, LawKind::kRhmpc);
+      pc.estimator = Pipeline(world, Upsampling::kHermite, Prediction::kPreviousCycle);
       rows.push_back(pc);
-      auto ecg = base("RHMPC, CI+PC+ECG", true, "paper 002 Table I", PaperFigures{kNaN, kNaN, 3.066, 0.533});
-      ecg.law = LawKind::kRhmpc;
-      ecg.estimator = Pipeline(sc, Upsampling::kHermite, Prediction::kPreviousCycleEcg);
+      auto ecg = paper("LQ-MPC, CI+PC+ECG", "paper 002 Table I (RHMPC)", PaperFigures{kNaN, kNaN, 3.066, 0.533}, LawKind::kRhmpc);
+      ecg.estimator = Pipeline(world, Upsampling::kHermite, Prediction::kPreviousCycleEcg);
       rows.push_back(ecg);
-      auto own = base("RHMPC, ECG-template", false, "", std::nullopt);
-      own.law = LawKind::kRhmpc;
-      own.estimator = Own(sc, own_sets);
-      rows.push_back(own);
       break;
     }
     case sim::PaperTable::kNone: {
-      auto p = base("P, EKF+EKF", true, "paper 001 Table III", std::nullopt);
-      p.estimator = Pipeline(sc, Upsampling::kEkf, Prediction::kEkf);
+      auto p = paper("P, EKF+EKF", "paper 001 Table III", std::nullopt, LawKind::kProportional);
+      p.estimator = Pipeline(world, Upsampling::kEkf, Prediction::kEkf);
       rows.push_back(p);
-      auto l = base("LQ-MPC, ECG-template", false, "", std::nullopt);
-      l.law = LawKind::kRhmpc;
-      l.rhmpc.horizon = own_horizon;
-      l.estimator = Own(sc, own_sets);
-      rows.push_back(l);
       break;
     }
   }
+  for (const auto& m : own) rows.push_back(OwnTrackMethod(world, m, own_sets));
   return rows;
 }
 
@@ -170,30 +141,14 @@ TrackMethod FindTrackMethod(const std::vector<TrackMethod>& methods, const std::
   throw InputError("no method '" + label + "' for this scenario (there are: " + known + ")");
 }
 
-control::TrackingLawConfig LawConfigFor(const TrackMethod& method, const sim::Scenario& sc) {
-  const double dt = 1.0 / sc.loop.control_rate_hz;
-  // The Smith predictors' D^- lags by the acquisition delay and the cubic upsampler's two frames.
-  const double lag = sc.sensor.delay_s + 2.0 / sc.sensor.rate_hz;
-  control::TrackingLawConfig c;
-  c.law = method.law;
-  c.gain_a_per_mm = method.gain_a_per_mm;
-  c.smith_delay_steps = static_cast<int>(std::lround(lag / dt));
-  c.gpc = method.gpc;
-  c.rhmpc = method.rhmpc;
-  return c;
-}
-
 TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const TrackMethod& method, TrackTrace* trace,
                   const robot::PlantConfig* design_plant) {
   const sim::Scenario& sc = world.scenario;
   const robot::PlantConfig& design = design_plant ? *design_plant : plant;
-  const double dt = 1.0 / sc.loop.control_rate_hz;
+  const double dt = 1.0 / world.system.loop.control_rate_hz;
   const auto ticks = static_cast<long>(sc.duration_s / dt);
-  std::vector<haptic::SurgeonMove> moves;
-  for (const auto& m : sc.surgeon.moves) moves.push_back({m.t_s, m.target_mm, m.move_s});
-  const haptic::SurgeonScript surgeon(sc.surgeon.initial_offset_mm, moves);
-  robot::SimulatedRobot robot(plant, static_cast<std::uint64_t>(sc.seed),
-                              1e-3 * (world.heart.PoiMm(0) + sc.surgeon.initial_offset_mm));
+  const haptic::SurgeonScript surgeon(sc.surgeon);
+  robot::SimulatedRobot robot(plant, static_cast<std::uint64_t>(sc.seed), 1e-3 * sim::ToolStartMm(world.heart, sc));
 
   std::unique_ptr<motion::MotionEstimator> estimator;
   if (method.model_oracle) {
@@ -215,7 +170,7 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
   sim::SensorModel distance_sensor(sc.sensor, sc.seed);
   std::vector<sim::SensorSample> distance_queue;
 
-  control::TrackingLaw law(LawConfigFor(method, sc), plant, design, dt, robot.position_m());
+  control::TrackingLaw law(method.law, plant, design, dt, robot.position_m());
 
   std::size_t next_meas = 0, next_wave = 0;
   std::vector<double> errors, inputs;
@@ -278,7 +233,7 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
 
     const double poi_mm = world.heart.PoiMm(t);
     const double error = (tool_mm - poi_mm) - s_mm;
-    if (t >= sc.loop.tracking_start_s) {
+    if (t >= world.system.loop.tracking_start_s) {
       errors.push_back(error);
       inputs.push_back(u);
     }

@@ -1,8 +1,10 @@
 #include "beatsync/common/config.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -256,4 +258,23 @@ void SetAtPath(YAML::Node root, const std::string& path, const YAML::Node& value
 }
 
 }  // namespace detail
+std::string ResolveNamedFile(const std::string& name_or_file, const std::string& config_dir, const std::string& folder,
+                             const std::string& what) {
+  namespace fs = std::filesystem;
+  const bool looks_like_path = name_or_file.find('/') != std::string::npos ||
+                               (name_or_file.size() > 5 && name_or_file.substr(name_or_file.size() - 5) == ".yaml");
+  if (looks_like_path) return name_or_file;
+  const std::string dir = config_dir + "/" + folder;
+  const std::string path = dir + "/" + name_or_file + ".yaml";
+  if (fs::exists(path)) return path;
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::string known;
+  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  throw ConfigError(name_or_file, 0, 0, "", "no such " + what + " in " + dir + " (known: " + known + ")");
+}
+
 }  // namespace beatsync::config

@@ -33,6 +33,17 @@ void TrackingLawConfig::Describe(config::Schema<TrackingLawConfig>& s) {
           "LQ-MPC observer process noise variance", config::Positive());
 }
 
+int ReferenceSteps(const TrackingLawConfig& c) {
+  switch (c.law) {
+    case LawKind::kProportional:
+    case LawKind::kSmithOne:
+    case LawKind::kSmithTwo: return 0;
+    case LawKind::kGpc: return c.gpc.d + c.gpc.nu;  // w up to N2 = d + N_u (paper 000 eq. 9)
+    case LawKind::kRhmpc: return c.rhmpc.horizon;   // y_est over k0 .. k0 + T (paper 002 eq. 8)
+  }
+  return 0;
+}
+
 namespace {
 ProportionalConfig ProportionalFor(const TrackingLawConfig& c, const robot::PlantConfig& plant,
                                    const robot::PlantConfig& design) {
@@ -49,13 +60,11 @@ TrackingLaw::TrackingLaw(const TrackingLawConfig& config, const robot::PlantConf
     : config_(config), dt_(dt), input_limit_(plant.input_limit), proportional_(ProportionalFor(config, plant, design)) {
   switch (config.law) {
     case LawKind::kProportional:
-      reference_steps_ = 0;
       break;
     case LawKind::kSmithOne:
     case LawKind::kSmithTwo:
       smith_.emplace(config.law == LawKind::kSmithOne ? SmithVariant::kOne : SmithVariant::kTwo,
                      config.smith_delay_steps, ProportionalFor(config, plant, design));
-      reference_steps_ = 0;
       break;
     case LawKind::kGpc: {
       // The plant file's own discretisation when it has one at this period (sysid writes it).
@@ -69,7 +78,6 @@ TrackingLaw::TrackingLaw(const TrackingLawConfig& config, const robot::PlantConf
       GpcConfig g = config.gpc;
       g.input_limit = plant.input_limit;
       gpc_.emplace(tf.den, tf.num, g);
-      reference_steps_ = g.d + g.nu;
       break;
     }
     case LawKind::kRhmpc: {
@@ -84,10 +92,10 @@ TrackingLaw::TrackingLaw(const TrackingLawConfig& config, const robot::PlantConf
       Eigen::VectorXd x0 = Eigen::VectorXd::Zero(phi.rows());
       x0(0) = initial_position_m;
       observer_->Reset(x0);
-      reference_steps_ = r.horizon;
       break;
     }
   }
+  reference_steps_ = ReferenceSteps(config);
   reference_.resize(static_cast<std::size_t>(reference_steps_) + 1);
 }
 

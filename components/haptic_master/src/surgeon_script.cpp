@@ -10,8 +10,20 @@ double MinJerk(double x) { return x * x * x * (10.0 - 15.0 * x + 6.0 * x * x); }
 double MinJerkRate(double x) { return 30.0 * x * x * (1.0 - x) * (1.0 - x); }
 }  // namespace
 
-SurgeonScript::SurgeonScript(double initial_offset_mm, std::vector<SurgeonMove> moves)
-    : initial_(initial_offset_mm), moves_(std::move(moves)) {
+void SurgeonMove::Describe(config::Schema<SurgeonMove>& s) {
+  s.Field("t_s", &SurgeonMove::t_s, "when the move starts, s", config::NonNegative());
+  s.Field("target_mm", &SurgeonMove::target_mm, "offset to reach, mm", config::InRange(-100.0, 100.0));
+  s.Field("move_s", &SurgeonMove::move_s, "duration of the move, s (smooth, minimum jerk)", config::InRange(0.01, 60.0));
+}
+
+void SurgeonScriptConfig::Describe(config::Schema<SurgeonScriptConfig>& s) {
+  s.Field("initial_offset_mm", &SurgeonScriptConfig::initial_offset_mm, "tool offset from the POI at t = 0, mm",
+          config::InRange(-100.0, 100.0));
+  s.List("moves", &SurgeonScriptConfig::moves, "approach, hold and purposeful moves");
+}
+
+SurgeonScript::SurgeonScript(const SurgeonScriptConfig& config)
+    : initial_(config.initial_offset_mm), moves_(config.moves) {
   std::stable_sort(moves_.begin(), moves_.end(), [](const SurgeonMove& a, const SurgeonMove& b) { return a.t_s < b.t_s; });
 }
 

@@ -369,7 +369,7 @@ TrackResult PoiTracker::Process(const cv::Mat& frame) {
   r.shaft_dir = tool_.d;
   r.edge_point = tissue_.p;
   r.edge_dir = tissue_.d;
-  const sim::Registration& reg = config_.registration;
+  const Registration& reg = config_.registration;
   r.tip_px = r.contact ? cross : tip_;
   r.poi_px = poi;
   r.tip_mm = reg.ToMm(r.tip_px);

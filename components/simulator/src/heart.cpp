@@ -343,4 +343,8 @@ BeatCoefficientPrior HeartSimulator::CoefficientPrior(int beat) const {
   return p;
 }
 
+double ToolStartMm(const HeartSimulator& heart, const Scenario& scenario) {
+  return heart.PoiMm(0) + scenario.surgeon.initial_offset_mm;
+}
+
 }  // namespace beatsync::sim

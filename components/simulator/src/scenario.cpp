@@ -87,26 +87,6 @@ void SensorConfig::Describe(Schema<SensorConfig>& s) {
   s.Field("outlier_mm", &SensorConfig::outlier_mm, "outlier size, mm", InRange(0.0, 50.0));
 }
 
-void SurgeonMove::Describe(Schema<SurgeonMove>& s) {
-  s.Field("t_s", &SurgeonMove::t_s, "when the move starts, s", NonNegative());
-  s.Field("target_mm", &SurgeonMove::target_mm, "offset to reach, mm", InRange(-100.0, 100.0));
-  s.Field("move_s", &SurgeonMove::move_s, "duration of the move, s (smooth, minimum jerk)", InRange(0.01, 60.0));
-}
-
-void SurgeonConfig::Describe(Schema<SurgeonConfig>& s) {
-  s.Field("initial_offset_mm", &SurgeonConfig::initial_offset_mm, "tool offset from the POI at t = 0, mm",
-          InRange(-100.0, 100.0));
-  s.List("moves", &SurgeonConfig::moves, "approach, hold and purposeful moves");
-}
-
-void LoopConfig::Describe(Schema<LoopConfig>& s) {
-  s.Field("plant", &LoopConfig::plant, "plant file (config/plant/NAME.yaml or a path)", config::NotEmpty());
-  s.Field("control_rate_hz", &LoopConfig::control_rate_hz, "control rate, Hz", InRange(10.0, 10000.0));
-  s.Field("horizon_steps", &LoopConfig::horizon_steps, "prediction horizon of the controller, steps",
-          [](const int& h) { return (h >= 1 && h <= 1000) ? std::string() : std::string("must be in [1, 1000]"); });
-  s.Field("tracking_start_s", &LoopConfig::tracking_start_s, "metrics start here, s", NonNegative());
-}
-
 void ArrhythmiaConfig::Describe(Schema<ArrhythmiaConfig>& s) {
   s.Field("pvc_probability", &ArrhythmiaConfig::pvc_probability, "chance a beat is a premature ventricular beat",
           InRange(0.0, 0.5));
@@ -133,31 +113,24 @@ void Scenario::Describe(Schema<Scenario>& s) {
   s.Group("sensor", &Scenario::sensor, "POI position sensor");
   s.Group("image", &Scenario::image, "synthetic ultrasound frames");
   s.Group("surgeon", &Scenario::surgeon, "scripted surgeon");
-  s.Group("loop", &Scenario::loop, "control loop");
-  s.Check("loop", [](const Scenario& sc) {
-    return sc.loop.tracking_start_s < sc.duration_s ? std::string()
-                                                    : std::string("tracking_start_s must be before duration_s");
-  });
+  s.Field("system", &Scenario::system, "system it runs under (config/system/NAME.yaml or a path)", config::NotEmpty());
+  s.Field("bench_methods", &Scenario::bench_methods, "the bench's own rows: method files (empty: the system's method)");
 }
 
 Scenario LoadScenario(const std::string& name_or_file, const std::string& config_dir,
                       const std::vector<std::string>& overrides, std::int64_t seed) {
-  namespace fs = std::filesystem;
-  std::string path = name_or_file;
-  const bool looks_like_path = name_or_file.find('/') != std::string::npos ||
-                               (name_or_file.size() > 5 && name_or_file.substr(name_or_file.size() - 5) == ".yaml");
-  if (!looks_like_path) path = config_dir + "/scenarios/" + name_or_file + ".yaml";
-  if (!looks_like_path && !fs::exists(path)) {
-    std::string known;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(config_dir + "/scenarios", ec))
-      if (e.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
-    throw config::ConfigError(name_or_file, 0, 0, "", "no such scenario (known: " + known + ")");
-  }
+  const std::string path = config::ResolveNamedFile(name_or_file, config_dir, "scenarios", "scenario");
   Scenario s = config::LoadFile<Scenario>(path);
   for (const auto& o : overrides) config::ApplyOverride(s, o);
   if (seed >= 0) config::ApplyOverride(s, "seed=" + std::to_string(seed));
   return s;
+}
+
+imaging::ScannerCalibration ScannerCalibrationOf(const Scenario& scenario) {
+  imaging::ScannerCalibration c;
+  c.registration = scenario.image.registration;
+  c.axis_offset_mm = scenario.image.poi_mean_mm - scenario.poi_offset_mm;
+  return c;
 }
 
 const char* ToString(PaperTable p) {

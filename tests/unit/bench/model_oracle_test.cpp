@@ -36,13 +36,13 @@ TEST(ModelOracle, ExactWhenTheBeatsDoNotVary) {
   // variability and breathing stay: the oracle knows them).
   const sim::Scenario s = sim::LoadScenario(
       "bebek2007-ecg", testing::ConfigDir(), {"duration_s=10", "heart.motion.amplitude_sd=0", "heart.motion.shape_sd=0"});
-  const World w(s);
+  const World w = LoadWorld(s, testing::ConfigDir());
   EXPECT_LT(RmsErrorAhead(w, 0.02, true, 0.0), 1e-9);
 }
 
 TEST(ModelOracle, InfersTheMovingBeatFromItsSamples) {
   const sim::Scenario s = sim::LoadScenario("bebek2007-ecg", testing::ConfigDir(), {"duration_s=30"});
-  const World w(s);
+  const World w = LoadWorld(s, testing::ConfigDir());
   const double prior_only = RmsErrorAhead(w, 0.01, false);
   const double now = RmsErrorAhead(w, 0.0, true);
   const double ahead = RmsErrorAhead(w, 0.01, true);
@@ -59,7 +59,7 @@ TEST(ModelOracle, EstimatesTheBreathingFromTheSamplesWhenAsked) {
   // 0.1 s before it), far less than the breathing.
   const sim::Scenario s = sim::LoadScenario(
       "bebek2007-ecg", testing::ConfigDir(), {"duration_s=20", "heart.motion.amplitude_sd=0", "heart.motion.shape_sd=0"});
-  const World w(s);
+  const World w = LoadWorld(s, testing::ConfigDir());
   const double estimated = RmsErrorAhead(w, 0.01, true, 5.0, false);
   EXPECT_LT(RmsErrorAhead(w, 0.01, true, 5.0, true), 1e-9);
   EXPECT_GT(estimated, 1e-4);
@@ -67,7 +67,7 @@ TEST(ModelOracle, EstimatesTheBreathingFromTheSamplesWhenAsked) {
   EXPECT_GT(s.breathing.rms_mm, 25 * estimated);
   // With the beats varying too, estimating the breathing costs something, not everything.
   const sim::Scenario full = sim::LoadScenario("bebek2007-ecg", testing::ConfigDir(), {"duration_s=20"});
-  const World wf(full);
+  const World wf = LoadWorld(full, testing::ConfigDir());
   const double knows = RmsErrorAhead(wf, 0.01, true, 5.0, true);
   const double estimates = RmsErrorAhead(wf, 0.01, true, 5.0, false);
   EXPECT_GT(estimates, knows);
@@ -96,12 +96,13 @@ TEST(ModelOracle, NamesABadConfig) {
 
 TEST(ModelOracle, TrackRowsAreOursAgainAndLieBetweenTheFloorAndOurs) {
   const sim::Scenario s = sim::LoadScenario("bebek2007-ecg", testing::ConfigDir(), {"duration_s=20"});
-  const robot::PlantConfig plant = robot::LoadPlant(s.loop.plant, testing::ConfigDir());
-  const std::vector<TrackMethod> methods = TrackMethods(s, plant);
+  const World w = LoadWorld(s, testing::ConfigDir());
+  const robot::PlantConfig plant = robot::LoadPlant(w.system.loop.plant, testing::ConfigDir());
+  const std::vector<TrackMethod> methods = TrackMethods(w, plant, OwnMethods(w, testing::ConfigDir()));
   const std::vector<TrackMethod> bounds = ModelOracleMethods(methods);
   ASSERT_EQ(bounds.size(), 2u);
-  EXPECT_EQ(bounds[0].label, "RHMPC, model oracle");
-  EXPECT_EQ(bounds[1].label, "RHMPC, model oracle, breathing estimated");
+  EXPECT_EQ(bounds[0].label, "LQ-MPC, model oracle");
+  EXPECT_EQ(bounds[1].label, "LQ-MPC, model oracle, breathing estimated");
   EXPECT_TRUE(bounds[0].oracle_knows_breathing);
   EXPECT_FALSE(bounds[1].oracle_knows_breathing);
   for (const TrackMethod& b : bounds) {
@@ -109,9 +110,8 @@ TEST(ModelOracle, TrackRowsAreOursAgainAndLieBetweenTheFloorAndOurs) {
     EXPECT_FALSE(b.paper_method);
     EXPECT_FALSE(b.exact_reference);
   }
-  const World w(s);
-  const TrackRow floor = RunTrack(w, plant, FindTrackMethod(methods, "RHMPC, exact reference"));
-  const TrackRow ours = RunTrack(w, plant, FindTrackMethod(methods, "RHMPC, ECG-template"));
+  const TrackRow floor = RunTrack(w, plant, FindTrackMethod(methods, "LQ-MPC, exact reference"));
+  const TrackRow ours = RunTrack(w, plant, FindTrackMethod(methods, "LQ-MPC, ECG-template"));
   const TrackRow bound = RunTrack(w, plant, bounds[0]);
   const TrackRow looser = RunTrack(w, plant, bounds[1]);
   EXPECT_TRUE(bound.model_oracle);

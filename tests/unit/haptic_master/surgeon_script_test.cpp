@@ -6,7 +6,7 @@ namespace beatsync::haptic {
 namespace {
 
 TEST(SurgeonScript, MinimumJerkMovesAndHolds) {
-  SurgeonScript s(-20.0, {{1.0, -4.0, 2.0}, {10.0, -2.0, 1.0}});
+  SurgeonScript s({-20.0, {{1.0, -4.0, 2.0}, {10.0, -2.0, 1.0}}});
   EXPECT_DOUBLE_EQ(s.OffsetMm(0.5), -20.0);
   EXPECT_DOUBLE_EQ(s.OffsetMm(2.0), -12.0);  // half-way in time is half-way in distance
   EXPECT_DOUBLE_EQ(s.OffsetMm(3.0), -4.0);

@@ -21,8 +21,8 @@ TEST(Scenario, ThePaperScenariosLoadAndSayWhereTheyComeFrom) {
   EXPECT_DOUBLE_EQ(m.heart.rate_changes[0].rate_bpm, 66.0);
   EXPECT_DOUBLE_EQ(m.sensor.rate_hz, 20.0);
   const Scenario b = LoadScenario("bebek2007-ecg", testing::ConfigDir());
-  EXPECT_DOUBLE_EQ(b.loop.control_rate_hz, 2000.0);
-  EXPECT_EQ(b.loop.horizon_steps, 50);
+  EXPECT_EQ(b.system, "bebek2007-ecg");
+  EXPECT_TRUE(b.bench_methods.empty());
 }
 
 TEST(Scenario, OverridesAndSeed) {

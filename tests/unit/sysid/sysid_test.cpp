@@ -163,9 +163,9 @@ TEST(ClosingTheLoop, AFittedPlantTracksLikeTheTrueOne) {
   const FitResult f = FitOutputError(r, Plant(-0.45, -14.0).voice_coil, FitOptions{});
   robot::PlantConfig fitted = Plant(f.params.J, f.params.B);
   const sim::Scenario sc = sim::LoadScenario("bowthorpe2016-us", testing::ConfigDir(), {"duration_s=20"});
-  const bench::World world(sc);
+  const bench::World world = bench::LoadWorld(sc, testing::ConfigDir());
   const robot::PlantConfig truth = Plant(-0.5264, -16.2547);
-  for (const auto& m : bench::TrackMethods(sc, truth)) {
+  for (const auto& m : bench::TrackMethods(world, truth, bench::OwnMethods(world, testing::ConfigDir()))) {
     // The robot integrates the true plant; the controller designs on the true or the fitted one.
     const auto a = bench::RunTrack(world, truth, m);
     const auto b = bench::RunTrack(world, truth, m, nullptr, &fitted);

@@ -32,10 +32,14 @@ struct NamedEstimator {
   motion::EstimatorConfig config;
 };
 
-// The methods compared on a scenario: the papers' pipelines (parameters from the papers) and ours.
-// own_sets: "path=value" overrides of our estimator's config (motion::EstimatorConfig, e.g.
+// The estimator part of a method's label: "ECG-template" of "LQ-MPC, ECG-template".
+std::string EstimatorLabel(const std::string& method_label);
+
+// The methods compared in a world: the papers' pipelines (parameters from the papers, timing
+// from the world's system) and the estimators of our own methods (one row per estimator label).
+// own_sets: "path=value" overrides of our estimators' config (motion::EstimatorConfig, e.g.
 // beat_template.forgetting=0.9), for studies of its parameters; the papers' rows are fixed.
-std::vector<NamedEstimator> PredictionMethods(const sim::Scenario& scenario,
+std::vector<NamedEstimator> PredictionMethods(const World& world, const std::vector<system::MethodConfig>& own,
                                               const std::vector<std::string>& own_sets = {});
 
 PredictReport RunPredictBench(const World& world, const std::vector<NamedEstimator>& methods);

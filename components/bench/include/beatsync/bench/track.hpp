@@ -25,20 +25,19 @@ struct PaperFigures {
 using LawKind = control::LawKind;
 enum class Sensing { kRegisteredPoi, kDistance };
 
+// A row of the tracking table: a method as it runs in the world's system (estimator and law
+// resolved by system::EstimatorFor / system::LawFor, as the live nodes resolve them).
 struct TrackMethod {
   std::string label;
   bool paper_method = false;
   std::string paper_ref;
   std::optional<PaperFigures> paper;
-  LawKind law = LawKind::kProportional;
   Sensing sensing = Sensing::kRegisteredPoi;
   bool exact_reference = false;   // the acausal floor: the true future POI
   bool model_oracle = false;      // the causal bound: an estimate that knows the world's model (model_oracle.hpp)
   bool oracle_knows_breathing = true;  // ... and the breathing (false: it estimates it)
   motion::EstimatorConfig estimator;
-  control::GpcConfig gpc;
-  control::RhmpcConfig rhmpc;
-  double gain_a_per_mm = 0.2;     // proportional / Smith predictor gain
+  control::TrackingLawConfig law;
 };
 
 struct TrackTrace {
@@ -67,9 +66,15 @@ struct TrackReport {
   std::vector<TrackRow> rows;
 };
 
-// The rows of the scenario's paper table (parameters from the paper) and ours.
-// own_sets: overrides of our estimator's config, as for PredictionMethods.
-std::vector<TrackMethod> TrackMethods(const sim::Scenario& scenario, const robot::PlantConfig& plant,
+// A method file's row, as it runs in `world`'s system.
+TrackMethod OwnTrackMethod(const World& world, const system::MethodConfig& method,
+                           const std::vector<std::string>& own_sets = {});
+
+// The rows of the scenario's paper table (parameters from the paper, written here as the
+// papers' baselines) and ours (`own`: method files, OwnMethods). own_sets: overrides of our
+// estimators' config, as for PredictionMethods.
+std::vector<TrackMethod> TrackMethods(const World& world, const robot::PlantConfig& plant,
+                                      const std::vector<system::MethodConfig>& own,
                                       const std::vector<std::string>& own_sets = {});
 
 // Each of our rows again, its estimate replaced by the model oracle ("LQ-MPC, model oracle": no
@@ -79,11 +84,8 @@ std::vector<TrackMethod> TrackMethods(const sim::Scenario& scenario, const robot
 std::vector<TrackMethod> ModelOracleMethods(const std::vector<TrackMethod>& methods);
 
 // The method labelled `label` (e.g. "LQ-MPC, ECG-template"); throws InputError listing the
-// labels there are. The live predictor and controller run the row the bench runs.
+// labels there are.
 TrackMethod FindTrackMethod(const std::vector<TrackMethod>& methods, const std::string& label);
-
-// The control law a method runs, for a scenario's loop (the Smith predictors' delay included).
-control::TrackingLawConfig LawConfigFor(const TrackMethod& method, const sim::Scenario& scenario);
 
 // `plant` is what the simulated robot integrates; the controllers design on `design` if given
 // (e.g. a plant file written by sysid), else on the same plant.

@@ -408,11 +408,11 @@ class Schema {
 
 // Parses YAML text (origin names it in errors) into a T starting from its defaults.
 template <typename T>
-T LoadString(const std::string& text, const std::string& origin, T base = T{});
+T LoadString(const std::string& text, const std::string& origin);
 
 // Parses a YAML file into a T starting from its defaults.
 template <typename T>
-T LoadFile(const std::string& path, T base = T{});
+T LoadFile(const std::string& path);
 
 // The fully resolved value as YAML (every field), with descriptions as comments if asked.
 template <typename T>
@@ -422,6 +422,12 @@ std::string ToYaml(const T& value, bool comments = true);
 // name the option the assignment came from (`option`, "--set" by default).
 template <typename T>
 void ApplyOverride(T& obj, const std::string& assignment, const std::string& option = "--set");
+
+// The file a configuration name stands for: a path (it has a '/' or ends in .yaml) as given,
+// else <config_dir>/<folder>/<name>.yaml. A name with no such file throws ConfigError naming
+// `what` and listing the names there are.
+std::string ResolveNamedFile(const std::string& name_or_file, const std::string& config_dir, const std::string& folder,
+                             const std::string& what);
 
 // Checks every rule of an object built in code; throws ConfigError.
 template <typename T>
@@ -438,17 +444,19 @@ void SetAtPath(YAML::Node root, const std::string& path, const YAML::Node& value
 }  // namespace detail
 
 template <typename T>
-T LoadString(const std::string& text, const std::string& origin, T base) {
+T LoadString(const std::string& text, const std::string& origin) {
   YAML::Node root = detail::ParseYaml(text, origin);
-  SchemaOf<T>().ReadInto(root, base, Context{origin, ""});
-  return base;
+  T value;
+  SchemaOf<T>().ReadInto(root, value, Context{origin, ""});
+  return value;
 }
 
 template <typename T>
-T LoadFile(const std::string& path, T base) {
+T LoadFile(const std::string& path) {
   YAML::Node root = detail::ParseYamlFile(path);
-  SchemaOf<T>().ReadInto(root, base, Context{path, ""});
-  return base;
+  T value;
+  SchemaOf<T>().ReadInto(root, value, Context{path, ""});
+  return value;
 }
 
 template <typename T>

@@ -31,6 +31,10 @@ struct TrackingLawConfig {
   static void Describe(config::Schema<TrackingLawConfig>& s);
 };
 
+// How far ahead a law reads the reference, in control periods (0 for the proportional law and
+// the Smith predictors, d + N_u for GPC, T for LQ-MPC).
+int ReferenceSteps(const TrackingLawConfig& config);
+
 // What the law sees in one cycle. Positions in metres, the tool's frame.
 struct LawInputs {
   double measured_position_m = 0;  // encoder now

@@ -23,7 +23,7 @@
 #include <string>
 
 #include "beatsync/common/config.hpp"
-#include "beatsync/simulator/ultrasound.hpp"
+#include "beatsync/imaging/registration.hpp"
 
 namespace beatsync::imaging {
 
@@ -41,7 +41,7 @@ struct TrackerConfig {
   bool subpixel = true;                 // edges from the grey profile (else the first pixel over the threshold)
   double contact_px = 3.0;              // tip within this of the tissue edge: contact
   double max_jump_mm = 4.0;             // a larger POI jump between frames: tracking lost
-  sim::Registration registration;       // image-to-robot registration
+  Registration registration;       // image-to-robot registration
   static void Describe(config::Schema<TrackerConfig>& s);
 };
 

@@ -110,6 +110,10 @@ class HeartSimulator {
   double baseline_ = 0.0;  // g(0): each beat starts here, so beats join without a jump
 };
 
+// Where the tool starts in the simulated world: at the POI plus the scripted surgeon's initial
+// offset (the simulator draws it there, the bench's robot and beatsync-live's sim robot start there).
+double ToolStartMm(const HeartSimulator& heart, const Scenario& scenario);
+
 // Beat times from the RR process: scheduled rate, RSA, AR(1) random variation, PVCs.
 std::vector<AnnotatedBeat> DrawRrProcess(const Scenario& scenario, std::mt19937_64& rng);
 

@@ -1,5 +1,5 @@
 // A scenario: the simulated world (heart, breathing, ECG, position sensor, surgeon) and the
-// loop around it (control rate, horizon). Loaded from config/scenarios/<name>.yaml or any file
+// name of the system that runs in it (config/system/, beatsync/system/system.hpp). Loaded from config/scenarios/<name>.yaml or any file
 // of the same shape; `beatsync-bench scenario show NAME` prints one fully resolved.
 //
 // Units: motion in millimetres, time in seconds, ECG in millivolts (as the papers report).
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "beatsync/common/config.hpp"
+#include "beatsync/haptic_master/surgeon_script.hpp"
 #include "beatsync/simulator/ultrasound.hpp"
 
 namespace beatsync::sim {
@@ -82,28 +83,6 @@ struct SensorConfig {
   static void Describe(config::Schema<SensorConfig>& s);
 };
 
-// One phase of the scripted surgeon: move the offset to target_mm over move_s, then hold.
-struct SurgeonMove {
-  double t_s = 0.0;
-  double target_mm = 0.0;
-  double move_s = 1.0;
-  static void Describe(config::Schema<SurgeonMove>& s);
-};
-
-struct SurgeonConfig {
-  double initial_offset_mm = -20.0;   // tool starts this far from the POI (negative: away)
-  std::vector<SurgeonMove> moves;     // approach, hold, purposeful moves
-  static void Describe(config::Schema<SurgeonConfig>& s);
-};
-
-struct LoopConfig {
-  std::string plant = "voice-coil";   // plant file (config/plant/NAME.yaml) the robot integrates
-  double control_rate_hz = 100.0;
-  int horizon_steps = 5;              // prediction horizon the controller uses
-  double tracking_start_s = 5.0;      // metrics are computed from here (after warm-up and approach)
-  static void Describe(config::Schema<LoopConfig>& s);
-};
-
 // Arrhythmia episodes (premature beats, pauses) on top of the RR process.
 struct ArrhythmiaConfig {
   double pvc_probability = 0.0;       // chance that a beat is a premature ventricular contraction
@@ -126,8 +105,12 @@ struct Scenario {
   EcgConfig ecg;
   SensorConfig sensor;
   UltrasoundConfig image;             // the B-mode frames the sensor's ultrasound scanner makes
-  SurgeonConfig surgeon;
-  LoopConfig loop;
+  haptic::SurgeonScriptConfig surgeon;  // the scripted surgeon (the haptic master's script source)
+  // The system it runs under (config/system/NAME.yaml or a path): the loop, the nominal sensor
+  // timing and the method the live nodes run. The bench and beatsync-live load it.
+  std::string system = "bowthorpe2016-us";
+  // The bench's own rows (method files, config/methods/NAME.yaml); empty: the system's method.
+  std::vector<std::string> bench_methods;
   static void Describe(config::Schema<Scenario>& s);
 };
 

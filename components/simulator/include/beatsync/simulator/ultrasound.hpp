@@ -14,21 +14,11 @@
 #include <vector>
 
 #include "beatsync/common/config.hpp"
+#include "beatsync/imaging/registration.hpp"
 
 namespace beatsync::sim {
 
-// Image-to-robot registration for 1-DOF motion along the tool axis: the robot-frame position s
-// (mm) of a point on the axis is its distance from `origin` along `axis_angle_deg`.
-struct Registration {
-  double origin_x_px = 40.0;       // image point of s = 0
-  double origin_y_px = 120.0;
-  double axis_angle_deg = 25.0;    // tool axis, degrees below the horizontal (image y grows downwards)
-  double mm_per_px = 0.09375;      // 4.5 cm over 480 rows, square pixels
-  static void Describe(config::Schema<Registration>& s);
-  cv::Point2d ToPixel(double s_mm) const;
-  double ToMm(const cv::Point2d& px) const;  // projection on the axis
-  cv::Point2d Direction() const;             // unit vector along the axis (towards the tissue)
-};
+using imaging::Registration;  // the imaging core's geometry (beatsync/imaging/registration.hpp)
 
 struct UltrasoundConfig {
   int width = 640;
@@ -50,6 +40,11 @@ struct UltrasoundConfig {
   double noise = 3.0;              // additive electronic noise, grey levels
   static void Describe(config::Schema<UltrasoundConfig>& s);
 };
+
+struct Scenario;
+// The simulated scanner's calibration: its registration, and the axis offset that puts the
+// POI's mean at the scenario's poi_offset_mm in the robot frame.
+imaging::ScannerCalibration ScannerCalibrationOf(const Scenario& scenario);
 
 struct FrameTruth {
   cv::Point2d tip_px, poi_px;
