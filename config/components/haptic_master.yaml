@@ -13,3 +13,8 @@ evdev:  # input device (source evdev)
   min_offset_mm: -40.0  # lowest offset, mm
   max_offset_mm: 5.0  # highest offset, mm
   engage_key: -1  # key to hold to engage (-1: always)
+script:  # scripted surgeon (source script)
+  initial_offset_mm: -20.0  # tool offset from the POI at t = 0, mm
+  moves:  # approach, hold and purposeful moves
+    []
+script_file: ""  # script file replacing `script` (source script)

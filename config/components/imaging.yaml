@@ -3,7 +3,8 @@
 source: topic            # topic (us/frame), file (a video or image sequence), v4l2 (a capture device)
 source_path: ""          # file path or /dev/videoN for file and v4l2
 source_latency_s: 0.0    # acquisition-to-capture latency of a file or device source
-axis_offset_mm: 0.0      # robot-frame position = registered axis position - this (--scenario sets it)
+axis_offset_mm: 0.0      # robot-frame position = registered axis position - this
+calibration_file: ""     # a scanner calibration file (registration + axis_offset_mm) replacing both
 tracker:
   threshold: 100
   tool_angle_deg: 25.0

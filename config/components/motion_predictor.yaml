@@ -1,6 +1,5 @@
 # beatsync-motion-predictor: upsampling and prediction of the POI motion, us/poi + ecg/wave -> motion/predicted.
 # Every key optional; these are the defaults (beatsync-motion-predictor --print-config). `beatsync-motion-predictor --help` for the options.
-method: LQ-MPC, ECG-template  # tracking-table row whose estimator runs
 horizon_steps: 0  # predicted samples after now (0: the law's + 2)
 rate_hz: 0.0  # publication rate, Hz (0: the control rate)
 lead_s: 0.002  # publish this long before each control tick, s

@@ -1,13 +1,14 @@
 # beatsync-robot: the robot drive (simulated continuous plant), robot/command -> robot/state, with a local watchdog.
 # Every key optional; these are the defaults (beatsync-robot --print-config). `beatsync-robot --help` for the options.
-plant: ""  # plant file (empty: the scenario's loop.plant)
+plant: ""  # plant file (empty: the system's loop.plant)
 mode: track  # track (follow robot/command) or excitation (sysid experiment) (track, excitation)
 rate_hz: 0.0  # robot/state rate, Hz (0: the control rate)
 watchdog_s: 0.05  # retract after this long without a command, s
 follow_safety_mode: true  # follow commands only in safety mode TRACKING
 retract_distance_m: 0.01  # retract this far back, m
 hold_bandwidth_hz: 2.0  # local position loop bandwidth, Hz
-initial_position_m: .nan  # start position, m (unset: the scenario's)
+initial_position_m: 0.0  # sim backend: where the simulated tool starts, m
+seed: 1  # sim backend: encoder noise seed
 excitation:  # system-identification experiment (mode excitation)
   kind: multisine  # excitation signal (chirp, multisine, prbs)
   amplitude_a: 0.3  # peak excitation current, A
