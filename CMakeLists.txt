@@ -56,6 +56,10 @@ if(BEATSYNC_BUILD_TESTS)
   add_test(NAME dependency_rule
     COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/dependency_rule_test.py ${CMAKE_BINARY_DIR}/link-closure.txt)
   set_tests_properties(dependency_rule PROPERTIES LABELS unit)
+  # The commands the README and docs show (tests/commands_test.py).
+  add_test(NAME documented_commands
+    COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/commands_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${BEATSYNC_DEFAULT_CONFIG_DIR})
+  set_tests_properties(documented_commands PROPERTIES LABELS integration TIMEOUT 600)
 endif()
 if(BEATSYNC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

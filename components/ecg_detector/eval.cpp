@@ -100,6 +100,18 @@ std::vector<std::string> RecordsOf(const std::string& db, const std::string& lis
   return out;
 }
 
+// --json PATH: the scores as JSON, "-" for stdout (which then holds the JSON alone).
+void WriteJson(const std::string& json_path, const nlohmann::json& j) {
+  if (json_path.empty()) return;
+  if (json_path == "-") {
+    std::cout << j.dump(2) << std::endl;
+    return;
+  }
+  std::ofstream f(json_path);
+  if (!f) throw InputError("cannot write --json file '" + json_path + "'");
+  f << j.dump(2) << "\n";
+}
+
 nlohmann::json ScoreJson(const BeatScore& s) {
   return {{"tp", s.tp}, {"fn", s.fn}, {"fp", s.fp}, {"se", s.sensitivity_pct()}, {"ppv", s.ppv_pct()}};
 }
@@ -155,23 +167,17 @@ int RunDatabase(const std::string& db, const std::string& list, int lead, int se
   j["gross"]["latency_ms_p95"] = lat.p95;
   j["gross_ec57"] = ScoreJson(ec57);
   j["realtime_factor"] = duration / detect;
-  if (!json_path.empty()) {
-    if (json_path == "-") {
-      std::cout << j.dump(2) << std::endl;
-    } else {
-      std::ofstream f(json_path);
-      if (!f) throw InputError("cannot write --json file '" + json_path + "'");
-      f << j.dump(2) << "\n";
-    }
-  }
+  WriteJson(json_path, j);
   return 0;
 }
 
 int RunSynthetic(const std::string& config_dir, const std::string& scenario, const std::vector<double>& noise_levels,
-                 double rate, std::int64_t seeds, const DetectorOptions& options) {
-  std::printf("P and T waves on the simulated ECG (%g Hz, 60 s per seed, %lld seeds, %s heart)\n", rate,
+                 double rate, std::int64_t seeds, const DetectorOptions& options, const std::string& json_path) {
+  std::FILE* out = json_path == "-" ? stderr : stdout;
+  nlohmann::json j = {{"scenario", scenario}, {"rate_hz", rate}, {"seeds", seeds}, {"rows", nlohmann::json::array()}};
+  std::fprintf(out, "P and T waves on the simulated ECG (%g Hz, 60 s per seed, %lld seeds, %s heart)\n", rate,
               static_cast<long long>(seeds), scenario.c_str());
-  std::printf("%-9s | %-34s | %-34s | %-20s\n", "noise mV", "P: Se %, error mean +- sd ms", "T: Se %, error mean +- sd ms",
+  std::fprintf(out, "%-9s | %-34s | %-34s | %-20s\n", "noise mV", "P: Se %, error mean +- sd ms", "T: Se %, error mean +- sd ms",
               "QRS: Se %, +P %");
   for (double noise : noise_levels) {
     WaveScore p, t;
@@ -209,10 +215,17 @@ int RunSynthetic(const std::string& config_dir, const std::string& scenario, con
       return Summarize(v);
     };
     const Summary ps = ms(p), ts = ms(t);
-    std::printf("%-9.3f | %6.2f, %+6.1f +- %5.1f (%ld extra) | %6.2f, %+6.1f +- %5.1f (%ld extra) | %6.2f, %6.2f\n", noise,
+    std::fprintf(out, "%-9.3f | %6.2f, %+6.1f +- %5.1f (%ld extra) | %6.2f, %+6.1f +- %5.1f (%ld extra) | %6.2f, %6.2f\n", noise,
                 p.sensitivity_pct(), ps.mean, ps.stddev, p.extra, t.sensitivity_pct(), ts.mean, ts.stddev, t.extra,
                 q.sensitivity_pct(), q.ppv_pct());
+    auto wave = [](const WaveScore& w, const Summary& e) {
+      return nlohmann::json{{"sensitivity_pct", w.sensitivity_pct()}, {"error_ms_mean", e.mean},
+                            {"error_ms_sd", e.stddev}, {"extra", w.extra}};
+    };
+    j["rows"].push_back({{"noise_mv", noise}, {"p", wave(p, ps)}, {"t", wave(t, ts)},
+                         {"qrs", {{"sensitivity_pct", q.sensitivity_pct()}, {"ppv_pct", q.ppv_pct()}}}});
   }
+  WriteJson(json_path, j);
   return 0;
 }
 
@@ -255,7 +268,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     ecg::DetectorOptions options;
     for (const auto& a : sets) config::ApplyOverride(options, a);
-    if (synthetic) return ecg::RunSynthetic(config_dir, scenario, noise, rate, seeds, options);
+    if (synthetic) return ecg::RunSynthetic(config_dir, scenario, noise, rate, seeds, options, json_path);
     if (db.empty()) throw InputError("give --db DIR (or --synthetic)");
     try {
       ecg::TwoLeadOptions two_lead;

@@ -148,11 +148,13 @@ int main(int argc, char** argv) {
       }
       std::fprintf(stderr, "sysid: output error with Ceres from J %.4g, B %.4g ...\n", start.J, start.B);
       const auto res = sysid::FitOutputError(r, start, o);
-      std::printf("output error:   J = %.6g (sd %.2g)   B = %.6g (sd %.2g)\n", res.params.J, res.J_sd, res.params.B,
+      // With --json -, stdout holds the JSON alone; the text report goes to stderr.
+      std::FILE* text = json_path == "-" ? stderr : stdout;
+      std::fprintf(text, "output error:   J = %.6g (sd %.2g)   B = %.6g (sd %.2g)\n", res.params.J, res.J_sd, res.params.B,
                   res.B_sd);
-      std::printf("                held-out fit: NRMSE %.3f %%, VAF %.3f %%; residual RMS %.3g m; %d iterations, %.3f s\n",
+      std::fprintf(text, "                held-out fit: NRMSE %.3f %%, VAF %.3f %%; residual RMS %.3g m; %d iterations, %.3f s\n",
                   res.nrmse_pct, res.vaf_pct, res.rms_residual_m, res.iterations, res.solve_time_s);
-      std::printf("equation error: J = %.6g   B = %.6g   (least squares, the paper's method)\n", ls.J, ls.B);
+      std::fprintf(text, "equation error: J = %.6g   B = %.6g   (least squares, the paper's method)\n", ls.J, ls.B);
       if (verbose) std::fprintf(stderr, "%s\n", res.report.c_str());
       if (!write_plant.empty()) {
         sysid::WritePlant(write_plant, plant, res.params, ts,
@@ -175,9 +177,10 @@ int main(int argc, char** argv) {
       robot::PlantConfig p;
       p.voice_coil = vc;
       const auto d = robot::Discretize(p, dts, dmethod == "zoh" ? robot::Discretization::kZoh : robot::Discretization::kTustin);
-      std::printf("theta/I at Ts = %g s (%s), in z^-1:\n", dts, dmethod.c_str());
-      std::printf("numerator:   %s\n", sysid::Coefficients(d.num).c_str());
-      std::printf("denominator: %s\n", sysid::Coefficients(d.den).c_str());
+      std::FILE* text = djson == "-" ? stderr : stdout;
+      std::fprintf(text, "theta/I at Ts = %g s (%s), in z^-1:\n", dts, dmethod.c_str());
+      std::fprintf(text, "numerator:   %s\n", sysid::Coefficients(d.num).c_str());
+      std::fprintf(text, "denominator: %s\n", sysid::Coefficients(d.den).c_str());
       sysid::WriteJson(djson, {{"Ts", dts}, {"method", dmethod}, {"num", d.num}, {"den", d.den}});
       return 0;
     }

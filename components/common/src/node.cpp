@@ -162,7 +162,9 @@ int RunProgram(const std::string& name, CLI::App& app, const std::function<int()
     }
     return rc;
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help prints the usage and exits 0; any other command-line error is bad input: 2.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   } catch (const config::ConfigError& e) {
     std::cerr << name << ": config error: " << e.what() << std::endl;
     return 2;
