@@ -1,10 +1,8 @@
-// beatsync-robot: the robot of the loop. Backend "sim" integrates the continuous plant
-// (config/plant/*.yaml) on real time: the command in force is held from the moment it arrives
-// (zero-order hold, the drive's transport delay after), and robot/state goes out at every
-// control tick. It follows robot/command only while safety/mode says TRACKING; otherwise, and
-// when commands stop arriving (the local watchdog), it retracts the tool on a local position
-// loop. Mode "excitation" runs a system-identification experiment instead (chirp, multisine
-// or PRBS current on a weak position loop) for beatsync-sysid to fit from the recording.
+// beatsync-robot: the robot of the loop: robot::Supervisor (follow, hold, retract, the local
+// watchdog, the sysid excitation; robot/supervisor.hpp) over a robot::Backend (the drive;
+// backend.hpp). Backend "sim" integrates the continuous plant (config/plant/*.yaml) on real
+// time: the command in force is held from the moment it arrives (zero-order hold, the drive's
+// transport delay after). robot/state goes out at every control tick.
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -23,6 +21,7 @@
 #include "beatsync/idl/SafetyPubSubTypes.h"
 #include "beatsync/robot/excitation.hpp"
 #include "beatsync/robot/plant.hpp"
+#include "beatsync/robot/supervisor.hpp"
 #include "beatsync/system/options.hpp"
 
 namespace beatsync {
@@ -60,146 +59,23 @@ struct RobotConfig {
   }
 };
 
-enum class Phase { kIdle, kFollowing, kRetracting, kExcitation };
-const char* ToString(Phase p) {
-  switch (p) {
-    case Phase::kIdle: return "idle";
-    case Phase::kFollowing: return "following";
-    case Phase::kRetracting: return "retracting";
-    case Phase::kExcitation: return "excitation";
-  }
-  return "?";
+robot::SupervisorConfig SupervisorConfigOf(const RobotConfig& c) {
+  robot::SupervisorConfig s;
+  s.excitation_mode = c.mode == RobotMode::kExcitation;
+  s.watchdog_s = c.watchdog_s;
+  s.follow_safety_mode = c.follow_safety_mode;
+  s.retract_distance_m = c.retract_distance_m;
+  s.hold_bandwidth_hz = c.hold_bandwidth_hz;
+  s.excitation = c.excitation;
+  return s;
 }
 
-class SimRobot {
- public:
-  SimRobot(const RobotConfig& cfg, const robot::PlantConfig& plant, double initial_m, std::uint64_t seed)
-      : cfg_(cfg), plant_(plant), robot_(plant, seed, initial_m), hold_target_m_(initial_m),
-        sign_(robot::VelocityGain(plant) < 0 ? -1.0 : 1.0), excitation_(cfg.excitation) {
-    // The local loop: a PD on the position whose gains put its poles near the bandwidth.
-    const double w = 2 * M_PI * cfg.hold_bandwidth_hz;
-    const double gain = std::fabs(robot::VelocityGain(plant));  // (m/s) per unit input
-    kp_ = w / std::max(gain, 1e-12);
-    if (cfg.mode == RobotMode::kExcitation) phase_ = Phase::kExcitation;
-  }
-
-  // Integrates the plant up to t with the input in force.
-  void AdvanceTo(double t) {
-    if (!started_) {
-      t_ = t;
-      started_ = true;
-      return;
-    }
-    if (t > t_) robot_.Step(u_, t - t_);
-    t_ = std::max(t_, t);
-  }
-
-  void OnCommand(double t, const idl::RobotCommand& c, std::int64_t received_ns) {
-    AdvanceTo(t);
-    last_command_t_ = t;
-    ++commands_;
-    if (phase_ == Phase::kIdle && tracking_allowed()) Enter(Phase::kFollowing, t, "commands and safety mode TRACKING");
-    if (phase_ != Phase::kFollowing) return;
-    u_ = std::clamp(c.current_a(), -plant_.input_limit, plant_.input_limit);
-    command_seq_ = c.header().seq();
-    command_received_ns_ = received_ns;
-    command_source_ = c.header().source_id();
-  }
-
-  void OnSafetyMode(double t, idl::SafetyModeKind mode, const std::string& reason) {
-    AdvanceTo(t);
-    const bool was_tracking = safety_tracking_;
-    safety_tracking_ = mode == idl::MODE_TRACKING;
-    if (phase_ == Phase::kFollowing && cfg_.follow_safety_mode && !safety_tracking_)
-      Enter(Phase::kRetracting, t, "safety mode: " + reason);
-    // After a retraction (the monitor's or the watchdog's), a new TRACKING re-arms the robot:
-    // the monitor has seen every stream clean again since it last said otherwise.
-    if (phase_ == Phase::kRetracting && safety_tracking_ && (retract_reason_is_safety_ || !was_tracking))
-      Enter(Phase::kIdle, t, "safety mode TRACKING again");
-  }
-
-  // One control tick at t: watchdog, local loop, and the state to publish.
-  void Tick(double t, idl::RobotState* s) {
-    AdvanceTo(t);
-    const double y = robot_.MeasuredPosition();
-    if (phase_ == Phase::kFollowing && t - last_command_t_ > cfg_.watchdog_s)
-      Enter(Phase::kRetracting, t, "watchdog: no robot/command for " + std::to_string(static_cast<int>((t - last_command_t_) * 1e3)) + " ms");
-    switch (phase_) {
-      case Phase::kIdle:
-      case Phase::kRetracting:
-        u_ = std::clamp(sign_ * kp_ * (hold_target_m_ - y), -plant_.input_limit, plant_.input_limit);
-        command_source_ = "robot";
-        break;
-      case Phase::kExcitation: {
-        if (excitation_start_ < 0) excitation_start_ = t;
-        u_ = std::clamp(excitation_.CommandAt(t - excitation_start_, y, sign_), -plant_.input_limit,
-                        plant_.input_limit);
-        command_source_ = "excitation";
-        break;
-      }
-      case Phase::kFollowing:
-        break;
-    }
-    s->position_m(y);
-    s->velocity_m_s(robot_.velocity_m_s());
-    // The mean current over the tick period that just ended (sysid pairs it with the positions
-    // at that period's ends): exact, however late this tick came.
-    const double integral = robot_.applied_integral();
-    // (The first state has no period behind it: the input applied now.)
-    s->current_a(last_tick_t_ && t_ > *last_tick_t_ ? (integral - last_tick_integral_) / (t_ - *last_tick_t_)
-                                                    : robot_.applied_input());
-    last_tick_t_ = t_;
-    last_tick_integral_ = integral;
-    s->command_current_a(u_);
-    s->command_seq(command_seq_);
-    s->command_received_ns(command_received_ns_);
-    s->retracting(phase_ == Phase::kRetracting);
-    s->command_source(command_source_);
-  }
-
-  bool tracking_allowed() const { return !cfg_.follow_safety_mode || safety_tracking_; }
-  Phase phase() const { return phase_; }
-  std::uint64_t commands() const { return commands_; }
-  int retractions() const { return retractions_; }
-  bool excitation_done(double t) const {
-    return phase_ == Phase::kExcitation && excitation_start_ >= 0 && t - excitation_start_ > cfg_.excitation.duration_s;
-  }
-
- private:
-  void Enter(Phase p, double t, const std::string& why) {
-    if (p == Phase::kRetracting) {
-      hold_target_m_ = robot_.position_m() - cfg_.retract_distance_m;
-      ++retractions_;
-      retract_reason_is_safety_ = why.rfind("safety", 0) == 0;
-      spdlog::warn("t = {:.3f} s: retracting ({})", t, why);
-    } else {
-      if (p == Phase::kIdle) hold_target_m_ = robot_.position_m();
-      spdlog::info("t = {:.3f} s: {} ({})", t, ToString(p), why);
-    }
-    phase_ = p;
-  }
-
-  RobotConfig cfg_;
-  robot::PlantConfig plant_;
-  robot::SimulatedRobot robot_;
-  double hold_target_m_;
-  double sign_;
-  double kp_ = 0;
-  robot::Excitation excitation_;
-  double excitation_start_ = -1;
-  Phase phase_ = Phase::kIdle;
-  bool started_ = false;
-  double t_ = 0, u_ = 0;
-  std::optional<double> last_tick_t_;  // the previous tick, for the mean current over a period
-  double last_tick_integral_ = 0;
-  double last_command_t_ = -1e300;
-  bool safety_tracking_ = false;
-  bool retract_reason_is_safety_ = false;
-  std::uint64_t command_seq_ = 0, commands_ = 0;
-  std::int64_t command_received_ns_ = 0;
-  std::string command_source_ = "robot";
-  int retractions_ = 0;
-};
+void Log(const robot::Transition& tr) {
+  if (tr.to == robot::Phase::kRetracting)
+    spdlog::warn("t = {:.3f} s: retracting ({}: {})", tr.t_s, robot::ToString(tr.cause), tr.detail);
+  else
+    spdlog::info("t = {:.3f} s: {} ({})", tr.t_s, robot::ToString(tr.to), tr.detail);
+}
 
 int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<system::SystemConfig>& sys) {
   const std::string plant_name = !cfg.plant.empty() ? cfg.plant : (sys ? sys->loop.plant : "");
@@ -216,7 +92,8 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
   dds::HealthPublisher health(*participant, node.name);
   dds::Writer<idl::RobotStatePubSubType> writer(*participant, "robot/state", clock, {node.name, "", {}});
   std::mutex mutex;
-  SimRobot robot(cfg, plant, initial, cfg.seed);
+  robot::SimulatedBackend backend(plant, cfg.seed, initial);
+  robot::Supervisor robot(SupervisorConfigOf(cfg), plant, backend);
   std::vector<double> tick_late_us, command_latency_us;
 
   dds::ReaderOptions<idl::RobotCommandPubSubType> cmd_options;
@@ -224,29 +101,29 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
     const std::int64_t now = clock.SystemNowNs();
     std::lock_guard<std::mutex> lock(mutex);
     command_latency_us.push_back(1e-3 * static_cast<double>(now - c.header().stamp_published_ns()));
-    robot.OnCommand(run.ToSeconds(now), c, now);
+    robot.OnCommand(run.ToSeconds(now), {c.current_a(), c.header().seq(), now, c.header().source_id()});
   };
   dds::ReaderOptions<idl::SafetyModePubSubType> mode_options;
   mode_options.on_sample = [&](const idl::SafetyMode& m, const dds::ReceiveInfo&) {
     std::lock_guard<std::mutex> lock(mutex);
-    robot.OnSafetyMode(run.NowS(), m.mode(), m.reason());
+    robot.OnSafetyMode(run.NowS(), m.mode() == idl::MODE_TRACKING, m.reason());
   };
   mode_options.on_event = [&](const dds::StreamEvent& e) {
     // A silent safety monitor is a fault: the robot does not follow without one.
     if (e.kind == dds::StreamEventKind::kDeadlineMissed || e.kind == dds::StreamEventKind::kLivelinessLost) {
       std::lock_guard<std::mutex> lock(mutex);
-      robot.OnSafetyMode(run.NowS(), idl::MODE_RETRACT, "safety/mode " + std::string(dds::ToString(e.kind)));
+      robot.OnSafetyModeSilent(run.NowS(), "safety/mode " + std::string(dds::ToString(e.kind)));
     }
   };
   dds::Reader<idl::RobotCommandPubSubType> cmd_reader(*participant, "robot/command", cmd_options);
   dds::Reader<idl::SafetyModePubSubType> mode_reader(*participant, "safety/mode", mode_options);
-  spdlog::info("sim backend: plant '{}', {} Hz, start at {:.2f} mm, mode {}", plant.name, rate, initial * 1e3,
+  spdlog::info("{} backend: plant '{}', {} Hz, start at {:.2f} mm, mode {}", backend.name(), plant.name, rate, initial * 1e3,
                cfg.mode == RobotMode::kTrack ? "track" : "excitation");
   health.Set(dds::NodeStatus::kOk, "idle");
 
   long k = std::max(0L, static_cast<long>(std::ceil(run.NowS() / dt)));
   idl::RobotState state;
-  Phase last_phase = robot.phase();
+  robot::Phase last_phase = robot.phase();
   bool done_reported = false;
   while (!Shutdown::Requested()) {
     const double t = static_cast<double>(k) * dt;
@@ -256,12 +133,22 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
       std::lock_guard<std::mutex> lock(mutex);
       const double now = run.NowS();
       tick_late_us.push_back((now - t) * 1e6);
-      robot.Tick(now, &state);
+      const robot::RobotStateOut out = robot.Tick(now);
+      state.position_m(out.position_m);
+      state.velocity_m_s(out.velocity_m_s);
+      state.current_a(out.current_a);
+      state.command_current_a(out.command_current_a);
+      state.command_seq(out.command_seq);
+      state.command_received_ns(out.command_received_ns);
+      state.retracting(out.retracting);
+      state.command_source(out.command_source);
       state.header().stamp_acquired_ns(run.ToSystemNs(now));
       writer.Write(state);
+      for (const auto& tr : robot.TakeTransitions()) Log(tr);
       if (robot.phase() != last_phase) {
         last_phase = robot.phase();
-        health.Set(last_phase == Phase::kRetracting ? dds::NodeStatus::kDegraded : dds::NodeStatus::kOk, ToString(last_phase));
+        health.Set(last_phase == robot::Phase::kRetracting ? dds::NodeStatus::kDegraded : dds::NodeStatus::kOk,
+                   robot::ToString(last_phase));
       }
       if (!done_reported && robot.excitation_done(now)) {
         done_reported = true;

@@ -1,1 +1,1 @@
-beatsync_add_test(robot_unit_tests SOURCES plant_test.cpp DEPS beatsync_robot)
+beatsync_add_test(robot_unit_tests SOURCES plant_test.cpp supervisor_test.cpp DEPS beatsync_robot)
