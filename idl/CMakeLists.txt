@@ -24,3 +24,7 @@ add_library(beatsync_idl STATIC ${gen_sources})
 target_include_directories(beatsync_idl SYSTEM PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_compile_options(beatsync_idl PRIVATE -w)
 target_link_libraries(beatsync_idl PUBLIC fastrtps fastcdr)
+# The topic registry beside the IDL (include/beatsync/idl/topics.hpp).
+# It declares dds::Topic entries (beatsync/common/dds/topic.hpp).
+target_include_directories(beatsync_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(beatsync_idl PUBLIC beatsync_common)

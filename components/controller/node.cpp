@@ -25,6 +25,7 @@
 #include "beatsync/idl/RobotPubSubTypes.h"
 #include "beatsync/idl/SafetyPubSubTypes.h"
 #include "beatsync/idl/TeleopPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 #include "beatsync/system/method.hpp"
 #include "beatsync/system/options.hpp"
 
@@ -83,10 +84,10 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   RunClock run(clock);
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
   dds::HealthPublisher health(*participant, node.name);
-  dds::Writer<idl::RobotCommandPubSubType> writer(*participant, "robot/command", clock,
-                                                  {node.name, "robot/command." + role, {}});
+  dds::Writer<idl::RobotCommandPubSubType> writer(*participant, topics::kRobotCommand, clock,
+                                                  {node.name, primary ? topics::kRobotCommandPrimaryProfile : topics::kRobotCommandBackupProfile, {}});
   std::unique_ptr<dds::Writer<idl::HapticFeedbackPubSubType>> feedback;
-  if (primary) feedback = std::make_unique<dds::Writer<idl::HapticFeedbackPubSubType>>(*participant, "haptic/feedback", clock, dds::WriterOptions{node.name, "", {}});
+  if (primary) feedback = std::make_unique<dds::Writer<idl::HapticFeedbackPubSubType>>(*participant, topics::kHapticFeedback, clock, dds::WriterOptions{node.name, "", {}});
 
   std::mutex mutex;
   std::optional<Prediction> prediction;
@@ -158,10 +159,10 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     ++cycles;
     compute_us.push_back(1e-3 * static_cast<double>(clock.SteadyNowNs() - start));
   };
-  dds::Reader<idl::PredictedMotionPubSubType> pred_reader(*participant, "motion/predicted", pred_options);
-  dds::Reader<idl::SurgeonCommandPubSubType> surgeon_reader(*participant, "surgeon/command", surgeon_options);
-  dds::Reader<idl::SafetyModePubSubType> mode_reader(*participant, "safety/mode", mode_options);
-  dds::Reader<idl::RobotStatePubSubType> state_reader(*participant, "robot/state", state_options);
+  dds::Reader<idl::PredictedMotionPubSubType> pred_reader(*participant, topics::kMotionPredicted, pred_options);
+  dds::Reader<idl::SurgeonCommandPubSubType> surgeon_reader(*participant, topics::kSurgeonCommand, surgeon_options);
+  dds::Reader<idl::SafetyModePubSubType> mode_reader(*participant, topics::kSafetyMode, mode_options);
+  dds::Reader<idl::RobotStatePubSubType> state_reader(*participant, topics::kRobotState, state_options);
   spdlog::info("{}: system '{}', method '{}': law {}, {} reference steps of {:.2f} ms, plant '{}', design '{}'", role,
                sys.name, method.label, control::ToString(law_config.law), control::ReferenceSteps(law_config), dt * 1e3,
                plant.name, design.name);

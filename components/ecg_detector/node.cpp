@@ -14,6 +14,7 @@
 #include "beatsync/ecg_detector/detector.hpp"
 #include "beatsync/ecg_detector/two_lead.hpp"
 #include "beatsync/idl/EcgPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 
 namespace beatsync {
 namespace {
@@ -48,7 +49,7 @@ int Run(const NodeOptions& node, const EcgDetectorNodeConfig& cfg) {
   RunClock run(clock);
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
   dds::HealthPublisher health(*participant, node.name);
-  dds::Writer<idl::EcgWavePubSubType> writer(*participant, "ecg/wave", clock, {node.name, "", {}});
+  dds::Writer<idl::EcgWavePubSubType> writer(*participant, topics::kEcgWave, clock, {node.name, "", {}});
   std::optional<ecg::EcgDetector> detector;
   std::optional<ecg::TwoLeadDetector> two_lead;
   double rate = 0;
@@ -124,7 +125,7 @@ int Run(const NodeOptions& node, const EcgDetectorNodeConfig& cfg) {
       if (w.kind == EcgWaveKind::kQrs) latency_ms.push_back((w.detected_s - w.wave_time_s) * 1e3);
     }
   };
-  dds::Reader<idl::EcgSamplesPubSubType> reader(*participant, "ecg/samples", options);
+  dds::Reader<idl::EcgSamplesPubSubType> reader(*participant, topics::kEcgSamples, options);
   health.Set(dds::NodeStatus::kOk, "waiting for ecg/samples");
   while (!Shutdown::Requested()) Shutdown::WaitFor(std::chrono::milliseconds(100));
   std::lock_guard<std::mutex> lock(mutex);

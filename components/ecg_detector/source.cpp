@@ -12,6 +12,7 @@
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/ecg_detector/wfdb.hpp"
 #include "beatsync/idl/EcgPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 
 namespace beatsync {
 namespace {
@@ -63,7 +64,7 @@ int Run(const NodeOptions& node, const EcgSourceConfig& cfg, const std::string& 
   RunClock run(clock);
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
   dds::HealthPublisher health(*participant, node.name);
-  dds::Writer<idl::EcgSamplesPubSubType> writer(*participant, "ecg/samples", clock, {node.name, "", {}});
+  dds::Writer<idl::EcgSamplesPubSubType> writer(*participant, topics::kEcgSamples, clock, {node.name, "", {}});
   spdlog::info("record {} lead {} ('{}'){}, {} Hz, {:.0f} s, at {}x in blocks of {}", rec.header.record, lead,
                rec.header.signals[static_cast<std::size_t>(lead)].description,
                second >= 0 ? fmt::format(" and {} ('{}')", second, rec.header.signals[static_cast<std::size_t>(second)].description)

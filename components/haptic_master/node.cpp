@@ -23,6 +23,7 @@
 #include "beatsync/haptic_master/evdev.hpp"
 #include "beatsync/haptic_master/surgeon_script.hpp"
 #include "beatsync/idl/TeleopPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
 #include "beatsync/system/options.hpp"
 
@@ -121,7 +122,7 @@ int Run(const NodeOptions& node, const HapticMasterConfig& cfg, const std::optio
   RunClock run(clock);
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
   dds::HealthPublisher health(*participant, node.name);
-  dds::Writer<idl::SurgeonCommandPubSubType> writer(*participant, "surgeon/command", clock, {node.name, "", {}});
+  dds::Writer<idl::SurgeonCommandPubSubType> writer(*participant, topics::kSurgeonCommand, clock, {node.name, "", {}});
   std::mutex mutex;
   std::vector<double> force;
   dds::ReaderOptions<idl::HapticFeedbackPubSubType> fb_options;
@@ -129,7 +130,7 @@ int Run(const NodeOptions& node, const HapticMasterConfig& cfg, const std::optio
     std::lock_guard<std::mutex> lock(mutex);
     force.push_back(std::fabs(f.force_n()));
   };
-  dds::Reader<idl::HapticFeedbackPubSubType> fb_reader(*participant, "haptic/feedback", fb_options);
+  dds::Reader<idl::HapticFeedbackPubSubType> fb_reader(*participant, topics::kHapticFeedback, fb_options);
   health.Set(dds::NodeStatus::kOk, "publishing");
 
   long k = std::max(0L, static_cast<long>(std::ceil((run.NowS() + lead) / dt)));

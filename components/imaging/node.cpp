@@ -13,6 +13,7 @@
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/stats.hpp"
 #include "beatsync/idl/ImagingPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 #include "beatsync/imaging/frame_source.hpp"
 #include "beatsync/imaging/tracker.hpp"
 
@@ -55,7 +56,7 @@ class ImagingNode {
         tracker_(cfg.tracker),
         participant_(dds::Participant::Create(dds::ParticipantOptionsFor(node))),
         health_(*participant_, node.name),
-        poi_writer_(*participant_, "us/poi", clock_, {node.name, "", {}}) {}
+        poi_writer_(*participant_, topics::kUsPoi, clock_, {node.name, "", {}}) {}
 
   void Process(const cv::Mat& image, std::int64_t acquired_ns, std::uint64_t frame_seq) {
     const auto t0 = clock_.SteadyNowNs();
@@ -95,7 +96,7 @@ class ImagingNode {
                           const_cast<std::uint8_t*>(f.pixels().data()), f.step());
       Process(image, f.header().stamp_acquired_ns(), f.header().seq());
     };
-    dds::Reader<idl::UsFramePubSubType> reader(*participant_, "us/frame", options);
+    dds::Reader<idl::UsFramePubSubType> reader(*participant_, topics::kUsFrame, options);
     while (!Shutdown::Requested()) Shutdown::WaitFor(std::chrono::milliseconds(100));
     return 0;
   }
@@ -103,7 +104,7 @@ class ImagingNode {
   int RunOnSource(imaging::FrameSource& source) {
     spdlog::info("frames from {}", source.Describe());
     // The frames go onto us/frame too, so the recording holds what the tracker saw.
-    dds::Writer<idl::UsFramePubSubType> frame_writer(*participant_, "us/frame", clock_, {name_, "", {}});
+    dds::Writer<idl::UsFramePubSubType> frame_writer(*participant_, topics::kUsFrame, clock_, {name_, "", {}});
     while (!Shutdown::Requested()) {
       auto f = source.Next(clock_.SystemNowNs());
       if (!f) {

@@ -17,6 +17,7 @@
 #include "beatsync/idl/EcgPubSubTypes.h"
 #include "beatsync/idl/ImagingPubSubTypes.h"
 #include "beatsync/idl/MotionPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 #include "beatsync/system/method.hpp"
 #include "beatsync/system/options.hpp"
 
@@ -62,7 +63,7 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
   RunClock run(clock);
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
   dds::HealthPublisher health(*participant, node.name);
-  dds::Writer<idl::PredictedMotionPubSubType> writer(*participant, "motion/predicted", clock, {node.name, "", {}});
+  dds::Writer<idl::PredictedMotionPubSubType> writer(*participant, topics::kMotionPredicted, clock, {node.name, "", {}});
   std::mutex mutex;
   std::uint64_t last_poi_seq = 0, measurements = 0, invalid = 0, waves = 0;
   double last_t_acq = -1e300;
@@ -98,8 +99,8 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
     estimator->AddWave(e);
     ++waves;
   };
-  dds::Reader<idl::PoiMeasurementPubSubType> poi_reader(*participant, "us/poi", poi_options);
-  dds::Reader<idl::EcgWavePubSubType> wave_reader(*participant, "ecg/wave", wave_options);
+  dds::Reader<idl::PoiMeasurementPubSubType> poi_reader(*participant, topics::kUsPoi, poi_options);
+  dds::Reader<idl::EcgWavePubSubType> wave_reader(*participant, topics::kEcgWave, wave_options);
   spdlog::info("method '{}' ({}), {} steps of {:.2f} ms ahead, published every {} control periods, {:.2f} ms before the tick",
                method.label, estimator->name(), horizon, dt * 1e3, every, lead * 1e3);
 

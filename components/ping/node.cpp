@@ -19,6 +19,7 @@
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/stats.hpp"
 #include "beatsync/idl/DiagnosticsPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 
 namespace beatsync {
 namespace {
@@ -43,7 +44,6 @@ struct PingConfig {
   }
 };
 
-constexpr const char* kTopic = "ping";
 
 void PrintJsonLine(const nlohmann::json& j) {
   static std::mutex mutex;
@@ -65,14 +65,14 @@ void WaitForReaders(const dds::Writer<idl::PingPubSubType>& writer, const PingCo
 int RunPublisher(const NodeOptions& node, const PingConfig& cfg, double duration_s) {
   RealClock clock;
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
-  dds::Writer<idl::PingPubSubType> writer(*participant, kTopic, clock, {node.name, "", {}});
+  dds::Writer<idl::PingPubSubType> writer(*participant, topics::kPing, clock, {node.name, "", {}});
   idl::Ping sample;
   sample.payload().assign(static_cast<std::size_t>(cfg.payload_bytes), 0xA5);
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.rate_hz);
   WaitForReaders(writer, cfg, clock);
   const std::int64_t start = clock.SteadyNowNs();
   const std::int64_t end = duration_s > 0 ? start + SecondsToNs(duration_s) : INT64_MAX;
-  spdlog::info("publishing '{}' at {} Hz, {} byte payload", kTopic, cfg.rate_hz, cfg.payload_bytes);
+  spdlog::info("publishing '{}' at {} Hz, {} byte payload", topics::kPing.name, cfg.rate_hz, cfg.payload_bytes);
   std::int64_t next = start;
   while (!Shutdown::Requested() && next < end) {
     sample.header().stamp_acquired_ns(clock.SystemNowNs());
@@ -120,8 +120,8 @@ int RunSubscriber(const NodeOptions& node, const PingConfig& cfg, double duratio
       PrintJsonLine({{"event", dds::ToString(e.kind)}, {"topic", e.topic}, {"steady_ns", e.steady_ns},
                      {"total", e.total_count}, {"alive", e.alive_count}, {"matched", e.matched_count}});
   };
-  dds::Reader<idl::PingPubSubType> reader(*participant, kTopic, options);
-  spdlog::info("subscribed to '{}'", kTopic);
+  dds::Reader<idl::PingPubSubType> reader(*participant, topics::kPing, options);
+  spdlog::info("subscribed to '{}'", topics::kPing.name);
 
   const std::int64_t start = clock.SteadyNowNs();
   const std::int64_t end = duration_s > 0 ? start + SecondsToNs(duration_s) : INT64_MAX;
@@ -162,7 +162,7 @@ int RunSubscriber(const NodeOptions& node, const PingConfig& cfg, double duratio
 int RunEcho(const NodeOptions& node, double duration_s) {
   RealClock clock;
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
-  dds::Writer<idl::PingPubSubType> writer(*participant, "ping/echo", clock, {node.name, "", {}});
+  dds::Writer<idl::PingPubSubType> writer(*participant, topics::kPingEcho, clock, {node.name, "", {}});
   std::mutex mutex;
   idl::Ping echo;
   dds::ReaderOptions<idl::PingPubSubType> options;
@@ -172,7 +172,7 @@ int RunEcho(const NodeOptions& node, double duration_s) {
     echo.header().stamp_acquired_ns(s.header().stamp_published_ns());
     writer.Write(echo);
   };
-  dds::Reader<idl::PingPubSubType> reader(*participant, kTopic, options);
+  dds::Reader<idl::PingPubSubType> reader(*participant, topics::kPing, options);
   const std::int64_t end = duration_s > 0 ? clock.SteadyNowNs() + SecondsToNs(duration_s) : INT64_MAX;
   while (!Shutdown::Requested() && clock.SteadyNowNs() < end) Shutdown::WaitFor(std::chrono::milliseconds(100));
   std::cout << "ping echo: echoed " << writer.next_seq() << " samples" << std::endl;
@@ -184,7 +184,7 @@ int RunEcho(const NodeOptions& node, double duration_s) {
 int RunPingPong(const NodeOptions& node, const PingConfig& cfg, double duration_s, const std::string& json_path) {
   RealClock clock;
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
-  dds::Writer<idl::PingPubSubType> writer(*participant, kTopic, clock, {node.name, "", {}});
+  dds::Writer<idl::PingPubSubType> writer(*participant, topics::kPing, clock, {node.name, "", {}});
   std::mutex mutex;
   std::vector<double> rtt_us;
   dds::ReaderOptions<idl::PingPubSubType> options;
@@ -193,7 +193,7 @@ int RunPingPong(const NodeOptions& node, const PingConfig& cfg, double duration_
     std::lock_guard<std::mutex> lock(mutex);
     rtt_us.push_back(1e-3 * static_cast<double>(now - s.header().stamp_acquired_ns()));
   };
-  dds::Reader<idl::PingPubSubType> reader(*participant, "ping/echo", options);
+  dds::Reader<idl::PingPubSubType> reader(*participant, topics::kPingEcho, options);
   idl::Ping sample;
   sample.payload().assign(static_cast<std::size_t>(cfg.payload_bytes), 0x5A);
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.rate_hz);

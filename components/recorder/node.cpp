@@ -21,6 +21,7 @@
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
 #include "beatsync/recorder/topics.hpp"
+#include "beatsync/idl/topics.hpp"
 
 namespace beatsync {
 namespace {
@@ -28,7 +29,7 @@ namespace {
 struct RecorderConfig {
   std::vector<std::string> topics;   // topics to record (empty: every topic but ping)
   std::vector<std::string> exclude;  // topics not to record
-  std::vector<std::string> bulk_topics = {"us/frame"};  // topics received on a participant of their own
+  std::vector<std::string> bulk_topics = {topics::kUsFrame.name};  // topics received on a participant of their own
   int bulk_priority = 32;            // SCHED_FIFO priority of that participant's threads (when real-time)
   bool host_probe = true;            // record the host's stalls (HostStallProbe) into host_stalls
   int host_probe_priority = 90;      // the probe thread's SCHED_FIFO priority, above every node's
@@ -76,7 +77,7 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   std::set<std::string> wanted(cfg.topics.begin(), cfg.topics.end());
   for (const auto& t : cfg.exclude) wanted.erase(t);
   auto records = [&](const std::string& topic) {
-    return cfg.topics.empty() ? (topic != "ping" && !std::count(cfg.exclude.begin(), cfg.exclude.end(), topic))
+    return cfg.topics.empty() ? (topic != topics::kPing.name && !std::count(cfg.exclude.begin(), cfg.exclude.end(), topic))
                               : wanted.count(topic) > 0;
   };
   auto bulk = [&](const std::string& topic) {

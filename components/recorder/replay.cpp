@@ -21,6 +21,7 @@
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
 #include "beatsync/recorder/topics.hpp"
+#include "beatsync/idl/topics.hpp"
 
 namespace beatsync {
 namespace {
@@ -81,10 +82,10 @@ int Run(const NodeOptions& node, const ReplayOptions& o) {
     const std::string topic = binding.topic;
     if (!o.topics.empty() && std::find(o.topics.begin(), o.topics.end(), topic) == o.topics.end()) return;
     if (std::find(o.exclude.begin(), o.exclude.end(), topic) != o.exclude.end()) return;
-    if (topic == "robot/command" && o.topics.empty()) return;  // replaying commands drives a robot: only on request
+    if (topic == topics::kRobotCommand.name && o.topics.empty()) return;  // replaying commands drives a robot: only on request
     if (!db.HasTable(binding.table())) return;
     auto writer = std::make_shared<dds::Writer<typename Binding::PubSub>>(
-        *participant, topic, clock, dds::WriterOptions{node.name, topic == "robot/command" ? "robot/command.primary" : "", {}});
+        *participant, topic, clock, dds::WriterOptions{node.name, topic == topics::kRobotCommand.name ? topics::kRobotCommandPrimaryProfile : "", {}});
     writers.push_back(writer);
     auto t = std::make_unique<Track>();
     t->topic = topic;

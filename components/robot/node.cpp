@@ -19,6 +19,7 @@
 #include "beatsync/common/stats.hpp"
 #include "beatsync/idl/RobotPubSubTypes.h"
 #include "beatsync/idl/SafetyPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 #include "beatsync/robot/excitation.hpp"
 #include "beatsync/robot/plant.hpp"
 #include "beatsync/robot/supervisor.hpp"
@@ -90,7 +91,7 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
   RunClock run(clock);
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
   dds::HealthPublisher health(*participant, node.name);
-  dds::Writer<idl::RobotStatePubSubType> writer(*participant, "robot/state", clock, {node.name, "", {}});
+  dds::Writer<idl::RobotStatePubSubType> writer(*participant, topics::kRobotState, clock, {node.name, "", {}});
   std::mutex mutex;
   robot::SimulatedBackend backend(plant, cfg.seed, initial);
   robot::Supervisor robot(SupervisorConfigOf(cfg), plant, backend);
@@ -115,8 +116,8 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
       robot.OnSafetyModeSilent(run.NowS(), "safety/mode " + std::string(dds::ToString(e.kind)));
     }
   };
-  dds::Reader<idl::RobotCommandPubSubType> cmd_reader(*participant, "robot/command", cmd_options);
-  dds::Reader<idl::SafetyModePubSubType> mode_reader(*participant, "safety/mode", mode_options);
+  dds::Reader<idl::RobotCommandPubSubType> cmd_reader(*participant, topics::kRobotCommand, cmd_options);
+  dds::Reader<idl::SafetyModePubSubType> mode_reader(*participant, topics::kSafetyMode, mode_options);
   spdlog::info("{} backend: plant '{}', {} Hz, start at {:.2f} mm, mode {}", backend.name(), plant.name, rate, initial * 1e3,
                cfg.mode == RobotMode::kTrack ? "track" : "excitation");
   health.Set(dds::NodeStatus::kOk, "idle");

@@ -15,7 +15,7 @@
 #include "beatsync/common/logging.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/run_clock.hpp"
-#include "beatsync/recorder/topics.hpp"
+#include "beatsync/idl/topics.hpp"
 #include "beatsync/safety_monitor/cardiac_phase.hpp"
 #include "beatsync/safety_monitor/stream_watch.hpp"
 
@@ -24,10 +24,11 @@ namespace {
 
 struct SafetyMonitorConfig {
   // The streams the loop cannot run without.
-  std::vector<std::string> watch = {"us/poi", "ecg/wave", "motion/predicted", "robot/state", "robot/command", "surgeon/command"};
+  std::vector<std::string> watch = {topics::kUsPoi.name,     topics::kEcgWave.name,      topics::kMotionPredicted.name,
+                                    topics::kRobotState.name, topics::kRobotCommand.name, topics::kSurgeonCommand.name};
   // Of those, the ones whose samples must also say they are valid (a prediction made without
   // measurements is not one to track; a frame without a POI now and then is normal).
-  std::vector<std::string> require_valid = {"motion/predicted"};
+  std::vector<std::string> require_valid = {topics::kMotionPredicted.name};
   bool latch = false;             // a fault keeps RETRACT until the monitor restarts
   double recovery_s = 1.0;        // unlatched: every stream clean this long before tracking resumes
   double publish_rate_hz = 10.0;  // safety/mode and heart/state, besides every change
@@ -36,7 +37,8 @@ struct SafetyMonitorConfig {
   static void Describe(config::Schema<SafetyMonitorConfig>& s) {
     s.Field("watch", &SafetyMonitorConfig::watch, "topics that must be alive and in deadline to track");
     s.Check("watch", [](const SafetyMonitorConfig& c) -> std::string {
-      const auto all = recorder::AllTopics();
+      std::vector<std::string> all;
+      topics::ForEachTopic([&](const auto& topic) { all.emplace_back(topic.name); });
       for (const auto& t : c.watch)
         if (std::find(all.begin(), all.end(), t) == all.end()) return "'" + t + "' is not a topic of the system";
       return c.watch.empty() ? "must name at least one topic" : "";
@@ -46,7 +48,8 @@ struct SafetyMonitorConfig {
     s.Check("require_valid", [](const SafetyMonitorConfig& c) -> std::string {
       for (const auto& t : c.require_valid) {
         if (std::find(c.watch.begin(), c.watch.end(), t) == c.watch.end()) return "'" + t + "' is not in watch";
-        if (t != "motion/predicted" && t != "us/poi") return "'" + t + "' has no valid flag (motion/predicted, us/poi do)";
+        if (t != topics::kMotionPredicted.name && t != topics::kUsPoi.name)
+          return "'" + t + "' has no valid flag (" + topics::kMotionPredicted.name + ", " + topics::kUsPoi.name + " do)";
       }
       return "";
     });
@@ -91,8 +94,8 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   RunClock run(clock);
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
   dds::HealthPublisher health(*participant, node.name);
-  dds::Writer<idl::SafetyModePubSubType> mode_writer(*participant, "safety/mode", clock, {node.name, "", {}});
-  dds::Writer<idl::HeartStatePubSubType> heart_writer(*participant, "heart/state", clock, {node.name, "", {}});
+  dds::Writer<idl::SafetyModePubSubType> mode_writer(*participant, topics::kSafetyMode, clock, {node.name, "", {}});
+  dds::Writer<idl::HeartStatePubSubType> heart_writer(*participant, topics::kHeartState, clock, {node.name, "", {}});
   std::mutex mutex;
   safety::StreamWatch watch(cfg.watch, {.latch = cfg.latch, .recovery_s = cfg.recovery_s});
   safety::CardiacPhaseTracker cardiac(cfg.cardiac);
@@ -134,18 +137,19 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
 
   std::vector<std::shared_ptr<void>> readers;
   const std::set<std::string> watched(cfg.watch.begin(), cfg.watch.end());
-  recorder::ForEachTopic([&](const auto& binding) {
-    using Binding = std::decay_t<decltype(binding)>;
-    const std::string topic = binding.topic;
-    const bool is_wave = topic == "ecg/wave";
+  topics::ForEachTopic([&](const auto& entry) {
+    using PubSub = typename std::decay_t<decltype(entry)>::PubSub;
+    using Sample = typename PubSub::type;
+    const std::string topic = entry.name;
+    const bool is_wave = topic == topics::kEcgWave.name;
     if (!watched.count(topic) && !is_wave) return;
     const bool watch_it = watched.count(topic) > 0;
     const bool check_valid = std::count(cfg.require_valid.begin(), cfg.require_valid.end(), topic) > 0;
-    dds::ReaderOptions<typename Binding::PubSub> options;
-    options.on_sample = [&, topic, watch_it, check_valid](const typename Binding::Sample& s, const dds::ReceiveInfo&) {
+    dds::ReaderOptions<PubSub> options;
+    options.on_sample = [&, topic, watch_it, check_valid](const Sample& s, const dds::ReceiveInfo&) {
       std::lock_guard<std::mutex> lock(mutex);
       const double now = run.NowS();
-      if constexpr (std::is_same_v<typename Binding::Sample, idl::EcgWave>) {
+      if constexpr (std::is_same_v<Sample, idl::EcgWave>) {
         cardiac.OnWave({FromIdl(s.kind()), run.ToSeconds(s.wave_time_ns()), run.ToSeconds(s.detected_ns()), s.rr_s(),
                         s.amplitude(), s.revises_previous()});
         publish_heart(now, false);
@@ -169,7 +173,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
         publish_mode(false);
       };
     }
-    readers.push_back(std::make_shared<dds::Reader<typename Binding::PubSub>>(*participant, topic, options));
+    readers.push_back(std::make_shared<dds::Reader<PubSub>>(*participant, topic, options));
   });
   spdlog::info("watching {} streams ({})", cfg.watch.size(),
                cfg.latch ? std::string("latched") : fmt::format("resume after {} s clean", cfg.recovery_s));

@@ -26,6 +26,7 @@
 #include "beatsync/idl/ImagingPubSubTypes.h"
 #include "beatsync/idl/RobotPubSubTypes.h"
 #include "beatsync/idl/SimPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 #include "beatsync/simulator/ecg.hpp"
 #include "beatsync/simulator/heart.hpp"
 #include "beatsync/simulator/scenario_options.hpp"
@@ -207,14 +208,14 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
   if (!run.from_environment()) spdlog::warn("BEATSYNC_RUN_EPOCH_NS not set: scenario time 0 is this node's start");
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
   dds::HealthPublisher health(*participant, node.name);
-  dds::Writer<idl::SimTruthPubSubType> truth_writer(*participant, "sim/truth", clock, {node.name, "", {}});
+  dds::Writer<idl::SimTruthPubSubType> truth_writer(*participant, topics::kSimTruth, clock, {node.name, "", {}});
   const bool frames_on = cfg.poi_source == PoiSource::kImage;
   std::unique_ptr<dds::Writer<idl::UsFramePubSubType>> frame_writer;
   std::unique_ptr<dds::Writer<idl::PoiMeasurementPubSubType>> poi_writer;
   std::unique_ptr<dds::Writer<idl::EcgSamplesPubSubType>> ecg_writer;
-  if (!frames_on) poi_writer = std::make_unique<dds::Writer<idl::PoiMeasurementPubSubType>>(*participant, "us/poi", clock, dds::WriterOptions{node.name, "", {}});
-  if (frames_on) frame_writer = std::make_unique<dds::Writer<idl::UsFramePubSubType>>(*participant, "us/frame", clock, dds::WriterOptions{node.name, "", {}});
-  if (cfg.publish_ecg) ecg_writer = std::make_unique<dds::Writer<idl::EcgSamplesPubSubType>>(*participant, "ecg/samples", clock, dds::WriterOptions{node.name, "", {}});
+  if (!frames_on) poi_writer = std::make_unique<dds::Writer<idl::PoiMeasurementPubSubType>>(*participant, topics::kUsPoi, clock, dds::WriterOptions{node.name, "", {}});
+  if (frames_on) frame_writer = std::make_unique<dds::Writer<idl::UsFramePubSubType>>(*participant, topics::kUsFrame, clock, dds::WriterOptions{node.name, "", {}});
+  if (cfg.publish_ecg) ecg_writer = std::make_unique<dds::Writer<idl::EcgSamplesPubSubType>>(*participant, topics::kEcgSamples, clock, dds::WriterOptions{node.name, "", {}});
 
   sim::HeartSimulator heart(sc);
   sim::EcgSynthesizer ecg(sc, heart);
@@ -229,7 +230,7 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
   robot_options.on_sample = [&](const idl::RobotState& s, const dds::ReceiveInfo&) {
     tool.Update(run.ToSeconds(s.header().stamp_acquired_ns()), s.position_m(), s.velocity_m_s());
   };
-  dds::Reader<idl::RobotStatePubSubType> robot_reader(*participant, "robot/state", robot_options);
+  dds::Reader<idl::RobotStatePubSubType> robot_reader(*participant, topics::kRobotState, robot_options);
 
   const double truth_dt =
       1.0 / (cfg.truth_rate_hz > 0 ? cfg.truth_rate_hz : system::LoadSystem(sc.system, node.config_dir).loop.control_rate_hz);

@@ -8,6 +8,8 @@
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/error.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
+#include "beatsync/idl/topics.hpp"
+#include "beatsync/recorder/topics.hpp"
 
 namespace beatsync::recorder {
 
@@ -195,7 +197,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     t.rate_hz = t.samples > 1 ? static_cast<double>(t.samples - 1) / NsToSeconds(last - first) : 0.0;
     // robot/command is exclusive: the recorder sees the owner's samples only, so a writer's
     // gaps are the times it did not own the topic, not losses.
-    t.lost = topic == "robot/command" ? -1 : lost[topic];
+    t.lost = topic == beatsync::topics::kRobotCommand.name ? -1 : lost[topic];
     t.deadline_misses = misses[topic];
     t.deadline_misses_in_host_stalls = misses_in_stalls[topic];
     t.deadline_misses_before_start = misses_before_start[topic];
@@ -203,7 +205,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     if (t.lost > 0) r.samples_lost += t.lost;
     r.topics.push_back(t);
   }
-  if (db.HasTable("health"))
+  if (db.HasTable(TableName(beatsync::topics::kHealth.name)))
     db.Query("SELECT node, avg(cpu_percent), max(cpu_percent), max(rss_kb) FROM health WHERE status != 'STOPPING' GROUP BY node ORDER BY node",
              [&](const std::vector<Value>& v) { r.cpu.push_back({S(v[0]), D(v[1]), D(v[2]), I(v[3])}); });
   if (db.HasTable("safety_mode")) {

@@ -1,4 +1,5 @@
 #include "beatsync/recorder/topics.hpp"
+#include "beatsync/idl/topics.hpp"
 
 namespace beatsync::recorder {
 
@@ -54,7 +55,7 @@ std::string TableName(const std::string& topic) {
 
 TopicBinding<idl::UsFramePubSubType> UsFrameTopic() {
   using S = idl::UsFrame;
-  TopicBinding<idl::UsFramePubSubType> b{"us/frame", {}, {}};
+  TopicBinding<idl::UsFramePubSubType> b{topics::kUsFrame.name, {}, {}};
   b.fields.Int("width", [](const S& s) { return s.width(); })
       .Int("height", [](const S& s) { return s.height(); })
       .Int("step", [](const S& s) { return s.step(); })
@@ -66,7 +67,7 @@ TopicBinding<idl::UsFramePubSubType> UsFrameTopic() {
 
 TopicBinding<idl::PoiMeasurementPubSubType> UsPoiTopic() {
   using S = idl::PoiMeasurement;
-  TopicBinding<idl::PoiMeasurementPubSubType> b{"us/poi", {}, {}};
+  TopicBinding<idl::PoiMeasurementPubSubType> b{topics::kUsPoi.name, {}, {}};
   b.fields.Int("frame_seq", [](const S& s) { return static_cast<std::int64_t>(s.frame_seq()); })
       .Int("valid", [](const S& s) { return s.valid(); })
       .Real("confidence", [](const S& s) { return s.confidence(); })
@@ -84,7 +85,7 @@ TopicBinding<idl::PoiMeasurementPubSubType> UsPoiTopic() {
 
 TopicBinding<idl::EcgSamplesPubSubType> EcgSamplesTopic() {
   using S = idl::EcgSamples;
-  TopicBinding<idl::EcgSamplesPubSubType> b{"ecg/samples", {}, {}};
+  TopicBinding<idl::EcgSamplesPubSubType> b{topics::kEcgSamples.name, {}, {}};
   b.fields.Real("sample_rate_hz", [](const S& s) { return s.sample_rate_hz(); })
       .Int("first_sample_index", [](const S& s) { return static_cast<std::int64_t>(s.first_sample_index()); })
       .Int("lead", [](const S& s) { return s.lead(); })
@@ -97,7 +98,7 @@ TopicBinding<idl::EcgSamplesPubSubType> EcgSamplesTopic() {
 
 TopicBinding<idl::EcgWavePubSubType> EcgWaveTopic() {
   using S = idl::EcgWave;
-  TopicBinding<idl::EcgWavePubSubType> b{"ecg/wave", {}, {}};
+  TopicBinding<idl::EcgWavePubSubType> b{topics::kEcgWave.name, {}, {}};
   b.fields.Text("kind", [](const S& s) { return ToString(s.kind()); })
       .Int("wave_time_ns", [](const S& s) { return s.wave_time_ns(); })
       .Int("detected_ns", [](const S& s) { return s.detected_ns(); })
@@ -113,7 +114,7 @@ TopicBinding<idl::EcgWavePubSubType> EcgWaveTopic() {
 
 TopicBinding<idl::HeartStatePubSubType> HeartStateTopic() {
   using S = idl::HeartState;
-  TopicBinding<idl::HeartStatePubSubType> b{"heart/state", {}, {}};
+  TopicBinding<idl::HeartStatePubSubType> b{topics::kHeartState.name, {}, {}};
   b.fields.Text("state", [](const S& s) { return ToString(s.state()); })
       .Int("state_entered_ns", [](const S& s) { return s.state_entered_ns(); })
       .Real("rr_s", [](const S& s) { return s.rr_s(); })
@@ -125,7 +126,7 @@ TopicBinding<idl::HeartStatePubSubType> HeartStateTopic() {
 
 TopicBinding<idl::PredictedMotionPubSubType> MotionPredictedTopic() {
   using S = idl::PredictedMotion;
-  TopicBinding<idl::PredictedMotionPubSubType> b{"motion/predicted", {}, {}};
+  TopicBinding<idl::PredictedMotionPubSubType> b{topics::kMotionPredicted.name, {}, {}};
   b.fields.Int("poi_seq", [](const S& s) { return static_cast<std::int64_t>(s.poi_seq()); })
       .Int("t0_ns", [](const S& s) { return s.t0_ns(); })
       .Real("dt_s", [](const S& s) { return s.dt_s(); })
@@ -139,7 +140,7 @@ TopicBinding<idl::PredictedMotionPubSubType> MotionPredictedTopic() {
 
 TopicBinding<idl::SurgeonCommandPubSubType> SurgeonCommandTopic() {
   using S = idl::SurgeonCommand;
-  TopicBinding<idl::SurgeonCommandPubSubType> b{"surgeon/command", {}, {}};
+  TopicBinding<idl::SurgeonCommandPubSubType> b{topics::kSurgeonCommand.name, {}, {}};
   b.fields.Real("offset_m", [](const S& s) { return s.offset_m(); })
       .Real("offset_velocity_m_s", [](const S& s) { return s.offset_velocity_m_s(); })
       .Int("engaged", [](const S& s) { return s.engaged(); });
@@ -148,7 +149,7 @@ TopicBinding<idl::SurgeonCommandPubSubType> SurgeonCommandTopic() {
 
 TopicBinding<idl::HapticFeedbackPubSubType> HapticFeedbackTopic() {
   using S = idl::HapticFeedback;
-  TopicBinding<idl::HapticFeedbackPubSubType> b{"haptic/feedback", {}, {}};
+  TopicBinding<idl::HapticFeedbackPubSubType> b{topics::kHapticFeedback.name, {}, {}};
   b.fields.Real("force_n", [](const S& s) { return s.force_n(); })
       .Real("tool_poi_distance_m", [](const S& s) { return s.tool_poi_distance_m(); })
       .Text("mode", [](const S& s) { return ToString(s.mode()); });
@@ -157,7 +158,7 @@ TopicBinding<idl::HapticFeedbackPubSubType> HapticFeedbackTopic() {
 
 TopicBinding<idl::RobotStatePubSubType> RobotStateTopic() {
   using S = idl::RobotState;
-  TopicBinding<idl::RobotStatePubSubType> b{"robot/state", {}, {}};
+  TopicBinding<idl::RobotStatePubSubType> b{topics::kRobotState.name, {}, {}};
   b.fields.Int("command_seq", [](const S& s) { return static_cast<std::int64_t>(s.command_seq()); })
       .Real("position_m", [](const S& s) { return s.position_m(); })
       .Real("velocity_m_s", [](const S& s) { return s.velocity_m_s(); })
@@ -174,7 +175,7 @@ TopicBinding<idl::RobotStatePubSubType> RobotStateTopic() {
 
 TopicBinding<idl::RobotCommandPubSubType> RobotCommandTopic() {
   using S = idl::RobotCommand;
-  TopicBinding<idl::RobotCommandPubSubType> b{"robot/command", {}, {}};
+  TopicBinding<idl::RobotCommandPubSubType> b{topics::kRobotCommand.name, {}, {}};
   b.fields.Int("motion_seq", [](const S& s) { return static_cast<std::int64_t>(s.motion_seq()); })
       .Int("state_seq", [](const S& s) { return static_cast<std::int64_t>(s.state_seq()); })
       .Real("current_a", [](const S& s) { return s.current_a(); })
@@ -185,7 +186,7 @@ TopicBinding<idl::RobotCommandPubSubType> RobotCommandTopic() {
 
 TopicBinding<idl::SafetyModePubSubType> SafetyModeTopic() {
   using S = idl::SafetyMode;
-  TopicBinding<idl::SafetyModePubSubType> b{"safety/mode", {}, {}};
+  TopicBinding<idl::SafetyModePubSubType> b{topics::kSafetyMode.name, {}, {}};
   b.fields.Text("mode", [](const S& s) { return ToString(s.mode()); })
       .Text("reason", [](const S& s) { return s.reason(); })
       .Text("trigger", [](const S& s) { return s.trigger(); });
@@ -194,7 +195,7 @@ TopicBinding<idl::SafetyModePubSubType> SafetyModeTopic() {
 
 TopicBinding<idl::SimTruthPubSubType> SimTruthTopic() {
   using S = idl::SimTruth;
-  TopicBinding<idl::SimTruthPubSubType> b{"sim/truth", {}, {}};
+  TopicBinding<idl::SimTruthPubSubType> b{topics::kSimTruth.name, {}, {}};
   b.fields.Real("poi_m", [](const S& s) { return s.poi_m(); })
       .Real("heartbeat_m", [](const S& s) { return s.heartbeat_m(); })
       .Real("breathing_m", [](const S& s) { return s.breathing_m(); })
@@ -209,7 +210,7 @@ TopicBinding<idl::SimTruthPubSubType> SimTruthTopic() {
 
 TopicBinding<idl::HealthPubSubType> HealthTopic() {
   using S = idl::Health;
-  TopicBinding<idl::HealthPubSubType> b{"health", {}, {}};
+  TopicBinding<idl::HealthPubSubType> b{topics::kHealth.name, {}, {}};
   b.fields.Text("node", [](const S& s) { return s.node(); })
       .Text("status", [](const S& s) { return ToString(s.status()); })
       .Real("cpu_percent", [](const S& s) { return s.cpu_percent(); })
@@ -221,7 +222,7 @@ TopicBinding<idl::HealthPubSubType> HealthTopic() {
 
 TopicBinding<idl::PingPubSubType> PingTopic() {
   using S = idl::Ping;
-  TopicBinding<idl::PingPubSubType> b{"ping", {}, {}};
+  TopicBinding<idl::PingPubSubType> b{topics::kPing.name, {}, {}};
   b.fields.Int("payload_bytes", [](const S& s) { return static_cast<std::int64_t>(s.payload().size()); });
   return b;
 }

@@ -1,1 +1,1 @@
-beatsync_add_test(idl_unit_tests SOURCES cdr_roundtrip_test.cpp DEPS beatsync_idl)
+beatsync_add_test(idl_unit_tests SOURCES cdr_roundtrip_test.cpp topics_test.cpp DEPS beatsync_idl beatsync_recorder)

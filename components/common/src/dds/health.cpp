@@ -8,6 +8,7 @@
 #include "beatsync/common/dds/reader.hpp"
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/idl/DiagnosticsPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 
 namespace beatsync::dds {
 
@@ -55,7 +56,7 @@ struct HealthPublisher::Impl {
   std::string detail;
   std::thread thread;
   Impl(Participant& p, const std::string& n, double rate_hz)
-      : writer(p, "health", clock, {n, "", {}}), peers(p, "health", {}), name(n), period_ns(static_cast<std::int64_t>(1e9 / rate_hz)) {}
+      : writer(p, topics::kHealth, clock, {n, "", {}}), peers(p, topics::kHealth, {}), name(n), period_ns(static_cast<std::int64_t>(1e9 / rate_hz)) {}
 
   void Publish(double cpu_percent) {
     idl::Health h;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "beatsync/common/dds/participant.hpp"
+#include "beatsync/common/dds/topic.hpp"
 #include "beatsync/common/dds/stream_event.hpp"
 
 namespace beatsync::dds {
@@ -73,6 +74,9 @@ class Reader {
  public:
   using Sample = typename PubSubT::type;
 
+  // A topic of the registry (beatsync/idl/topics.hpp): the type is checked at compile time.
+  Reader(Participant& participant, const Topic<PubSubT>& topic, ReaderOptions<PubSubT> options)
+      : Reader(participant, std::string(topic.name), std::move(options)) {}
   Reader(Participant& participant, const std::string& topic, ReaderOptions<PubSubT> options)
       : participant_(participant),
         topic_name_(topic),

@@ -11,6 +11,7 @@
 
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/participant.hpp"
+#include "beatsync/common/dds/topic.hpp"
 #include "beatsync/common/dds/stream_event.hpp"
 
 namespace beatsync::dds {
@@ -58,6 +59,9 @@ class Writer {
  public:
   using Sample = typename PubSubT::type;
 
+  // A topic of the registry (beatsync/idl/topics.hpp): the type is checked at compile time.
+  Writer(Participant& participant, const Topic<PubSubT>& topic, const Clock& clock, WriterOptions options)
+      : Writer(participant, std::string(topic.name), clock, std::move(options)) {}
   Writer(Participant& participant, const std::string& topic, const Clock& clock, WriterOptions options)
       : participant_(participant),
         clock_(clock),
