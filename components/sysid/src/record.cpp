@@ -1,12 +1,15 @@
 #include "beatsync/sysid/record.hpp"
 
-#include <sqlite3.h>
-
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <variant>
+
+#include "beatsync/idl/topics.hpp"
+#include "beatsync/recorder/sqlite_store.hpp"
+#include "beatsync/recorder/topics.hpp"
 
 namespace beatsync::sysid {
 
@@ -75,33 +78,28 @@ Record LoadCsv(const std::string& path) {
 }
 
 Record LoadRecording(const std::string& path) {
-  sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    const std::string msg = db ? sqlite3_errmsg(db) : "cannot open";
-    sqlite3_close(db);
-    throw RecordError(path + ": not a readable SQLite recording: " + msg);
-  }
-  sqlite3_stmt* st = nullptr;
-  const char* sql = "SELECT stamp_acquired_ns, current_a, position_m FROM robot_state ORDER BY stamp_acquired_ns";
-  if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) != SQLITE_OK) {
-    const std::string msg = sqlite3_errmsg(db);
-    sqlite3_close(db);
-    throw RecordError(path + ": no robot_state table with stamp_acquired_ns, current_a, position_m (" + msg + ")");
-  }
   Record r;
   r.source = path;
-  std::int64_t t0 = 0;
-  std::size_t row = 0;
-  while (sqlite3_step(st) == SQLITE_ROW) {
-    ++row;
-    const std::int64_t ns = sqlite3_column_int64(st, 0);
-    if (row == 1) t0 = ns;
-    r.t_s.push_back(static_cast<double>(ns - t0) * 1e-9);
-    r.current_a.push_back(sqlite3_column_double(st, 1));
-    r.position_m.push_back(sqlite3_column_double(st, 2));
+  try {
+    const recorder::SqliteReader db(path);
+    const std::string table = recorder::TableName(topics::kRobotState.name);
+    if (!db.HasTable(table)) throw RecordError(path + ": no " + table + " table (a recording of " + topics::kRobotState.name + ")");
+    std::int64_t t0 = 0;
+    db.Query("SELECT stamp_acquired_ns, current_a, position_m FROM " + table + " ORDER BY stamp_acquired_ns",
+             [&](const std::vector<recorder::Value>& row) {
+               const auto ns = std::get<std::int64_t>(row.at(0));
+               if (r.t_s.empty()) t0 = ns;
+               r.t_s.push_back(static_cast<double>(ns - t0) * 1e-9);
+               r.current_a.push_back(std::get<double>(row.at(1)));
+               r.position_m.push_back(std::get<double>(row.at(2)));
+             });
+  } catch (const RecordError&) {
+    throw;
+  } catch (const std::bad_variant_access&) {
+    throw RecordError(path + ": robot_state's stamp_acquired_ns, current_a, position_m are not integer, real, real");
+  } catch (const InputError& e) {
+    throw RecordError(e.what());
   }
-  sqlite3_finalize(st);
-  sqlite3_close(db);
   // robot/state's current_a is the mean over the period that ended at its state; a Record's
   // current at k is what was applied over [t_k, t_k+1): the next state's.
   // (The last state's own input is never used: nothing follows it.)
