@@ -20,6 +20,7 @@
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/common/stats.hpp"
+#include "beatsync/controller/prediction.hpp"
 #include "beatsync/controller/tracking_law.hpp"
 #include "beatsync/idl/MotionPubSubTypes.h"
 #include "beatsync/idl/RobotPubSubTypes.h"
@@ -46,27 +47,13 @@ struct ControllerConfig {
   }
 };
 
-// The latest prediction, evaluated at any time within (or just past) its horizon.
+// The latest motion/predicted: its horizon (control::PredictionHorizon) from t0.
 struct Prediction {
   std::int64_t t0_ns = 0;
-  double dt_s = 0;
-  std::vector<double> poi_m;
+  control::PredictionHorizon horizon;  // POI, m
   std::uint64_t seq = 0;
   bool valid = false;
-
-  double At(std::int64_t t_ns) const {
-    const double x = NsToSeconds(t_ns - t0_ns) / dt_s;
-    const auto n = static_cast<double>(poi_m.size());
-    if (x <= 0) return poi_m.front();
-    if (x >= n - 1) {
-      // Past the horizon: continue the last segment's slope (a stale prediction, briefly).
-      if (poi_m.size() < 2) return poi_m.back();
-      return poi_m.back() + (x - (n - 1)) * (poi_m.back() - poi_m[poi_m.size() - 2]);
-    }
-    const auto i = static_cast<std::size_t>(x);
-    const double f = x - static_cast<double>(i);
-    return poi_m[i] + f * (poi_m[i + 1] - poi_m[i]);
-  }
+  double At(std::int64_t t_ns) const { return horizon.At(NsToSeconds(t_ns - t0_ns)); }
 };
 
 int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::SystemConfig& sys,
@@ -104,7 +91,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
       return;
     }
     std::lock_guard<std::mutex> lock(mutex);
-    prediction = Prediction{p.t0_ns(), p.dt_s(), p.poi_m(), p.header().seq(), p.valid()};
+    prediction = Prediction{p.t0_ns(), {p.dt_s(), p.poi_m()}, p.header().seq(), p.valid()};
   };
   dds::ReaderOptions<idl::SurgeonCommandPubSubType> surgeon_options;
   surgeon_options.on_sample = [&](const idl::SurgeonCommand& s, const dds::ReceiveInfo&) {

@@ -18,6 +18,7 @@
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/common/logging.hpp"
 #include "beatsync/common/node.hpp"
+#include "beatsync/common/periodic.hpp"
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/common/stats.hpp"
 #include "beatsync/haptic_master/evdev.hpp"
@@ -133,12 +134,13 @@ int Run(const NodeOptions& node, const HapticMasterConfig& cfg, const std::optio
   dds::Reader<idl::HapticFeedbackPubSubType> fb_reader(*participant, topics::kHapticFeedback, fb_options);
   health.Set(dds::NodeStatus::kOk, "publishing");
 
-  long k = std::max(0L, static_cast<long>(std::ceil((run.NowS() + lead) / dt)));
+  TickSchedule ticks(dt, 1, lead);
+  ticks.Start(run.NowS());
   idl::SurgeonCommand cmd;
   double last_offset = std::nan("");
   while (!Shutdown::Requested()) {
-    const double t = static_cast<double>(k) * dt;
-    run.SleepUntil(t - lead);
+    const double t = ticks.t_s();
+    run.SleepUntil(ticks.wake_s());
     if (Shutdown::Requested()) break;
     double offset = 0, velocity = 0;
     bool engaged = true;
@@ -171,7 +173,7 @@ int Run(const NodeOptions& node, const HapticMasterConfig& cfg, const std::optio
     cmd.offset_velocity_m_s(1e-3 * velocity);
     cmd.engaged(engaged);
     writer.Write(cmd);
-    k = std::max(k + 1, static_cast<long>(std::floor((run.NowS() + lead) / dt)));
+    ticks.Next(run.NowS());
   }
   if (fd >= 0) ::close(fd);
   std::lock_guard<std::mutex> lock(mutex);

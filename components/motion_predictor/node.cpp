@@ -12,6 +12,7 @@
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/common/logging.hpp"
 #include "beatsync/common/node.hpp"
+#include "beatsync/common/periodic.hpp"
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/common/stats.hpp"
 #include "beatsync/idl/EcgPubSubTypes.h"
@@ -105,8 +106,8 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
                method.label, estimator->name(), horizon, dt * 1e3, every, lead * 1e3);
 
   // Ticks at t_k = k dt on the run clock (the robot's and the controller's ticks), first at t = 0.
-  long k = std::max(0L, static_cast<long>(std::ceil((run.NowS() + lead) / dt)));
-  k = (k + every - 1) / every * every;
+  TickSchedule ticks(dt, every, lead);
+  ticks.Start(run.NowS());
   idl::PredictedMotion out;
   out.method(method.label);
   std::vector<double> poi_mm;
@@ -114,8 +115,9 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
   long last_advanced = -1;
   health.Set(dds::NodeStatus::kStarting, "waiting for measurements");
   while (!Shutdown::Requested()) {
-    const double t = static_cast<double>(k) * dt;
-    run.SleepUntil(t - lead);
+    const long k = ticks.k();
+    const double t = ticks.t_s();
+    run.SleepUntil(ticks.wake_s());
     if (Shutdown::Requested()) break;
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -141,8 +143,7 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
       health.Set(was_ready ? dds::NodeStatus::kOk : dds::NodeStatus::kDegraded, was_ready ? "predicting" : "not ready");
       spdlog::info("estimator {} at t = {:.2f} s", was_ready ? "ready" : "not ready", t);
     }
-    // A tick missed by more than a period is skipped, never run in a burst.
-    k = std::max(k + every, static_cast<long>(std::floor((run.NowS() + lead) / dt)) / every * every);
+    ticks.Next(run.NowS());
   }
   std::lock_guard<std::mutex> lock(mutex);
   const Summary age = Summarize(age_ms), cpu = Summarize(compute_us);

@@ -15,6 +15,7 @@
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/common/logging.hpp"
 #include "beatsync/common/node.hpp"
+#include "beatsync/common/periodic.hpp"
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/common/stats.hpp"
 #include "beatsync/idl/RobotPubSubTypes.h"
@@ -122,12 +123,13 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
                cfg.mode == RobotMode::kTrack ? "track" : "excitation");
   health.Set(dds::NodeStatus::kOk, "idle");
 
-  long k = std::max(0L, static_cast<long>(std::ceil(run.NowS() / dt)));
+  TickSchedule ticks(dt);
+  ticks.Start(run.NowS());
   idl::RobotState state;
   robot::Phase last_phase = robot.phase();
   bool done_reported = false;
   while (!Shutdown::Requested()) {
-    const double t = static_cast<double>(k) * dt;
+    const double t = ticks.t_s();
     run.SleepUntil(t);
     if (Shutdown::Requested()) break;
     {
@@ -156,7 +158,7 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
         spdlog::info("excitation finished after {:.1f} s; holding", cfg.excitation.duration_s);
       }
     }
-    k = std::max(k + 1, static_cast<long>(std::floor(run.NowS() / dt)));
+    ticks.Next(run.NowS());
   }
   std::lock_guard<std::mutex> lock(mutex);
   const Summary late = Summarize(tick_late_us), lat = Summarize(command_latency_us);

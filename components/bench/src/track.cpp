@@ -7,6 +7,7 @@
 #include "beatsync/bench/model_oracle.hpp"
 #include "beatsync/bench/predict.hpp"
 #include "beatsync/controller/feedback.hpp"
+#include "beatsync/controller/prediction.hpp"
 #include "beatsync/haptic_master/surgeon_script.hpp"
 #include "beatsync/motion_predictor/hermite.hpp"
 #include "beatsync/motion_predictor/signal_history.hpp"
@@ -175,10 +176,9 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
   std::size_t next_meas = 0, next_wave = 0;
   std::vector<double> errors, inputs;
   int saturated = 0;
-  auto poi_at = [&](double t_target) {
-    if (method.exact_reference) return world.heart.PoiMm(t_target);
-    return estimator->EstimateAt(t_target);
-  };
+  // The prediction the law reads, filled at every tick as the live predictor publishes it
+  // (motion/predicted) and read through the same class as the live controller reads it.
+  control::PredictionHorizon prediction{dt, std::vector<double>(static_cast<std::size_t>(law.reference_steps()) + 1)};
 
   for (long k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -226,7 +226,11 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
     control::LawInputs in;
     in.measured_position_m = robot.MeasuredPosition();
     in.surgeon_offset_m = 1e-3 * s_mm;
-    in.poi_m = [&](double offset_s) { return 1e-3 * poi_at(t + offset_s); };
+    for (std::size_t j = 0; j < prediction.values.size(); ++j) {
+      const double tj = t + static_cast<double>(j) * dt;
+      prediction.values[j] = method.exact_reference ? world.heart.PoiMm(tj) : estimator->EstimateAt(tj);
+    }
+    in.poi_m = [&](double offset_s) { return 1e-3 * prediction.At(offset_s); };
     if (delayed_distance) in.delayed_distance_m = 1e-3 * *delayed_distance;
     const double u = law.Update(in);
     if (std::fabs(u) >= plant.input_limit - 1e-12) ++saturated;

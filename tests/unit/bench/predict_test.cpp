@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
+
 #include "test_support.hpp"
 
 namespace beatsync::bench {
@@ -14,12 +17,33 @@ TEST(PredictBench, EveryMethodHasARowAndTheRunIsDeterministic) {
   const PredictReport a = RunPredictBench(w, methods);
   const PredictReport b = RunPredictBench(w, methods);
   ASSERT_EQ(a.rows.size(), methods.size());
+  // What each method achieves here (seed 1, 20 s; the run is deterministic), with about 15 %
+  // to spare: a method that got worse fails. A constant predictor's error is the motion's own
+  // RMS about its mean (2.9 mm), above every bound.
+  const std::map<std::string, double> bound_mm = {
+      {"CI+PM", 1.6},  {"EKF+PM", 1.6}, {"CI+EKF", 0.95},    {"EKF+EKF", 0.82},
+      {"CI+EKF(f)", 1.05}, {"CI+PC", 2.6}, {"CI+PC+ECG", 1.25}, {"ECG-template", 0.38}};
+  std::vector<double> truth;
+  for (double t = w.system.loop.tracking_start_s; t < s.duration_s; t += 0.01) truth.push_back(w.heart.PoiMm(t));
+  double mean = 0, sq = 0;
+  for (double v : truth) mean += v / static_cast<double>(truth.size());
+  for (double v : truth) sq += (v - mean) * (v - mean) / static_cast<double>(truth.size());
+  const double constant_rms = std::sqrt(sq);
+  EXPECT_GT(constant_rms, 2.7);
   for (std::size_t i = 0; i < a.rows.size(); ++i) {
-    EXPECT_GT(a.rows[i].now.count, 1000u) << a.rows[i].method;
-    EXPECT_DOUBLE_EQ(a.rows[i].now.rms, b.rows[i].now.rms) << a.rows[i].method;
-    EXPECT_LT(a.rows[i].now.rms, 5.0) << a.rows[i].method;
+    SCOPED_TRACE(a.rows[i].method);
+    EXPECT_GT(a.rows[i].now.count, 1000u);
+    EXPECT_DOUBLE_EQ(a.rows[i].now.rms, b.rows[i].now.rms);
+    ASSERT_TRUE(bound_mm.count(a.rows[i].method)) << "a row without a bound";
+    EXPECT_LT(a.rows[i].now.rms, bound_mm.at(a.rows[i].method));
+    EXPECT_LT(bound_mm.at(a.rows[i].method), constant_rms);
   }
   EXPECT_FALSE(a.rows.back().paper_method);
+  // Ours is the best row by a wide margin (docs/results.md: under half the best paper row).
+  double best_paper = 1e9;
+  for (const auto& r : a.rows)
+    if (r.paper_method) best_paper = std::min(best_paper, r.now.rms);
+  EXPECT_LT(a.rows.back().now.rms, 0.5 * best_paper);
 }
 
 TEST(PredictBench, TheWorldHasTheScenarioInIt) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <mutex>
 #include <thread>
@@ -59,6 +61,48 @@ TEST(HostStallProbe, RunsAndStopsPromptly) {
   EXPECT_GT(probe.wakeups(), 10u);
   std::lock_guard<std::mutex> lock(m);
   for (const auto& s : stalls) EXPECT_GT(s.late_ms, 5.0);  // only what passed the threshold
+}
+
+// The real clock, except that one sleep (the 20th) overruns by 40 ms: the freeze of a host, as
+// the probe thread lives it.
+class FreezingClock : public Clock {
+ public:
+  std::int64_t SystemNowNs() const override { return real_.SystemNowNs(); }
+  std::int64_t SteadyNowNs() const override { return real_.SteadyNowNs(); }
+  void SleepUntilSteadyNs(std::int64_t steady_ns) override {
+    real_.SleepUntilSteadyNs(steady_ns + (++sleeps_ == 20 ? 40 * kMs : 0));
+  }
+
+ private:
+  RealClock real_;
+  std::atomic<int> sleeps_{0};
+};
+
+TEST(HostStallProbe, SeesAFreezeOfItsThread) {
+  FreezingClock clock;
+  std::mutex m;
+  std::vector<HostStall> stalls;
+  HostStallProbe probe(clock, {.period_s = 0.001, .threshold_s = 0.005, .priority = 0}, [&](const HostStall& s) {
+    std::lock_guard<std::mutex> lock(m);
+    stalls.push_back(s);
+  });
+  // Wait (bounded) until the probe is well past its 20th wake-up.
+  for (int i = 0; i < 400 && probe.wakeups() < 40; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  probe.Stop();
+  ASSERT_GE(probe.wakeups(), 40u);
+  std::lock_guard<std::mutex> lock(m);
+  // The 40 ms freeze is one stall of at least 40 ms (a loaded host may add to it, and add
+  // stalls of its own: each is past the threshold).
+  ASSERT_FALSE(stalls.empty());
+  double longest = 0;
+  for (const auto& s : stalls) {
+    EXPECT_GT(s.late_ms, 5.0);
+    longest = std::max(longest, s.late_ms);
+  }
+  EXPECT_GE(longest, 40.0);
+  EXPECT_GE(probe.max_late_ms(), 40.0);
+  const std::int64_t now = RealClock().SystemNowNs();
+  for (const auto& s : stalls) EXPECT_LT(s.due_system_ns, now);
 }
 
 }  // namespace

@@ -1,43 +1,43 @@
-// A periodic loop on a Clock, with the jitter of every wake-up measured (late = after its slot).
+// The ticks a periodic node works at: t_k = k dt on the run clock (the same instants in every
+// node of a run: the robot's states, the predictor's and the surgeon's samples), k a multiple
+// of `every`, each served `lead_s` before its time. A tick missed by more than its period is
+// skipped, never run in a burst. Pure: the node sleeps until wake_s() itself.
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
-#include "beatsync/common/clock.hpp"
+#include <algorithm>
+#include <cmath>
 
 namespace beatsync {
 
-class PeriodicLoop {
+class TickSchedule {
  public:
-  PeriodicLoop(Clock& clock, double rate_hz) : clock_(clock), period_ns_(static_cast<std::int64_t>(1e9 / rate_hz)) {
-    next_ns_ = clock_.SteadyNowNs();
+  // dt_s: the tick spacing; every: serve every n-th tick; lead_s: serve each this early.
+  TickSchedule(double dt_s, long every = 1, double lead_s = 0.0) : dt_(dt_s), every_(std::max(1L, every)), lead_(lead_s) {}
+
+  // The first tick served: the first at or after now + lead (never before t = 0).
+  void Start(double now_s) {
+    const long k = std::max(0L, static_cast<long>(std::ceil((now_s + lead_) / dt_)));
+    k_ = (k + every_ - 1) / every_ * every_;
   }
-  // Sleeps until the next slot and returns its lateness (ns). A slot missed by more than a whole
-  // period is skipped, not caught up (the loop never runs in a burst).
-  std::int64_t Wait() {
-    next_ns_ += period_ns_;
-    const std::int64_t now = clock_.SteadyNowNs();
-    if (now > next_ns_ + period_ns_) {
-      ++overruns_;
-      next_ns_ = now;
-    }
-    clock_.SleepUntilSteadyNs(next_ns_);
-    const std::int64_t late = clock_.SteadyNowNs() - next_ns_;
-    lateness_ns_.push_back(static_cast<double>(late));
-    if (lateness_ns_.size() > 1'000'000) lateness_ns_.erase(lateness_ns_.begin(), lateness_ns_.begin() + 500'000);
-    return late;
+  // After serving the current tick, at now_s: the next one, past any that are already late.
+  void Next(double now_s) {
+    const long due = static_cast<long>(std::floor((now_s + lead_) / dt_)) / every_ * every_;
+    skipped_ += std::max(0L, (due - (k_ + every_)) / every_);
+    k_ = std::max(k_ + every_, due);
   }
-  std::int64_t period_ns() const { return period_ns_; }
-  const std::vector<double>& lateness_ns() const { return lateness_ns_; }
-  std::uint64_t overruns() const { return overruns_; }
+  long k() const { return k_; }
+  double t_s() const { return static_cast<double>(k_) * dt_; }   // the tick's time
+  double wake_s() const { return t_s() - lead_; }                 // when to serve it
+  double dt_s() const { return dt_; }
+  long every() const { return every_; }
+  long skipped() const { return skipped_; }                       // ticks skipped as late
 
  private:
-  Clock& clock_;
-  std::int64_t period_ns_;
-  std::int64_t next_ns_;
-  std::vector<double> lateness_ns_;
-  std::uint64_t overruns_ = 0;
+  double dt_;
+  long every_;
+  double lead_;
+  long k_ = 0;
+  long skipped_ = 0;
 };
 
 }  // namespace beatsync
