@@ -14,6 +14,7 @@
 #include "beatsync/ecg_detector/detector.hpp"
 #include "beatsync/ecg_detector/two_lead.hpp"
 #include "beatsync/idl/EcgPubSubTypes.h"
+#include "beatsync/idl/convert.hpp"
 #include "beatsync/idl/topics.hpp"
 
 namespace beatsync {
@@ -34,15 +35,6 @@ struct EcgDetectorNodeConfig {
     s.Group("two_lead", &EcgDetectorNodeConfig::two_lead, "two-lead detection");
   }
 };
-
-idl::EcgWaveKind ToIdl(EcgWaveKind k) {
-  switch (k) {
-    case EcgWaveKind::kP: return idl::WAVE_P;
-    case EcgWaveKind::kQrs: return idl::WAVE_QRS;
-    case EcgWaveKind::kT: return idl::WAVE_T;
-  }
-  return idl::WAVE_QRS;
-}
 
 int Run(const NodeOptions& node, const EcgDetectorNodeConfig& cfg) {
   RealClock clock;
@@ -114,12 +106,7 @@ int Run(const NodeOptions& node, const EcgDetectorNodeConfig& cfg) {
     for (const auto& w : waves) {
       idl::EcgWave out;
       out.header().stamp_acquired_ns(run.ToSystemNs(w.wave_time_s));
-      out.kind(ToIdl(w.kind));
-      out.wave_time_ns(run.ToSystemNs(w.wave_time_s));
-      out.detected_ns(run.ToSystemNs(w.detected_s));
-      out.rr_s(w.rr_s);
-      out.amplitude(w.amplitude);
-      out.revises_previous(w.revises_previous);
+      idl::ToIdl(w, run, &out);
       writer.Write(out);
       if (!w.revises_previous) ++counts[static_cast<int>(w.kind)];  // a revision replaces a QRS counted
       if (w.kind == EcgWaveKind::kQrs) latency_ms.push_back((w.detected_s - w.wave_time_s) * 1e3);

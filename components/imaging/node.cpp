@@ -16,6 +16,7 @@
 #include "beatsync/idl/topics.hpp"
 #include "beatsync/imaging/frame_source.hpp"
 #include "beatsync/imaging/tracker.hpp"
+#include "beatsync/imaging/us_frame_image.hpp"
 
 namespace beatsync {
 namespace {
@@ -86,15 +87,11 @@ class ImagingNode {
   int RunOnTopic() {
     dds::ReaderOptions<idl::UsFramePubSubType> options;
     options.on_sample = [&](const idl::UsFrame& f, const dds::ReceiveInfo&) {
-      if (f.width() == 0 || f.height() == 0 || f.step() < f.width() ||
-          f.pixels().size() < static_cast<std::size_t>(f.step()) * f.height()) {
-        spdlog::error("us/frame seq {} from '{}': {}x{} step {} but {} pixel bytes; skipped", f.header().seq(),
-                      f.header().source_id(), f.width(), f.height(), f.step(), f.pixels().size());
+      if (const std::string bad = imaging::CheckUsFrame(f); !bad.empty()) {
+        spdlog::error("us/frame seq {} from '{}': {}; skipped", f.header().seq(), f.header().source_id(), bad);
         return;
       }
-      const cv::Mat image(static_cast<int>(f.height()), static_cast<int>(f.width()), CV_8UC1,
-                          const_cast<std::uint8_t*>(f.pixels().data()), f.step());
-      Process(image, f.header().stamp_acquired_ns(), f.header().seq());
+      Process(imaging::ImageOf(f), f.header().stamp_acquired_ns(), f.header().seq());
     };
     dds::Reader<idl::UsFramePubSubType> reader(*participant_, topics::kUsFrame, options);
     while (!Shutdown::Requested()) Shutdown::WaitFor(std::chrono::milliseconds(100));
@@ -114,15 +111,7 @@ class ImagingNode {
       const cv::Mat grey = imaging::ToGrey(f->image);
       idl::UsFrame out;
       out.header().stamp_acquired_ns(f->acquired_ns);
-      out.width(static_cast<std::uint32_t>(grey.cols));
-      out.height(static_cast<std::uint32_t>(grey.rows));
-      out.step(static_cast<std::uint32_t>(grey.cols));
-      out.mm_per_px_x(cfg_.tracker.registration.mm_per_px);
-      out.mm_per_px_y(cfg_.tracker.registration.mm_per_px);
-      std::vector<std::uint8_t> px(static_cast<std::size_t>(grey.cols) * static_cast<std::size_t>(grey.rows));
-      for (int r = 0; r < grey.rows; ++r)
-        std::copy_n(grey.ptr<std::uint8_t>(r), grey.cols, px.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(grey.cols));
-      out.pixels(std::move(px));
+      imaging::ToUsFrame(grey, cfg_.tracker.registration.mm_per_px, &out);
       frame_writer.Write(out);
       Process(grey, f->acquired_ns, out.header().seq());
     }

@@ -18,6 +18,7 @@
 #include "beatsync/idl/EcgPubSubTypes.h"
 #include "beatsync/idl/ImagingPubSubTypes.h"
 #include "beatsync/idl/MotionPubSubTypes.h"
+#include "beatsync/idl/convert.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "beatsync/system/method.hpp"
 #include "beatsync/system/options.hpp"
@@ -39,15 +40,6 @@ struct PredictorConfig {
             config::InRange(0.0, 0.1));
   }
 };
-
-EcgWaveKind FromIdl(idl::EcgWaveKind k) {
-  switch (k) {
-    case idl::WAVE_P: return EcgWaveKind::kP;
-    case idl::WAVE_QRS: return EcgWaveKind::kQrs;
-    case idl::WAVE_T: return EcgWaveKind::kT;
-  }
-  return EcgWaveKind::kQrs;
-}
 
 int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::SystemConfig& sys,
         const system::MethodConfig& method) {
@@ -89,13 +81,7 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
   };
   dds::ReaderOptions<idl::EcgWavePubSubType> wave_options;
   wave_options.on_sample = [&](const idl::EcgWave& w, const dds::ReceiveInfo&) {
-    EcgWaveEvent e;
-    e.kind = FromIdl(w.kind());
-    e.wave_time_s = run.ToSeconds(w.wave_time_ns());
-    e.detected_s = run.ToSeconds(w.detected_ns());
-    e.rr_s = w.rr_s();
-    e.amplitude = w.amplitude();
-    e.revises_previous = w.revises_previous();
+    const EcgWaveEvent e = idl::FromIdl(w, run);
     std::lock_guard<std::mutex> lock(mutex);
     estimator->AddWave(e);
     ++waves;

@@ -15,6 +15,7 @@
 #include "beatsync/common/logging.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/run_clock.hpp"
+#include "beatsync/idl/convert.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "beatsync/safety_monitor/cardiac_phase.hpp"
 #include "beatsync/safety_monitor/stream_watch.hpp"
@@ -72,23 +73,6 @@ idl::SafetyModeKind ToIdl(safety::Mode m) {
   return idl::MODE_ESTOP;
 }
 
-idl::CardiacStateKind ToIdl(safety::CardiacPhase p) {
-  switch (p) {
-    case safety::CardiacPhase::kUnknown: return idl::CARDIAC_UNKNOWN;
-    case safety::CardiacPhase::kIsovolumicContraction: return idl::CARDIAC_A_ISOVOLUMIC_CONTRACTION;
-    case safety::CardiacPhase::kEjection: return idl::CARDIAC_B_EJECTION;
-    case safety::CardiacPhase::kIsovolumicRelaxation: return idl::CARDIAC_C_ISOVOLUMIC_RELAXATION;
-    case safety::CardiacPhase::kFilling: return idl::CARDIAC_D_VENTRICULAR_FILLING;
-    case safety::CardiacPhase::kAtrialSystole: return idl::CARDIAC_E_ATRIAL_SYSTOLE;
-    case safety::CardiacPhase::kIrregular: return idl::CARDIAC_F_IRREGULARITY;
-  }
-  return idl::CARDIAC_UNKNOWN;
-}
-
-EcgWaveKind FromIdl(idl::EcgWaveKind k) {
-  return k == idl::WAVE_P ? EcgWaveKind::kP : k == idl::WAVE_T ? EcgWaveKind::kT : EcgWaveKind::kQrs;
-}
-
 int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   RealClock clock;
   RunClock run(clock);
@@ -127,11 +111,11 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     }
     idl::HeartState h;
     h.header().stamp_acquired_ns(run.ToSystemNs(t));
-    h.state(ToIdl(p));
+    h.state(idl::ToIdl(p));
     h.state_entered_ns(run.ToSystemNs(phase_entered));
     h.rr_s(cardiac.rr_s());
     h.heart_rate_bpm(cardiac.heart_rate_bpm());
-    h.reason(safety::ToString(p));
+    h.reason(ToString(p));
     heart_writer.Write(h);
   };
 
@@ -150,8 +134,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
       std::lock_guard<std::mutex> lock(mutex);
       const double now = run.NowS();
       if constexpr (std::is_same_v<Sample, idl::EcgWave>) {
-        cardiac.OnWave({FromIdl(s.kind()), run.ToSeconds(s.wave_time_ns()), run.ToSeconds(s.detected_ns()), s.rr_s(),
-                        s.amplitude(), s.revises_previous()});
+        cardiac.OnWave(idl::FromIdl(s, run));
         publish_heart(now, false);
       }
       if (watch_it) {

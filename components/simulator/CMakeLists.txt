@@ -4,4 +4,4 @@ beatsync_add_library(beatsync_simulator
   DEPS beatsync_common beatsync_haptic beatsync_registration opencv_core opencv_imgproc)
 
 # beatsync-simulator: the node that publishes the simulated world on real time.
-beatsync_add_executable(beatsync-simulator SOURCES node.cpp DEPS beatsync_simulator beatsync_system beatsync_health beatsync_idl)
+beatsync_add_executable(beatsync-simulator SOURCES node.cpp DEPS beatsync_simulator beatsync_system beatsync_us_frame_image beatsync_health beatsync_idl)

@@ -26,6 +26,8 @@
 #include "beatsync/idl/ImagingPubSubTypes.h"
 #include "beatsync/idl/RobotPubSubTypes.h"
 #include "beatsync/idl/SimPubSubTypes.h"
+#include "beatsync/idl/convert.hpp"
+#include "beatsync/imaging/us_frame_image.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "beatsync/simulator/ecg.hpp"
 #include "beatsync/simulator/heart.hpp"
@@ -56,19 +58,6 @@ struct SimulatorConfig {
     s.Field("ecg_lead", &SimulatorConfig::ecg_lead, "lead number in ecg/samples", config::IntInRange(0, 15));
   }
 };
-
-idl::CardiacStateKind ToIdl(sim::CardiacState s) {
-  switch (s) {
-    case sim::CardiacState::kUnknown: return idl::CARDIAC_UNKNOWN;
-    case sim::CardiacState::kIsovolumicContraction: return idl::CARDIAC_A_ISOVOLUMIC_CONTRACTION;
-    case sim::CardiacState::kEjection: return idl::CARDIAC_B_EJECTION;
-    case sim::CardiacState::kIsovolumicRelaxation: return idl::CARDIAC_C_ISOVOLUMIC_RELAXATION;
-    case sim::CardiacState::kVentricularFilling: return idl::CARDIAC_D_VENTRICULAR_FILLING;
-    case sim::CardiacState::kAtrialSystole: return idl::CARDIAC_E_ATRIAL_SYSTOLE;
-    case sim::CardiacState::kIrregularity: return idl::CARDIAC_F_IRREGULARITY;
-  }
-  return idl::CARDIAC_UNKNOWN;
-}
 
 // The tool position as robot/state last reported it, extrapolated with its velocity.
 class ToolPosition {
@@ -178,15 +167,7 @@ class FrameRenderer {
       const cv::Mat image = imager_.Render(job->tip_mm, job->poi_mm, nullptr);
       idl::UsFrame& f = job->frame;
       f.header().stamp_acquired_ns(run_.ToSystemNs(job->t_acq_s));
-      f.width(static_cast<std::uint32_t>(image.cols));
-      f.height(static_cast<std::uint32_t>(image.rows));
-      f.step(static_cast<std::uint32_t>(image.cols));
-      f.mm_per_px_x(sc_.image.registration.mm_per_px);
-      f.mm_per_px_y(sc_.image.registration.mm_per_px);
-      std::vector<std::uint8_t> px(static_cast<std::size_t>(image.cols) * static_cast<std::size_t>(image.rows));
-      for (int r = 0; r < image.rows; ++r)
-        std::copy_n(image.ptr<std::uint8_t>(r), image.cols, px.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(image.cols));
-      f.pixels(std::move(px));
+      imaging::ToUsFrame(image, sc_.image.registration.mm_per_px, &f);
       lock.lock();
       job->rendered = true;
     }
@@ -272,7 +253,7 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
       s.beat_phase(h.beat_phase);
       s.rr_s(h.rr_s);
       s.last_r_wave_ns(run.ToSystemNs(h.last_r_s));
-      s.cardiac_state(ToIdl(h.state));
+      s.cardiac_state(idl::ToIdl(h.state));
       s.arrhythmia(h.arrhythmia);
       truth_writer.Write(s);
       ++truth_k;

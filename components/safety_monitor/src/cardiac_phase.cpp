@@ -6,19 +6,6 @@
 
 namespace beatsync::safety {
 
-const char* ToString(CardiacPhase p) {
-  switch (p) {
-    case CardiacPhase::kUnknown: return "unknown";
-    case CardiacPhase::kIsovolumicContraction: return "A isovolumic contraction";
-    case CardiacPhase::kEjection: return "B ejection";
-    case CardiacPhase::kIsovolumicRelaxation: return "C isovolumic relaxation";
-    case CardiacPhase::kFilling: return "D ventricular filling";
-    case CardiacPhase::kAtrialSystole: return "E atrial systole";
-    case CardiacPhase::kIrregular: return "F irregularity";
-  }
-  return "?";
-}
-
 void CardiacPhaseConfig::Describe(config::Schema<CardiacPhaseConfig>& s) {
   s.Field("isovolumic_contraction_s", &CardiacPhaseConfig::isovolumic_contraction_s, "A after the R wave, s",
           config::InRange(0.0, 0.3));
@@ -73,14 +60,14 @@ void CardiacPhaseTracker::OnWave(const EcgWaveEvent& w) {
 
 CardiacPhase CardiacPhaseTracker::PhaseAt(double t) const {
   if (last_r_ < 0 || rr_s_ <= 0) return CardiacPhase::kUnknown;
-  if (irregular_) return CardiacPhase::kIrregular;
+  if (irregular_) return CardiacPhase::kIrregularity;
   if (last_p_ >= 0 && t >= last_p_) return CardiacPhase::kAtrialSystole;
   if (t < last_r_ + config_.isovolumic_contraction_s) return CardiacPhase::kIsovolumicContraction;
   if (last_t_ < 0) return CardiacPhase::kEjection;  // the T wave not (yet) seen
   const double ejection_end = last_t_ + config_.t_wave_end_s;
   if (t < ejection_end) return CardiacPhase::kEjection;
   if (t < ejection_end + config_.isovolumic_relaxation_s) return CardiacPhase::kIsovolumicRelaxation;
-  return CardiacPhase::kFilling;
+  return CardiacPhase::kVentricularFilling;
 }
 
 }  // namespace beatsync::safety

@@ -23,19 +23,6 @@ double BreathShape(double phase) { return std::sin(kTwoPi * phase) + 0.25 * std:
 constexpr double kBreathShapeRms = 0.72886898685566255;  // sqrt(0.5 + 0.25^2 / 2)
 }  // namespace
 
-const char* ToString(CardiacState s) {
-  switch (s) {
-    case CardiacState::kUnknown: return "unknown";
-    case CardiacState::kIsovolumicContraction: return "A isovolumic contraction";
-    case CardiacState::kEjection: return "B ejection";
-    case CardiacState::kIsovolumicRelaxation: return "C isovolumic relaxation";
-    case CardiacState::kVentricularFilling: return "D ventricular filling";
-    case CardiacState::kAtrialSystole: return "E atrial systole";
-    case CardiacState::kIrregularity: return "F irregularity";
-  }
-  return "?";
-}
-
 std::vector<AnnotatedBeat> DrawRrProcess(const Scenario& sc, std::mt19937_64& rng) {
   const HeartConfig& h = sc.heart;
   std::normal_distribution<double> normal(0.0, 1.0);

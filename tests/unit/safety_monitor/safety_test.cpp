@@ -104,7 +104,7 @@ TEST(CardiacPhaseTracker, FollowsTheWavesThroughABeat) {
   c.OnWave(Wave(EcgWaveKind::kT, 1.3));
   EXPECT_EQ(c.PhaseAt(1.35), CardiacPhase::kEjection);
   EXPECT_EQ(c.PhaseAt(1.42), CardiacPhase::kIsovolumicRelaxation);
-  EXPECT_EQ(c.PhaseAt(1.6), CardiacPhase::kFilling);
+  EXPECT_EQ(c.PhaseAt(1.6), CardiacPhase::kVentricularFilling);
   c.OnWave(Wave(EcgWaveKind::kP, 1.85));
   EXPECT_EQ(c.PhaseAt(1.9), CardiacPhase::kAtrialSystole);
 }
@@ -132,7 +132,7 @@ TEST(CardiacPhaseTracker, APrematureBeatIsAnIrregularity) {
   EXPECT_FALSE(c.irregular());
   c.OnWave(Wave(EcgWaveKind::kQrs, 4.6));  // 40 % early
   EXPECT_TRUE(c.irregular());
-  EXPECT_EQ(c.PhaseAt(4.7), CardiacPhase::kIrregular);
+  EXPECT_EQ(c.PhaseAt(4.7), CardiacPhase::kIrregularity);
   c.OnWave(Wave(EcgWaveKind::kQrs, 5.6));  // back to the median RR
   EXPECT_FALSE(c.irregular());
 }

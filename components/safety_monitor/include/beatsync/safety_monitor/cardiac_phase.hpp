@@ -9,13 +9,13 @@
 #include <deque>
 #include <string>
 
+#include "beatsync/common/cardiac_phase.hpp"
 #include "beatsync/common/config.hpp"
 #include "beatsync/common/ecg_wave.hpp"
 
 namespace beatsync::safety {
 
-enum class CardiacPhase { kUnknown, kIsovolumicContraction, kEjection, kIsovolumicRelaxation, kFilling, kAtrialSystole, kIrregular };
-const char* ToString(CardiacPhase p);
+using beatsync::CardiacPhase;  // paper 002 Fig. 8 (beatsync/common/cardiac_phase.hpp)
 
 struct CardiacPhaseConfig {
   double isovolumic_contraction_s = 0.05;  // A: from the R wave

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "beatsync/common/cardiac_phase.hpp"
 #include "beatsync/simulator/scenario.hpp"
 
 namespace beatsync::sim {
@@ -29,10 +30,8 @@ struct AnnotatedBeat {
   char type;
 };
 
-// The cardiac cycle states of paper 002 Fig. 8.
-enum class CardiacState { kUnknown, kIsovolumicContraction, kEjection, kIsovolumicRelaxation,
-                          kVentricularFilling, kAtrialSystole, kIrregularity };
-const char* ToString(CardiacState s);
+// The cardiac cycle states of paper 002 Fig. 8 (beatsync/common/cardiac_phase.hpp).
+using CardiacState = CardiacPhase;
 
 struct HeartTruth {
   double poi_mm = 0;        // offset + heartbeat + breathing
