@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
   std::vector<double> noise = {0.01, 0.03, 0.1, 0.2};
   double rate = 360;
   std::int64_t seeds = 5;
-  app.add_option("--db", db, "Folder of WFDB records (e.g. ../shared/data/mitdb)");
+  app.add_option("--db", db, "Folder of WFDB records (e.g. data/mitdb, from PhysioNet: docs/operations.md)");
   app.add_option("--records", records, "Comma-separated records (default: the folder's RECORDS)");
   app.add_option("--lead", lead, "Signal to detect on (default: the one named MLII, else 0)");
   std::string second_lead = "none";

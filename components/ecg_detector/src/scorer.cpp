@@ -1,5 +1,7 @@
 #include "beatsync/ecg_detector/scorer.hpp"
 
+#include "beatsync/common/qrs_revision.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -44,17 +46,12 @@ BeatScore ScoreBeats(const std::vector<double>& reference, const std::vector<Ecg
       if (t >= x.begin_s && t <= x.end_s) return false;
     return true;
   };
-  std::vector<double> det;
-  std::vector<const EcgWaveEvent*> events;
+  QrsSequence<const EcgWaveEvent*> qrs;  // a revision replaces the QRS it revises
   for (const auto& e : detections)
-    if (e.kind == EcgWaveKind::kQrs) {
-      if (e.revises_previous && !det.empty()) {
-        det.pop_back();
-        events.pop_back();
-      }
-      det.push_back(e.wave_time_s);
-      events.push_back(&e);
-    }
+    if (e.kind == EcgWaveKind::kQrs) qrs.Add(&e, e.revises_previous);
+  const std::vector<const EcgWaveEvent*> events(qrs.begin(), qrs.end());
+  std::vector<double> det;
+  for (const EcgWaveEvent* e : events) det.push_back(e->wave_time_s);
   // The detector reports in decision order; match in time order.
   std::vector<std::size_t> order(det.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;

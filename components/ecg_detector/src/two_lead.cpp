@@ -6,10 +6,9 @@
 namespace beatsync::ecg {
 
 namespace {
-constexpr std::size_t kKeptBeats = 32;
 constexpr std::size_t kRrIntervals = 8;
 
-bool AnyWithin(const std::deque<double>& times, double t, double window) {
+bool AnyWithin(const QrsSequence<double>& times, double t, double window) {
   for (double x : times)
     if (std::fabs(x - t) <= window) return true;
   return false;
@@ -62,15 +61,10 @@ void TwoLeadDetector::Push(const float* primary, const float* secondary, std::si
 void TwoLeadDetector::OnPrimary(const std::vector<EcgWaveEvent>& waves, std::vector<EcgWaveEvent>* out) {
   for (EcgWaveEvent e : waves) {
     if (e.kind == EcgWaveKind::kQrs) {
-      if (e.revises_previous && !primary_qrs_.empty()) {
-        primary_qrs_.pop_back();
-        primary_judged_ = std::min(primary_judged_, primary_qrs_.size());
-      }
-      primary_qrs_.push_back(e.wave_time_s);
-      while (primary_qrs_.size() > kKeptBeats) {
-        primary_qrs_.pop_front();
-        if (primary_judged_ > 0) --primary_judged_;
-      }
+      // A revised QRS that was judged already is judged again.
+      if (primary_qrs_.Add(e.wave_time_s, e.revises_previous))
+        primary_judged_ = std::min(primary_judged_, primary_qrs_.size() - 1);
+      primary_judged_ -= std::min(primary_judged_, primary_qrs_.dropped_oldest());
       // The revised QRS is still the last one reported unless a filled beat came after it;
       // then the revision cannot be expressed and the new QRS is reported as a beat of its own.
       if (e.revises_previous && !last_reported_primary_) e.revises_previous = false;
@@ -85,12 +79,11 @@ void TwoLeadDetector::OnPrimary(const std::vector<EcgWaveEvent>& waves, std::vec
 void TwoLeadDetector::OnSecondary(const std::vector<EcgWaveEvent>& waves) {
   for (const EcgWaveEvent& e : waves) {
     if (e.kind != EcgWaveKind::kQrs) continue;
-    if (e.revises_previous && !secondary_qrs_.empty()) {
-      if (!pending_.empty() && pending_.back().wave_time_s == secondary_qrs_.back()) pending_.pop_back();
-      secondary_qrs_.pop_back();
-    }
-    secondary_qrs_.push_back(e.wave_time_s);
-    while (secondary_qrs_.size() > kKeptBeats) secondary_qrs_.pop_front();
+    // The revised QRS, if still undecided, is not a beat to fill.
+    if (e.revises_previous && !secondary_qrs_.empty() && !pending_.empty() &&
+        pending_.back().wave_time_s == secondary_qrs_.back())
+      pending_.pop_back();
+    secondary_qrs_.Add(e.wave_time_s, e.revises_previous);
     pending_.push_back(e);
   }
 }
@@ -127,9 +120,7 @@ double TwoLeadDetector::Rr() const {
 }
 
 void TwoLeadDetector::Report(const EcgWaveEvent& qrs, std::vector<EcgWaveEvent>* out) {
-  if (qrs.revises_previous && !reported_.empty()) reported_.pop_back();
-  reported_.push_back(qrs.wave_time_s);
-  while (reported_.size() > kKeptBeats) reported_.pop_front();
+  reported_.Add(qrs.wave_time_s, qrs.revises_previous);
   out->push_back(qrs);
 }
 

@@ -88,28 +88,27 @@ void BeatTemplateEstimator::AddWave(const EcgWaveEvent& wave) {
   if (fallback_) fallback_->AddWave(wave);
   if (wave.kind != EcgWaveKind::kQrs) return;
   const bool ending_learned = r_waves_.size() >= 2 && learned_until_ >= r_waves_[r_waves_.size() - 2];
-  if (wave.revises_previous && !r_waves_.empty() && !ending_learned) {
-    // The last R wave was another wave (a P wave): the beats end at this one instead. (Once
-    // a beat ending there has been learned, it is too late: revisions come within 0.2 s plus
-    // the detection latency, long before that.)
+  // The last R wave was another wave (a P wave): the beats end at this one instead. (Once a beat
+  // ending there has been learned, it is too late: revisions come within 0.2 s plus the
+  // detection latency, long before that.)
+  const bool revise = wave.revises_previous && !r_waves_.empty() && !ending_learned;
+  rr_.BeforeQrs(revise);  // the RR state from before the revised QRS (qrs_revision.hpp)
+  if (revise) {
     r_waves_.pop_back();
     ++template_epoch_;
-    rr_recent_ = rr_recent_before_;
-    rr_pred_ = rr_pred_before_;
   }
-  rr_recent_before_ = rr_recent_;
-  rr_pred_before_ = rr_pred_;
   if (!r_waves_.empty()) {
     const double rr = wave.wave_time_s - r_waves_.back();
     if (rr < config_.rr_min_s) return;  // a double detection
     if (rr <= config_.rr_max_s) {
-      rr_recent_.push_back(rr);
-      if (rr_recent_.size() > 4) rr_recent_.pop_front();
+      RrState& st = *rr_;
+      st.recent.push_back(rr);
+      if (st.recent.size() > 4) st.recent.pop_front();
       double mean = 0;
-      for (double r : rr_recent_) mean += r;
-      mean /= static_cast<double>(rr_recent_.size());
+      for (double r : st.recent) mean += r;
+      mean /= static_cast<double>(st.recent.size());
       // The last interval carries the beat-to-beat correlation; the mean steadies it.
-      rr_pred_ = 0.5 * rr + 0.5 * mean;
+      st.predicted = 0.5 * rr + 0.5 * mean;
     }
   }
   r_waves_.push_back(wave.wave_time_s);
@@ -156,17 +155,17 @@ bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next, do
     *r_next = *it;
     return true;
   }
-  if (rr_pred_ <= 0) return false;
+  if (rr_->predicted <= 0) return false;
   // Past the last detected R wave: later R waves come at the predicted RR.
-  const double first = std::max(rr_pred_ + rr_shift, 0.5 * rr_pred_);
+  const double first = std::max(rr_->predicted + rr_shift, 0.5 * rr_->predicted);
   if (*r_k + first > t) {
     *r_next = *r_k + first;
     return true;
   }
   double r = *r_k + first;
-  while (r + rr_pred_ <= t) r += rr_pred_;
+  while (r + rr_->predicted <= t) r += rr_->predicted;
   *r_k = r;
-  *r_next = r + rr_pred_;
+  *r_next = r + rr_->predicted;
   return true;
 }
 
@@ -402,7 +401,7 @@ BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& 
       srg += r * g;
     }
     const double lambda = std::pow(config_.rr_infer_noise_mm / config_.rr_infer_sd_s, 2);
-    fit.rr_shift = std::clamp(srg / (sgg + lambda), -0.3 * rr_pred_, 0.3 * rr_pred_);
+    fit.rr_shift = std::clamp(srg / (sgg + lambda), -0.3 * rr_->predicted, 0.3 * rr_->predicted);
   }
   // The newest samples' residual: this beat's deviation from the template, which persists
   // for a while (the deviation is smooth over the beat). Its level and slope, by a line
@@ -483,7 +482,7 @@ double BeatTemplateEstimator::Evaluate(double t) const {
 
 void BeatTemplateEstimator::Advance(double t_now, double dt) {
   // Without an R wave for two predicted beats the phase is unknown: hand over to the fallback.
-  ecg_lost_ = r_waves_.empty() || rr_pred_ <= 0 || t_now - r_waves_.back() > 2.0 * rr_pred_ + 0.3;
+  ecg_lost_ = r_waves_.empty() || rr_->predicted <= 0 || t_now - r_waves_.back() > 2.0 * rr_->predicted + 0.3;
   if (fallback_) fallback_->Advance(t_now, dt);
 }
 

@@ -94,35 +94,26 @@ void EcgPeriodOptions::Describe(config::Schema<EcgPeriodOptions>& s) {
 }
 
 void EcgPeriodEstimator::AddWave(const EcgWaveEvent& wave) {
-  const int k = static_cast<int>(wave.kind);
   ++waves_;
   // A wave older than the last of its kind (a beat filled from a second lead, decided late)
   // would make a negative interval: ignored.
-  if (!wave.revises_previous && have_time_[k] && wave.wave_time_s <= last_time_[k]) return;
-  if (wave.kind == EcgWaveKind::kQrs) {
-    if (wave.revises_previous) {
-      // The previous QRS was another wave: forget it.
-      last_time_[k] = qrs_time_before_;
-      last_period_[k] = qrs_period_before_;
-      have_time_[k] = qrs_have_before_;
-    }
-    qrs_time_before_ = last_time_[k];
-    qrs_period_before_ = last_period_[k];
-    qrs_have_before_ = have_time_[k];
-  }
-  if (have_time_[k]) {
-    double interval = wave.wave_time_s - last_time_[k];
+  const Last& seen = LastOf(wave.kind);
+  if (!wave.revises_previous && seen.have && wave.wave_time_s <= seen.time) return;
+  if (wave.kind == EcgWaveKind::kQrs) qrs_.BeforeQrs(wave.revises_previous);  // a revision forgets the QRS it replaces
+  Last& last = LastOf(wave.kind);
+  if (last.have) {
+    double interval = wave.wave_time_s - last.time;
     // A wave missed in between: the interval spans two periods.
     if (interval > options_.missed_ratio * period_s_) interval *= 0.5;
-    if (interval >= options_.min_period_s && interval <= options_.max_period_s) last_period_[k] = interval;
+    if (interval >= options_.min_period_s && interval <= options_.max_period_s) last.period = interval;
   }
-  last_time_[k] = wave.wave_time_s;
-  have_time_[k] = true;
+  last.time = wave.wave_time_s;
+  last.have = true;
   double sum = 0;
   int n = 0;
-  for (double p : last_period_)
-    if (p > 0) {
-      sum += p;
+  for (const Last* l : {&last_[0], &*qrs_, &last_[1]})
+    if (l->period > 0) {
+      sum += l->period;
       ++n;
     }
   if (n > 0) period_s_ = std::clamp(sum / n, options_.min_period_s, options_.max_period_s);

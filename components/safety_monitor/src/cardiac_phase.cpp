@@ -21,48 +21,42 @@ void CardiacPhaseConfig::Describe(config::Schema<CardiacPhaseConfig>& s) {
 void CardiacPhaseTracker::OnWave(const EcgWaveEvent& w) {
   switch (w.kind) {
     case EcgWaveKind::kQrs: {
-      if (w.revises_previous) {
-        // The previous QRS was another wave: forget it.
-        last_r_ = before_qrs_.last_r;
-        rr_s_ = before_qrs_.rr_s;
-        irregular_ = before_qrs_.irregular;
-        rr_ = before_qrs_.rr;
-      }
       // A QRS older than the last one (a beat filled from a second lead, decided late) says
       // nothing about the current beat.
-      if (!w.revises_previous && last_r_ >= 0 && w.wave_time_s <= last_r_) break;
-      before_qrs_ = {last_r_, rr_s_, irregular_, rr_};
-      if (last_r_ >= 0) {
-        const double rr = w.wave_time_s - last_r_;
-        if (!rr_.empty()) {
-          std::vector<double> sorted(rr_.begin(), rr_.end());
+      if (!w.revises_previous && beat_->last_r >= 0 && w.wave_time_s <= beat_->last_r) break;
+      beat_.BeforeQrs(w.revises_previous);  // a revision forgets the QRS it replaces
+      Beat& b = *beat_;
+      if (b.last_r >= 0) {
+        const double rr = w.wave_time_s - b.last_r;
+        if (!b.rr.empty()) {
+          std::vector<double> sorted(b.rr.begin(), b.rr.end());
           std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
           const double median = sorted[sorted.size() / 2];
-          irregular_ = std::fabs(rr - median) > config_.rr_tolerance * median;
+          b.irregular = std::fabs(rr - median) > config_.rr_tolerance * median;
         }
-        rr_.push_back(rr);
-        while (static_cast<int>(rr_.size()) > config_.rr_history) rr_.pop_front();
-        rr_s_ = rr;
+        b.rr.push_back(rr);
+        while (static_cast<int>(b.rr.size()) > config_.rr_history) b.rr.pop_front();
+        b.rr_s = rr;
       }
-      last_r_ = w.wave_time_s;
+      b.last_r = w.wave_time_s;
       last_t_ = -1;
       last_p_ = -1;
       break;
     }
     case EcgWaveKind::kT:
-      if (last_r_ >= 0 && w.wave_time_s > last_r_) last_t_ = w.wave_time_s;
+      if (beat_->last_r >= 0 && w.wave_time_s > beat_->last_r) last_t_ = w.wave_time_s;
       break;
     case EcgWaveKind::kP:
-      if (last_r_ >= 0 && w.wave_time_s > last_r_) last_p_ = w.wave_time_s;
+      if (beat_->last_r >= 0 && w.wave_time_s > beat_->last_r) last_p_ = w.wave_time_s;
       break;
   }
 }
 
 CardiacPhase CardiacPhaseTracker::PhaseAt(double t) const {
-  if (last_r_ < 0 || rr_s_ <= 0) return CardiacPhase::kUnknown;
-  if (irregular_) return CardiacPhase::kIrregularity;
+  if (beat_->last_r < 0 || beat_->rr_s <= 0) return CardiacPhase::kUnknown;
+  if (beat_->irregular) return CardiacPhase::kIrregularity;
   if (last_p_ >= 0 && t >= last_p_) return CardiacPhase::kAtrialSystole;
-  if (t < last_r_ + config_.isovolumic_contraction_s) return CardiacPhase::kIsovolumicContraction;
+  if (t < beat_->last_r + config_.isovolumic_contraction_s) return CardiacPhase::kIsovolumicContraction;
   if (last_t_ < 0) return CardiacPhase::kEjection;  // the T wave not (yet) seen
   const double ejection_end = last_t_ + config_.t_wave_end_s;
   if (t < ejection_end) return CardiacPhase::kEjection;

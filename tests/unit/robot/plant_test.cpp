@@ -15,7 +15,7 @@ void Expect4(double actual, double expected) {
 }
 
 TEST(VoiceCoil, TustinAt10msIsPaper000Eq25) {
-  // DESIGN.md: numerator -6.7643e-5, -2.0293e-4, -2.0293e-4, -6.7643e-5;
+  // docs/algorithms.md: numerator -6.7643e-5, -2.0293e-4, -2.0293e-4, -6.7643e-5;
   // denominator 1, -0.8457, -0.8039, +0.6496 (the paper prints 0.6469, a transposed digit).
   const auto d = Tustin(VoiceCoilTransferFunction(VoiceCoilParams{}), 0.01);
   ASSERT_EQ(d.num.size(), 4u);

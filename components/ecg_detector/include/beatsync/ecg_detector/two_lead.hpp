@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "beatsync/common/config.hpp"
+#include "beatsync/common/qrs_revision.hpp"
 #include "beatsync/common/ecg_wave.hpp"
 #include "beatsync/ecg_detector/detector.hpp"
 
@@ -71,14 +72,15 @@ class TwoLeadDetector {
   double sample_rate_hz_;
   EcgDetector primary_, secondary_;
   std::vector<EcgWaveEvent> scratch_;
-  std::deque<double> primary_qrs_;      // recent primary QRS times (revisions applied)
+  static constexpr std::size_t kKeptBeats = 32;
+  QrsSequence<double> primary_qrs_{kKeptBeats};    // recent primary QRS times (revisions applied)
   std::size_t primary_judged_ = 0;      // primary_qrs_ before this index have been judged for agreement
-  std::deque<double> secondary_qrs_;    // recent second-lead QRS times (revisions applied)
+  QrsSequence<double> secondary_qrs_{kKeptBeats};  // recent second-lead QRS times (revisions applied)
   std::deque<EcgWaveEvent> pending_;    // second-lead QRS not decided yet
   std::deque<bool> agreement_;          // per judged primary beat: did the second lead see it
   std::deque<double> matched_amplitude_;  // sizes of the second lead's recent QRS the primary also had
   std::deque<bool> precision_;          // per judged second-lead QRS: did the primary have it
-  std::deque<double> reported_;         // recent QRS reported (in the order reported)
+  QrsSequence<double> reported_{kKeptBeats};       // recent QRS reported (in the order reported)
   bool last_reported_primary_ = false;  // the last QRS reported was the primary's last
   long filled_ = 0;
 };

@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "beatsync/common/config.hpp"
+#include "beatsync/common/qrs_revision.hpp"
 #include "beatsync/motion_predictor/estimator.hpp"
 
 namespace beatsync::motion {
@@ -92,7 +93,7 @@ class BeatTemplateEstimator final : public MotionEstimator {
   std::optional<double> TemplateAt(double t) const { return TemplateAt(t, 0.0); }
   // ... with the open beat's (not yet detected) R wave moved by rr_shift.
   std::optional<double> TemplateAt(double t, double rr_shift) const;
-  double predicted_rr() const { return rr_pred_; }
+  double predicted_rr() const { return rr_->predicted; }
 
  private:
   struct Sample {
@@ -151,11 +152,13 @@ class BeatTemplateEstimator final : public MotionEstimator {
 
   BeatTemplateConfig config_;
   std::deque<double> r_waves_;     // detected R times, increasing
-  std::deque<double> rr_recent_;
-  double rr_pred_ = 0;
-  // The RR state before the last R wave, to undo it when the detector revises that R wave.
-  std::deque<double> rr_recent_before_;
-  double rr_pred_before_ = 0;
+  // The recent RR intervals and the next one predicted: undone with the QRS the detector
+  // revises (qrs_revision.hpp).
+  struct RrState {
+    std::deque<double> recent;
+    double predicted = 0;
+  };
+  RevisableState<RrState> rr_;
   std::deque<Sample> samples_;     // recent measurements (a few beats)
   Accumulator forward_, backward_;
   int beats_learned_ = 0;

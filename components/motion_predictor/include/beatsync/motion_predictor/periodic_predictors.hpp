@@ -16,6 +16,7 @@
 
 #include "beatsync/common/config.hpp"
 #include "beatsync/common/ecg_wave.hpp"
+#include "beatsync/common/qrs_revision.hpp"
 #include "beatsync/motion_predictor/signal_history.hpp"
 
 namespace beatsync::motion {
@@ -95,12 +96,14 @@ class EcgPeriodEstimator {
   EcgPeriodOptions options_;
   double period_s_;
   int waves_ = 0;
-  double last_time_[3] = {0, 0, 0};
-  double last_period_[3] = {0, 0, 0};
-  bool have_time_[3] = {false, false, false};
-  // The QRS state before the last QRS, to undo it when the detector revises that QRS.
-  double qrs_time_before_ = 0, qrs_period_before_ = 0;
-  bool qrs_have_before_ = false;
+  // Per wave kind (P, QRS, T): the last wave's time and the last interval.
+  struct Last {
+    double time = 0, period = 0;
+    bool have = false;
+  };
+  Last last_[2];                 // P and T
+  RevisableState<Last> qrs_;     // QRS: undone with the QRS the detector revises (qrs_revision.hpp)
+  Last& LastOf(EcgWaveKind k) { return k == EcgWaveKind::kQrs ? *qrs_ : last_[k == EcgWaveKind::kP ? 0 : 1]; }
 };
 
 // Approach 2 (paper 001 sec. III-C): the delayed POI from the robot-POI distance measured in

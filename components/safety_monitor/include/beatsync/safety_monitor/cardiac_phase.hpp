@@ -12,6 +12,7 @@
 #include "beatsync/common/cardiac_phase.hpp"
 #include "beatsync/common/config.hpp"
 #include "beatsync/common/ecg_wave.hpp"
+#include "beatsync/common/qrs_revision.hpp"
 
 namespace beatsync::safety {
 
@@ -32,22 +33,20 @@ class CardiacPhaseTracker {
   void OnWave(const EcgWaveEvent& wave);
   // The phase at time t (>= the last wave's time).
   CardiacPhase PhaseAt(double t_s) const;
-  double rr_s() const { return rr_s_; }
-  double heart_rate_bpm() const { return rr_s_ > 0 ? 60.0 / rr_s_ : 0.0; }
-  bool irregular() const { return irregular_; }
+  double rr_s() const { return beat_->rr_s; }
+  double heart_rate_bpm() const { return beat_->rr_s > 0 ? 60.0 / beat_->rr_s : 0.0; }
+  bool irregular() const { return beat_->irregular; }
 
  private:
   CardiacPhaseConfig config_;
-  double last_r_ = -1, last_t_ = -1, last_p_ = -1;
-  double rr_s_ = 0;
-  bool irregular_ = false;
-  std::deque<double> rr_;
-  // The state before the last QRS, to undo it when the detector revises that QRS.
-  struct BeforeQrs {
+  // What the R waves say: undone with the QRS the detector revises (qrs_revision.hpp).
+  struct Beat {
     double last_r = -1, rr_s = 0;
     bool irregular = false;
     std::deque<double> rr;
-  } before_qrs_;
+  };
+  RevisableState<Beat> beat_;
+  double last_t_ = -1, last_p_ = -1;
 };
 
 }  // namespace beatsync::safety
