@@ -25,6 +25,9 @@
 namespace beatsync {
 
 namespace {
+// The stack every thread a real-time node starts reserves (Fast DDS's threads run our DDS
+// callbacks: the estimators' and the law's updates, a few KiB deep).
+constexpr std::size_t kThreadStackBytes = 1 << 20;
 std::string EnvOr(const char* name, const std::string& fallback) {
   const char* v = std::getenv(name);
   return (v != nullptr && *v != '\0') ? std::string(v) : fallback;
@@ -113,8 +116,20 @@ void StartNode(const NodeOptions& options) {
   // Locked memory: no page fault in the loop. Then FIFO scheduling, inherited by every thread
   // created from here on (Fast DDS's included), so a DDS thread holding a shared-memory port is
   // never preempted by ordinary load.
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+  //
+  // MCL_ONFAULT locks each page when it is first touched instead of populating every mapping
+  // whole: a thread's 8 MiB stack reservation or a peer's 8 MiB shared-memory segment costs the
+  // pages used, not 8 MiB each (a node held 200 MiB resident that way, docs/results.md). A page,
+  // once touched, stays: the loop's pages fault once, in its first periods.
+  if (mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) != 0)
     spdlog::warn("--rt-priority {}: cannot lock memory ({}); continuing", options.rt_priority, std::strerror(errno));
+  // Threads started from here on (Fast DDS's) reserve 1 MiB of stack, not the 8 MiB default.
+  pthread_attr_t attr;
+  if (pthread_attr_init(&attr) == 0) {
+    if (pthread_attr_setstacksize(&attr, kThreadStackBytes) != 0 || pthread_setattr_default_np(&attr) != 0)
+      spdlog::warn("--rt-priority {}: cannot set the default thread stack size", options.rt_priority);
+    pthread_attr_destroy(&attr);
+  }
   // With memory locked every page is faulted in when it is mapped, and on a VM the first touch
   // of a page is slow. glibc would serve each 300 KB frame by its own mmap and give freed heap
   // back to the system, mapping anew at 34 Hz (the recorder's reception thread spent 5-10 ms
