@@ -1,6 +1,6 @@
 # beatsync_simulator: the simulated world (heart, breathing, ECG, position sensor), no DDS.
 beatsync_add_library(beatsync_simulator
-  SOURCES src/scenario.cpp src/heart.cpp src/ecg.cpp src/sensor.cpp src/ultrasound.cpp
+  SOURCES src/scenario.cpp src/heart.cpp src/ecg.cpp src/sensor.cpp src/ultrasound.cpp src/schedule.cpp
   DEPS beatsync_common beatsync_haptic beatsync_registration opencv_core opencv_imgproc)
 
 # beatsync-simulator: the node that publishes the simulated world on real time.

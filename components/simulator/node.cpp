@@ -31,6 +31,7 @@
 #include "beatsync/idl/topics.hpp"
 #include "beatsync/simulator/ecg.hpp"
 #include "beatsync/simulator/heart.hpp"
+#include "beatsync/simulator/schedule.hpp"
 #include "beatsync/simulator/scenario_options.hpp"
 #include "beatsync/system/system.hpp"
 #include "beatsync/simulator/sensor.hpp"
@@ -83,14 +84,11 @@ class ToolPosition {
 };
 
 // Frames are rendered on a thread of their own at normal scheduling, so the B-mode synthesis
-// (a few ms a frame) never delays the truth and the ECG, and published at their release time.
+// (a few ms a frame) never delays the truth and the ECG, and published at their release time
+// (sim::FrameQueue holds them in between).
 class FrameRenderer {
  public:
-  struct Job {
-    double t_acq_s = 0, t_release_s = 0, tip_mm = 0, poi_mm = 0;
-    bool rendered = false;
-    idl::UsFrame frame;
-  };
+  using Queue = sim::FrameQueue<idl::UsFrame>;
   FrameRenderer(const sim::Scenario& sc, RunClock& run) : sc_(sc), run_(run), imager_(sc.image, static_cast<std::uint64_t>(sc.seed)) {
     thread_ = std::thread([this] { Loop(); });
   }
@@ -105,44 +103,20 @@ class FrameRenderer {
   void Submit(double t_acq, double t_release, double tip_mm, double poi_mm) {
     {
       std::lock_guard<PiMutex> lock(mutex_);
-      Queue(t_acq, t_release, tip_mm, poi_mm);
+      queue_.Add(t_acq, t_release, tip_mm, poi_mm);
     }
     // A semaphore, not a condition variable: condition_variable_any's own mutex has no
     // priority inheritance, and this real-time thread blocked on it behind the normal-priority
     // renderer for 330 ms at the start of a run.
     submitted_.release();
   }
-
- private:
-  void Queue(double t_acq, double t_release, double tip_mm, double poi_mm) {
-    // A scanner delivers frames in sequence, even with a jittered delay.
-    if (!jobs_.empty()) t_release = std::max(t_release, jobs_.back()->t_release_s);
-    auto j = std::make_shared<Job>();
-    j->t_acq_s = t_acq;
-    j->t_release_s = t_release;
-    j->tip_mm = tip_mm;
-    j->poi_mm = poi_mm;
-    jobs_.push_back(j);
-  }
-
- public:
-  // The next release time (rendered or not), or +inf.
   double NextRelease() const {
     std::lock_guard<PiMutex> lock(mutex_);
-    return jobs_.empty() ? 1e300 : jobs_.front()->t_release_s;
+    return queue_.NextRelease();
   }
-  // The first frame if it is due and rendered.
-  std::shared_ptr<Job> TakeDue(double now_s, bool* waiting_for_render) {
+  std::shared_ptr<Queue::Job> TakeDue(double now_s, bool* waiting_for_render) {
     std::lock_guard<PiMutex> lock(mutex_);
-    *waiting_for_render = false;
-    if (jobs_.empty() || jobs_.front()->t_release_s > now_s) return nullptr;
-    if (!jobs_.front()->rendered) {
-      *waiting_for_render = true;
-      return nullptr;
-    }
-    auto j = jobs_.front();
-    jobs_.pop_front();
-    return j;
+    return queue_.TakeDue(now_s, waiting_for_render);
   }
 
  private:
@@ -151,12 +125,7 @@ class FrameRenderer {
     imager_.Render(0.0, sc_.image.poi_mean_mm, nullptr);  // first-frame set-up (speckle pool) before the run
     std::unique_lock<PiMutex> lock(mutex_);
     while (!stop_) {
-      std::shared_ptr<Job> job;
-      for (auto& j : jobs_)
-        if (!j->rendered) {
-          job = j;
-          break;
-        }
+      const std::shared_ptr<Queue::Job> job = queue_.NextToRender();
       if (!job) {
         lock.unlock();
         submitted_.acquire();
@@ -178,7 +147,7 @@ class FrameRenderer {
   sim::UltrasoundImager imager_;
   mutable PiMutex mutex_;  // shared with the real-time publishing loop: priority inheritance
   std::counting_semaphore<1 << 20> submitted_{0};  // released once per job (and at stop)
-  std::deque<std::shared_ptr<Job>> jobs_;
+  Queue queue_;
   bool stop_ = false;
   std::thread thread_;
 };
@@ -227,15 +196,14 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
   double frame_retry_s = 0;  // when to look again
   health.Set(dds::NodeStatus::kOk, "waiting for the run epoch");
   while (!Shutdown::Requested()) {
-    const double t_truth = static_cast<double>(truth_k) * truth_dt;
-    const double t_ecg = ecg.SampleTime(ecg.next_index() + block);  // the block's end
-    const double t_acq = scanner.AcquisitionTime(scanner.next_frame());
-    double t_release = renderer ? renderer->NextRelease() : (direct.empty() ? 1e300 : direct.front().t_available_s);
-    if (frame_retry) t_release = std::max(t_release, frame_retry_s);  // a due frame still rendering
-    double next = t_truth;
-    if (cfg.publish_ecg) next = std::min(next, t_ecg);
-    next = std::min({next, t_acq, t_release});
-    if (next >= end_s) {
+    sim::SimEventTimes times;
+    times.truth = static_cast<double>(truth_k) * truth_dt;
+    if (cfg.publish_ecg) times.ecg_block = ecg.SampleTime(ecg.next_index() + block);  // the block's end
+    times.acquisition = scanner.AcquisitionTime(scanner.next_frame());
+    times.release = renderer ? renderer->NextRelease() : (direct.empty() ? sim::SimEventTimes::kNever : direct.front().t_available_s);
+    if (frame_retry) times.release = std::max(times.release, frame_retry_s);  // a due frame still rendering
+    const auto [event, next] = sim::NextEvent(times, end_s);
+    if (event == sim::SimEvent::kEnd) {
       spdlog::info("scenario ended at t = {:.1f} s", end_s);
       break;
     }
@@ -243,10 +211,11 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
     if (Shutdown::Requested()) break;
     if (truth_k == 0) health.Set(dds::NodeStatus::kOk, "running");
 
-    if (next == t_truth) {
-      const sim::HeartTruth h = heart.At(t_truth);
+    const double t_acq = times.acquisition;
+    if (event == sim::SimEvent::kTruth) {
+      const sim::HeartTruth h = heart.At(next);
       idl::SimTruth s;
-      s.header().stamp_acquired_ns(run.ToSystemNs(t_truth));
+      s.header().stamp_acquired_ns(run.ToSystemNs(next));
       s.poi_m(1e-3 * h.poi_mm);
       s.heartbeat_m(1e-3 * h.heartbeat_mm);
       s.breathing_m(1e-3 * h.breathing_mm);
@@ -257,7 +226,7 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
       s.arrhythmia(h.arrhythmia);
       truth_writer.Write(s);
       ++truth_k;
-    } else if (cfg.publish_ecg && next == t_ecg) {
+    } else if (event == sim::SimEvent::kEcgBlock) {
       const std::uint64_t first = ecg.next_index();
       idl::EcgSamples s;
       s.header().stamp_acquired_ns(run.ToSystemNs(ecg.SampleTime(first)));
@@ -266,11 +235,11 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
       s.lead(static_cast<std::uint16_t>(cfg.ecg_lead));
       s.samples_mv(ecg.Next(block));
       ecg_writer->Write(s);
-    } else if (next == t_acq && !frames_on) {
+    } else if (event == sim::SimEvent::kAcquisition && !frames_on) {
       sim::SensorSample m = scanner.MeasureNext(heart.PoiMm(t_acq));
       if (!direct.empty()) m.t_available_s = std::max(m.t_available_s, direct.back().t_available_s);
       direct.push_back(m);
-    } else if (next == t_release && !frames_on) {
+    } else if (event == sim::SimEvent::kRelease && !frames_on) {
       const sim::SensorSample m = direct.front();
       direct.pop_front();
       idl::PoiMeasurement p;
@@ -285,7 +254,7 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
       p.tool_poi_distance_m(1e-3 * (tool_mm - m.value_mm));
       poi_writer->Write(p);
       ++frames;
-    } else if (next == t_acq) {
+    } else if (event == sim::SimEvent::kAcquisition) {
       // The frame shows the heart and the tool at its acquisition time; the scanner delivers
       // it after its acquisition and processing delay (or drops it).
       const sim::SensorSample timing = scanner.MeasureNext(0.0);
