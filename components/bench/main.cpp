@@ -11,6 +11,7 @@
 #include <optional>
 #include <iostream>
 
+#include "beatsync/common/json_output.hpp"
 #include "beatsync/bench/image.hpp"
 #include "beatsync/bench/predict.hpp"
 #include "beatsync/bench/track.hpp"
@@ -58,17 +59,6 @@ struct ScenarioArgs {
   }
   World LoadWorld() const { return bench::LoadWorld(Load(), config_dir, system_sets); }
 };
-
-void WriteJson(const std::string& path, const nlohmann::json& j) {
-  if (path.empty()) return;
-  if (path == "-") {
-    std::cout << j.dump(2) << std::endl;
-    return;
-  }
-  std::ofstream out(path);
-  if (!out) throw InputError("cannot write --json file '" + path + "'");
-  out << j.dump(2) << "\n";
-}
 
 nlohmann::json MetricsJson(const ErrorMetrics& m) {
   return {{"mae_mm", m.mae}, {"ise_mm2", m.ise}, {"peak_mm", m.peak}, {"rms_mm", m.rms}};

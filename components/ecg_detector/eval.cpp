@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "beatsync/common/json_output.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/stats.hpp"
 #include "beatsync/ecg_detector/detector.hpp"
@@ -98,18 +99,6 @@ std::vector<std::string> RecordsOf(const std::string& db, const std::string& lis
     if (e.path().extension() == ".hea") out.push_back(e.path().stem().string());
   std::sort(out.begin(), out.end());
   return out;
-}
-
-// --json PATH: the scores as JSON, "-" for stdout (which then holds the JSON alone).
-void WriteJson(const std::string& json_path, const nlohmann::json& j) {
-  if (json_path.empty()) return;
-  if (json_path == "-") {
-    std::cout << j.dump(2) << std::endl;
-    return;
-  }
-  std::ofstream f(json_path);
-  if (!f) throw InputError("cannot write --json file '" + json_path + "'");
-  f << j.dump(2) << "\n";
 }
 
 nlohmann::json ScoreJson(const BeatScore& s) {

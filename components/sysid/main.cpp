@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "beatsync/common/json_output.hpp"
 #include "beatsync/common/config.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/robot/excitation.hpp"
@@ -16,17 +17,6 @@
 
 namespace beatsync::sysid {
 namespace {
-
-void WriteJson(const std::string& path, const nlohmann::json& j) {
-  if (path.empty()) return;
-  if (path == "-") {
-    std::cout << j.dump(2) << std::endl;
-    return;
-  }
-  std::ofstream out(path);
-  if (!out) throw InputError("cannot write --json file '" + path + "'");
-  out << j.dump(2) << "\n";
-}
 
 std::string Coefficients(const std::vector<double>& c) {
   std::string s;
@@ -161,7 +151,7 @@ int main(int argc, char** argv) {
                           method_name == "zoh" ? robot::Discretization::kZoh : robot::Discretization::kTustin, input);
         std::fprintf(stderr, "sysid: wrote %s\n", write_plant.c_str());
       }
-      sysid::WriteJson(json_path, {{"J", res.params.J},
+      beatsync::WriteJson(json_path, {{"J", res.params.J},
                                    {"B", res.params.B},
                                    {"J_sd", res.J_sd},
                                    {"B_sd", res.B_sd},
@@ -181,7 +171,7 @@ int main(int argc, char** argv) {
       std::fprintf(text, "theta/I at Ts = %g s (%s), in z^-1:\n", dts, dmethod.c_str());
       std::fprintf(text, "numerator:   %s\n", sysid::Coefficients(d.num).c_str());
       std::fprintf(text, "denominator: %s\n", sysid::Coefficients(d.den).c_str());
-      sysid::WriteJson(djson, {{"Ts", dts}, {"method", dmethod}, {"num", d.num}, {"den", d.den}});
+      beatsync::WriteJson(djson, {{"Ts", dts}, {"method", dmethod}, {"num", d.num}, {"den", d.den}});
       return 0;
     }
     robot::PlantConfig plant = robot::LoadPlant(sim_plant, config_dir);
