@@ -11,8 +11,8 @@ namespace beatsync::ecg {
 using namespace detail;
 
 void EcgDetector::DetectPT(const Maximum& m) {
-  if (!last_qrs_t_) return;
-  const bool in_t = m.t > *last_qrs_t_ + 0.1 && m.t <= t_window_end_;
+  if (!rhythm_->last_qrs_t) return;
+  const bool in_t = m.t > *rhythm_->last_qrs_t + 0.1 && m.t <= t_window_end_;
   const bool in_p = !p_found_ && m.t >= p_window_start_ && m.t <= p_window_end_;
   if (!in_t && !in_p) {
     pt_window_.clear();
@@ -50,7 +50,7 @@ void EcgDetector::DetectPT(const Maximum& m) {
 void EcgDetector::ClosePWindow(std::vector<EcgWaveEvent>* out) {
   if (p_best_ && p_best_strength_ >= options_.pt_threshold_fraction * p_level_) {
     p_level_ += options_.level_adaptation * (p_best_strength_ - p_level_);
-    out->push_back({EcgWaveKind::kP, ZeroCrossingTime(*p_best_, kQrsScale), current_input_t_, rr_s_, p_best_strength_});
+    out->push_back({EcgWaveKind::kP, ZeroCrossingTime(*p_best_, kQrsScale), current_input_t_, rhythm_->rr_s, p_best_strength_});
   }
   p_best_.reset();
   p_found_ = true;
@@ -59,7 +59,7 @@ void EcgDetector::ClosePWindow(std::vector<EcgWaveEvent>* out) {
 void EcgDetector::CloseTWindow(double /*now*/, std::vector<EcgWaveEvent>* out) {
   if (t_best_ && t_best_strength_ >= options_.pt_threshold_fraction * t_level_) {
     t_level_ += options_.level_adaptation * (t_best_strength_ - t_level_);
-    out->push_back({EcgWaveKind::kT, ZeroCrossingTime(*t_best_, kQrsScale), current_input_t_, rr_s_, t_best_strength_});
+    out->push_back({EcgWaveKind::kT, ZeroCrossingTime(*t_best_, kQrsScale), current_input_t_, rhythm_->rr_s, t_best_strength_});
     t_wave_end_ = t_best_->b.t;
   }
   t_best_.reset();

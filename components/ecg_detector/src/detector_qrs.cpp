@@ -52,8 +52,8 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
     // An early candidate (a P wave, when the PR interval is long) gives way to a later one of a
     // QRS's size and speed nearer the beat the rhythm expects.
     bool on_time = false;
-    if (held_early_ && last_qrs_t_ && rr_s_ > 0) {
-      const double expected = *last_qrs_t_ + rr_s_;
+    if (held_early_ && rhythm_->last_qrs_t && rhythm_->rr_s > 0) {
+      const double expected = *rhythm_->last_qrs_t + rhythm_->rr_s;
       on_time = std::fabs(p.a.t - expected) < std::fabs(held_->a.t - expected) &&
                 p.amplitude() >= options_.on_time_amplitude * held_->amplitude() &&
                 FastSlope(p) >= options_.on_time_slope * FastSlope(*held_);
@@ -65,7 +65,7 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
     }
     return;
   }
-  if (last_qrs_t_ && p.a.t - *last_qrs_t_ < options_.refractory_s) {
+  if (rhythm_->last_qrs_t && p.a.t - *rhythm_->last_qrs_t < options_.refractory_s) {
     // A pair at least as large and clearly steeper just after the last QRS: that one was its
     // P wave (large P waves, a long PR interval: MIT-BIH 108, 232). This one is reported as
     // the beat, revising the last. A much larger one that is not steeper only teaches the
@@ -73,10 +73,7 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
     if (IsTWave(p)) return;
     if (options_.revise_amplitude > 0 && !last_qrs_revised_ && p.amplitude() >= options_.revise_amplitude * last_qrs_amp_ &&
         FastSlope(p) >= options_.revise_slope * last_qrs_fast_) {
-      last_qrs_t_ = before_last_qrs_.last_qrs_t;
-      rr_recent_ = before_last_qrs_.rr_recent;
-      rr_s_ = before_last_qrs_.rr_s;
-      AcceptQrs(p, now, false, out, true);
+      AcceptQrs(p, now, false, out, true);  // forgets the last QRS's rhythm first
     } else if (p.amplitude() >= options_.replace_amplitude * last_qrs_amp_) {
       signal_level_ += options_.level_adaptation * (p.amplitude() - signal_level_);
     }
@@ -88,7 +85,7 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
     return;
   }
   const bool early =
-      last_qrs_t_ && RegularRhythm() && p.a.t - *last_qrs_t_ < options_.early_rr * rr_s_;
+      rhythm_->last_qrs_t && RegularRhythm() && p.a.t - *rhythm_->last_qrs_t < options_.early_rr * rhythm_->rr_s;
   if (options_.slow_hold_s > 0 &&
       (Speed(p) < options_.slow_ratio || p.amplitude() < options_.small_fraction * signal_level_ || early)) {
     held_early_ = early;
@@ -102,9 +99,9 @@ void EcgDetector::OnMaximum(const Maximum& m, double now, std::vector<EcgWaveEve
 bool EcgDetector::RegularRhythm() const {
   // Only in a regular rhythm does "when the next beat is expected" mean anything (not in atrial
   // fibrillation, nor among frequent ectopic beats).
-  if (rr_recent_.size() < 4 || rr_s_ <= 0) return false;
-  const auto [lo, hi] = std::minmax_element(rr_recent_.begin(), rr_recent_.end());
-  return *hi - *lo < options_.regular_spread * rr_s_;
+  if (rhythm_->rr_recent.size() < 4 || rhythm_->rr_s <= 0) return false;
+  const auto [lo, hi] = std::minmax_element(rhythm_->rr_recent.begin(), rhythm_->rr_recent.end());
+  return *hi - *lo < options_.regular_spread * rhythm_->rr_s;
 }
 
 double EcgDetector::FastSlope(const Pair& p) const {
@@ -122,7 +119,7 @@ double EcgDetector::FastSlope(const Pair& p) const {
 }
 
 bool EcgDetector::IsTWave(const Pair& p) const {
-  if (!last_qrs_t_ || p.a.t - *last_qrs_t_ >= options_.t_wave_window_s) return false;
+  if (!rhythm_->last_qrs_t || p.a.t - *rhythm_->last_qrs_t >= options_.t_wave_window_s) return false;
   // Slow at the QRS scale, or slow at the fine scale (tall T waves can match the QRS at 2^4).
   return p.amplitude() < options_.t_wave_slope_ratio * last_qrs_amp_ ||
          FastSlope(p) < options_.t_wave_slope_ratio * last_qrs_fast_;
@@ -154,30 +151,30 @@ double EcgDetector::ZeroCrossingTime(const Pair& p, int scale) const {
 void EcgDetector::AcceptQrs(const Pair& p, double now, bool searchback, std::vector<EcgWaveEvent>* out,
                             bool revises) {
   const double t_r = ZeroCrossingTime(p, kRScale);
-  before_last_qrs_ = {last_qrs_t_, rr_recent_, rr_s_};
+  rhythm_.BeforeQrs(revises);
   last_qrs_revised_ = revises;
-  if (last_qrs_t_) {
-    const double rr = t_r - *last_qrs_t_;
+  if (rhythm_->last_qrs_t) {
+    const double rr = t_r - *rhythm_->last_qrs_t;
     if (rr > 0.2 && rr < 3.0) {
-      rr_recent_.push_back(rr);
-      if (rr_recent_.size() > 8) rr_recent_.pop_front();
+      rhythm_->rr_recent.push_back(rr);
+      if (rhythm_->rr_recent.size() > 8) rhythm_->rr_recent.pop_front();
       double sum = 0;
-      for (double r : rr_recent_) sum += r;
-      rr_s_ = sum / static_cast<double>(rr_recent_.size());
+      for (double r : rhythm_->rr_recent) sum += r;
+      rhythm_->rr_s = sum / static_cast<double>(rhythm_->rr_recent.size());
     }
   }
   const double weight = searchback ? 0.25 * options_.level_adaptation : options_.level_adaptation;
   signal_level_ += weight * (p.amplitude() - signal_level_);
-  last_qrs_t_ = t_r;
+  rhythm_->last_qrs_t = t_r;
   last_qrs_amp_ = p.amplitude();
   last_qrs_fast_ = FastSlope(p);
-  next_searchback_t_ = t_r + options_.searchback_rr * (rr_s_ > 0 ? rr_s_ : 1.0);
-  out->push_back({EcgWaveKind::kQrs, t_r, current_input_t_, rr_s_, p.amplitude(), revises});
+  next_searchback_t_ = t_r + options_.searchback_rr * (rhythm_->rr_s > 0 ? rhythm_->rr_s : 1.0);
+  out->push_back({EcgWaveKind::kQrs, t_r, current_input_t_, rhythm_->rr_s, p.amplitude(), revises});
   if (options_.detect_p_and_t) {
     // A T or P wave that was still being looked for is decided now.
     if (t_window_end_ > 0) CloseTWindow(now, out);
     if (!p_found_ && p_window_end_ > 0) ClosePWindow(out);
-    const double rr = rr_s_ > 0 ? rr_s_ : 0.8;
+    const double rr = rhythm_->rr_s > 0 ? rhythm_->rr_s : 0.8;
     t_window_end_ = t_r + 0.1 + 0.35 * std::sqrt(rr);
     t_best_.reset();
     t_wave_end_ = -1;
@@ -192,17 +189,17 @@ void EcgDetector::AcceptQrs(const Pair& p, double now, bool searchback, std::vec
 }
 
 void EcgDetector::SearchBack(double now, std::vector<EcgWaveEvent>* out) {
-  if (!last_qrs_t_ || rr_s_ <= 0 || now < next_searchback_t_) return;
+  if (!rhythm_->last_qrs_t || rhythm_->rr_s <= 0 || now < next_searchback_t_) return;
   const double thr = options_.searchback_threshold * threshold();
   std::optional<Pair> best;
   double best_score = 0;
   for (std::size_t i = 0; i < maxima_.size(); ++i) {
     const Maximum& b = maxima_[i];
-    if (b.t - *last_qrs_t_ < options_.refractory_s || std::fabs(b.value) < thr) continue;
+    if (b.t - *rhythm_->last_qrs_t < options_.refractory_s || std::fabs(b.value) < thr) continue;
     for (std::size_t k = i; k-- > 0;) {
       const Maximum& a = maxima_[k];
       if (b.t - a.t > options_.pair_window_s) break;
-      if (a.t - *last_qrs_t_ < options_.refractory_s) break;
+      if (a.t - *rhythm_->last_qrs_t < options_.refractory_s) break;
       if (a.value * b.value >= 0 || std::fabs(a.value) < thr) continue;
       Pair p{a, b};
       if (IsTWave(p)) continue;
@@ -219,7 +216,7 @@ void EcgDetector::SearchBack(double now, std::vector<EcgWaveEvent>* out) {
     AcceptQrs(*best, now, true, out);
   } else {
     // Nothing there: look again half an RR later rather than at every sample.
-    next_searchback_t_ = now + 0.5 * rr_s_;
+    next_searchback_t_ = now + 0.5 * rhythm_->rr_s;
   }
 }
 

@@ -29,6 +29,7 @@
 
 #include "beatsync/common/config.hpp"
 #include "beatsync/common/ecg_wave.hpp"
+#include "beatsync/common/qrs_revision.hpp"
 #include "beatsync/ecg_detector/wavelet.hpp"
 
 namespace beatsync::ecg {
@@ -73,7 +74,7 @@ class EcgDetector {
   void Push(const float* samples, std::size_t n, double t_first_s, std::vector<EcgWaveEvent>* out);
   void PushSample(double value, double t_s, std::vector<EcgWaveEvent>* out);
 
-  double rr_s() const { return rr_s_; }
+  double rr_s() const { return rhythm_->rr_s; }
   const DetectorOptions& options() const { return options_; }
   // The time of a candidate held back (slow, small or early) and not yet decided, if any.
   std::optional<double> held_time_s() const { return held_ ? std::optional<double>(held_->a.t) : std::nullopt; }
@@ -124,23 +125,21 @@ class EcgDetector {
   double signal_level_ = 0, noise_level_ = 0;
   double learn_until_ = 0, learn_max_ = 0;
   bool learning_ = true;
-  std::optional<double> last_qrs_t_;
   double last_qrs_amp_ = 0;
   double last_qrs_fast_ = 0;
-  double rr_s_ = 0;
   double next_searchback_t_ = 0;
   std::vector<Maximum> learning_maxima_;
   // A slow candidate held back: a QRS that is slow, or a P wave whose QRS is still to come.
   std::optional<Pair> held_;
   double held_until_ = 0;
   bool held_early_ = false;
-  std::deque<double> rr_recent_;
-  // The rhythm state before the last QRS was accepted, to undo it when that QRS is revised.
+  // The rhythm the QRS so far say: undone with the QRS a revision replaces (qrs_revision.hpp).
   struct RhythmState {
     std::optional<double> last_qrs_t;
     std::deque<double> rr_recent;
     double rr_s = 0;
-  } before_last_qrs_;
+  };
+  RevisableState<RhythmState> rhythm_;
   bool last_qrs_revised_ = false;
   // T and P search.
   std::optional<Pair> t_best_;
