@@ -1,6 +1,6 @@
-// The scenario options of the live nodes that simulate or follow a scenario (simulator, robot
-// sim backend, scripted surgeon, predictor and controller method tables): every node of one run
-// gets the same --scenario, --seed and --scenario-duration, so they all see the same world.
+// The scenario options of beatsync-simulator, the one live node that reads the simulated world
+// (--scenario, --seed, --scenario-duration, --scenario-set). The loop's nodes read a system
+// instead (beatsync/system/options.hpp).
 #pragma once
 
 #include <CLI/CLI.hpp>
