@@ -74,24 +74,10 @@ void EcgDetector::PushSample(double value, double t_s, std::vector<EcgWaveEvent>
   if (!started_) {
     started_ = true;
     wt_.Prime(value);
-    next_internal_t_ = t_s;
     learn_until_ = t_s + kLearnS;
   }
-  // Linear interpolation onto the 250 Hz grid.
-  while (prev_t_ && next_internal_t_ <= t_s) {
-    const double f = (t_s > *prev_t_) ? (next_internal_t_ - *prev_t_) / (t_s - *prev_t_) : 1.0;
-    const double x = *prev_x_ + (value - *prev_x_) * std::clamp(f, 0.0, 1.0);
-    current_input_t_ = t_s;
-    ProcessInternal(x, next_internal_t_, out);
-    next_internal_t_ += 1.0 / kInternalRateHz;
-  }
-  if (!prev_t_) {
-    current_input_t_ = t_s;
-    ProcessInternal(value, next_internal_t_, out);
-    next_internal_t_ += 1.0 / kInternalRateHz;
-  }
-  prev_t_ = t_s;
-  prev_x_ = value;
+  current_input_t_ = t_s;  // the detection time of whatever this sample decides
+  resampler_.Push(value, t_s, [&](double x, double t_internal) { ProcessInternal(x, t_internal, out); });
 }
 
 void EcgDetector::ProcessInternal(double x, double t_internal, std::vector<EcgWaveEvent>* out) {
@@ -106,12 +92,12 @@ void EcgDetector::ProcessInternal(double x, double t_internal, std::vector<EcgWa
   const double w4 = w[kQrsScale - 1];
   const double delay4 = DyadicWaveletTransform::DelaySamples(kQrsScale) / kInternalRateHz;
   const double signal_now = t_internal - delay4;  // the latest time W_{2^4} describes
+  // A modulus maximum of W_{2^4} one sample ago.
+  const std::optional<double> w4_max = maxima_tracker_.Push(w4);
   if (learning_) {
     learn_max_ = std::max(learn_max_, std::fabs(w4));
     // Keep the learning period's maxima, to detect its beats once the levels are known.
-    if (n_ >= 3 && std::fabs(w4_prev1_) >= std::fabs(w4_prev2_) && std::fabs(w4_prev1_) > std::fabs(w4) &&
-        w4_prev1_ != 0.0)
-      learning_maxima_.push_back({signal_now - 1.0 / kInternalRateHz, w4_prev1_, n_ - 1});
+    if (w4_max) learning_maxima_.push_back({signal_now - 1.0 / kInternalRateHz, *w4_max, n_ - 1});
     if (t_internal >= learn_until_) {
       learning_ = false;
       signal_level_ = 0.6 * learn_max_;
@@ -120,14 +106,9 @@ void EcgDetector::ProcessInternal(double x, double t_internal, std::vector<EcgWa
       for (const Maximum& m : learning_maxima_) OnMaximum(m, signal_now, out);
       learning_maxima_.clear();
     }
-  } else if (n_ >= 3 && std::fabs(w4_prev1_) >= std::fabs(w4_prev2_) && std::fabs(w4_prev1_) > std::fabs(w4) &&
-             w4_prev1_ != 0.0) {
-    // A modulus maximum of W_{2^4} one sample ago.
-    Maximum m{signal_now - 1.0 / kInternalRateHz, w4_prev1_, n_ - 1};
-    OnMaximum(m, signal_now, out);
+  } else if (w4_max) {
+    OnMaximum({signal_now - 1.0 / kInternalRateHz, *w4_max, n_ - 1}, signal_now, out);
   }
-  w4_prev2_ = w4_prev1_;
-  w4_prev1_ = w4;
   if (!learning_) {
     if (held_ && signal_now > held_until_) {
       // Nothing faster came: the slow candidate was the QRS.

@@ -108,9 +108,7 @@ class EcgDetector {
 
   DetectorOptions options_;
   double input_rate_;
-  // Resampling to 250 Hz by linear interpolation.
-  std::optional<double> prev_t_, prev_x_;
-  double next_internal_t_ = 0;
+  LinearResampler resampler_{kInternalRateHz};  // the input onto the 250 Hz grid
   bool started_ = false;
   std::size_t n_ = 0;  // internal samples processed
   double current_input_t_ = 0;  // time of the input sample being processed: the detection time
@@ -118,8 +116,7 @@ class EcgDetector {
   // Recent wavelet coefficients (for zero crossings), newest last.
   std::deque<std::array<double, kScales>> history_;
   std::deque<double> history_t_;
-  // Modulus-maximum tracking on W_{2^4}.
-  double w4_prev2_ = 0, w4_prev1_ = 0;
+  ModulusMaximumTracker maxima_tracker_;  // on W_{2^4}
   std::deque<Maximum> maxima_;  // recent maxima above the noise floor
   // Levels and state.
   double signal_level_ = 0, noise_level_ = 0;

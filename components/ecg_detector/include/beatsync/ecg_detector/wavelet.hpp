@@ -10,7 +10,10 @@
 // the five scales out, each delayed by DelaySamples(j).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <optional>
 #include <vector>
 
 namespace beatsync::ecg {
@@ -34,6 +37,56 @@ class DyadicWaveletTransform {
   // A delay line per level for the smoothing cascade (the input of each level).
   std::array<std::vector<double>, kScales> line_;
   std::array<std::size_t, kScales> pos_{};
+};
+
+// The modulus maxima of one scale, streaming: a coefficient is a maximum when its magnitude is
+// at least its predecessor's and above its successor's (and it is not zero), so each is known
+// one sample late.
+class ModulusMaximumTracker {
+ public:
+  // Pushes this sample's coefficient; returns the previous sample's, if that was a maximum.
+  std::optional<double> Push(double w) {
+    ++n_;
+    std::optional<double> maximum;
+    if (n_ >= 3 && std::fabs(prev1_) >= std::fabs(prev2_) && std::fabs(prev1_) > std::fabs(w) && prev1_ != 0.0)
+      maximum = prev1_;
+    prev2_ = prev1_;
+    prev1_ = w;
+    return maximum;
+  }
+
+ private:
+  std::size_t n_ = 0;
+  double prev2_ = 0, prev1_ = 0;
+};
+
+// Linear interpolation of a sampled signal onto a fixed-rate grid that starts at the first
+// sample: emit(x, t) for every grid point up to the newest sample (the first sample is itself
+// the first grid point). The detector runs at 250 Hz whatever the input rate.
+class LinearResampler {
+ public:
+  explicit LinearResampler(double rate_hz) : dt_(1.0 / rate_hz) {}
+  template <typename Emit>
+  void Push(double value, double t_s, Emit&& emit) {
+    if (!prev_t_) {
+      next_t_ = t_s;
+      emit(value, next_t_);
+      next_t_ += dt_;
+    } else {
+      while (next_t_ <= t_s) {
+        const double f = (t_s > *prev_t_) ? (next_t_ - *prev_t_) / (t_s - *prev_t_) : 1.0;
+        emit(*prev_x_ + (value - *prev_x_) * std::clamp(f, 0.0, 1.0), next_t_);
+        next_t_ += dt_;
+      }
+    }
+    prev_t_ = t_s;
+    prev_x_ = value;
+  }
+
+ private:
+  double dt_;
+  std::optional<double> prev_t_, prev_x_;
+  double next_t_ = 0;
 };
 
 }  // namespace beatsync::ecg
