@@ -19,6 +19,7 @@
 #include "beatsync/common/logging.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/run_clock.hpp"
+#include "beatsync/recorder/sequence_loss.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
 #include "beatsync/recorder/topics.hpp"
 #include "beatsync/idl/topics.hpp"
@@ -60,12 +61,6 @@ struct RecorderConfig {
     s.Field("host_stall_ms", &RecorderConfig::host_stall_ms, "a probe wake-up this late is a host stall, ms",
             config::InRange(1.0, 1000.0));
   }
-};
-
-// Samples per writer, by sequence number: what arrived and what went missing in between.
-struct SeqCount {
-  std::uint64_t first = 0, last = 0, received = 0;
-  std::uint64_t lost() const { return received == 0 ? 0 : (last - first + 1) - received; }
 };
 
 int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& output,
@@ -122,7 +117,7 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   }
 
   std::mutex seq_mutex;
-  std::map<std::pair<std::string, std::string>, SeqCount> seqs;
+  recorder::SequenceCounts seqs;
   std::map<std::string, std::uint64_t> counts;
   std::vector<std::shared_ptr<void>> readers;
   std::vector<std::string> recorded;
@@ -137,12 +132,7 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
       const std::int64_t received = info.reception_ns != 0 ? info.reception_ns : clock.SystemNowNs();
       store.Enqueue({table, binding.Values(s, received)});
       std::lock_guard<std::mutex> lock(seq_mutex);
-      SeqCount& c = seqs[{topic, s.header().source_id()}];
-      const std::uint64_t seq = s.header().seq();
-      if (c.received == 0) c.first = c.last = seq;
-      c.first = std::min(c.first, seq);
-      c.last = std::max(c.last, seq);
-      ++c.received;
+      seqs[{topic, s.header().source_id()}].Add(s.header().seq());
       ++counts[topic];
     };
     options.on_event = [&, topic](const dds::StreamEvent& e) {

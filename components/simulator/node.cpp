@@ -33,6 +33,7 @@
 #include "beatsync/simulator/heart.hpp"
 #include "beatsync/simulator/schedule.hpp"
 #include "frame_renderer.hpp"
+#include "messages.hpp"
 #include "beatsync/simulator/scenario_options.hpp"
 #include "beatsync/system/system.hpp"
 #include "beatsync/simulator/sensor.hpp"
@@ -145,17 +146,7 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
 
     const double t_acq = times.acquisition;
     if (event == sim::SimEvent::kTruth) {
-      const sim::HeartTruth h = heart.At(next);
-      idl::SimTruth s;
-      s.header().stamp_acquired_ns(run.ToSystemNs(next));
-      s.poi_m(1e-3 * h.poi_mm);
-      s.heartbeat_m(1e-3 * h.heartbeat_mm);
-      s.breathing_m(1e-3 * h.breathing_mm);
-      s.beat_phase(h.beat_phase);
-      s.rr_s(h.rr_s);
-      s.last_r_wave_ns(run.ToSystemNs(h.last_r_s));
-      s.cardiac_state(idl::ToIdl(h.state));
-      s.arrhythmia(h.arrhythmia);
+      idl::SimTruth s = ToSimTruth(heart.At(next), next, run);
       truth_writer.Write(s);
       ++truth_k;
     } else if (event == sim::SimEvent::kEcgBlock) {
@@ -174,16 +165,7 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
     } else if (event == sim::SimEvent::kRelease && !frames_on) {
       const sim::SensorSample m = direct.front();
       direct.pop_front();
-      idl::PoiMeasurement p;
-      p.header().stamp_acquired_ns(run.ToSystemNs(m.t_acquired_s));
-      p.frame_seq(m.frame);
-      p.valid(m.valid);
-      p.confidence(m.valid ? 1.0f : 0.0f);
-      p.reason(m.valid ? "" : "dropped by the sensor model");
-      p.poi_position_m(1e-3 * m.value_mm);
-      const double tool_mm = tool.At(m.t_acquired_s);
-      p.tool_tip_position_m(1e-3 * tool_mm);
-      p.tool_poi_distance_m(1e-3 * (tool_mm - m.value_mm));
+      idl::PoiMeasurement p = ToPoiMeasurement(m, tool.At(m.t_acquired_s), run);
       poi_writer->Write(p);
       ++frames;
     } else if (event == sim::SimEvent::kAcquisition) {

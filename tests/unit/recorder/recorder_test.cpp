@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "beatsync/recorder/run_report.hpp"
+#include "beatsync/recorder/sequence_loss.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
 #include "beatsync/recorder/topics.hpp"
 #include "test_support.hpp"
@@ -204,6 +205,22 @@ TEST(RunReport, DeadlineMissesNearAHostStallAreTheStalls) {
   ReportOptions wide;
   wide.stall_margin_s = 2.5;
   EXPECT_EQ(AnalyseRecording(path, wide).deadline_misses_unexplained(), 0);
+}
+
+}  // namespace
+}  // namespace beatsync::recorder
+
+namespace beatsync::recorder {
+namespace {
+
+TEST(SequenceCount, LostIsWhatIsMissingBetweenTheFirstAndTheLastSeen) {
+  SequenceCount c;
+  EXPECT_EQ(c.lost(), 0u);
+  for (std::uint64_t seq : {5u, 6u, 9u, 7u, 12u}) c.Add(seq);  // out of order is fine
+  EXPECT_EQ(c.first, 5u);
+  EXPECT_EQ(c.last, 12u);
+  EXPECT_EQ(c.received, 5u);
+  EXPECT_EQ(c.lost(), 3u) << "8, 10 and 11";
 }
 
 }  // namespace
