@@ -32,6 +32,11 @@ struct SafetyMonitorConfig {
   std::vector<std::string> require_valid = {topics::kMotionPredicted.name};
   bool latch = false;             // a fault keeps RETRACT until the monitor restarts
   double recovery_s = 1.0;        // unlatched: every stream clean this long before tracking resumes
+  // A missed deadline retracts only once the stream has been silent this long: a host freeze of
+  // 10-15 ms makes a 20 ms stream late by a few ms, a gap the controllers cover from the
+  // prediction horizon (200 ms with LQ-MPC) and the surgeon's last offset. Below the robot's
+  // own 50 ms watchdog, which still retracts on a silent command stream by itself.
+  double ride_through_s = 0.04;
   double publish_rate_hz = 10.0;  // safety/mode and heart/state, besides every change
   safety::CardiacPhaseConfig cardiac;  // the cardiac phase from the ECG waves
 
@@ -57,6 +62,8 @@ struct SafetyMonitorConfig {
     s.Field("latch", &SafetyMonitorConfig::latch, "a fault keeps RETRACT until restart");
     s.Field("recovery_s", &SafetyMonitorConfig::recovery_s,
             "unlatched: every stream clean this long before tracking resumes, s", config::InRange(0.0, 600.0));
+    s.Field("ride_through_s", &SafetyMonitorConfig::ride_through_s,
+            "a missed deadline retracts once the stream is this long silent (0: at once), s", config::InRange(0.0, 1.0));
     s.Field("publish_rate_hz", &SafetyMonitorConfig::publish_rate_hz, "periodic publication rate, Hz",
             config::InRange(4.0, 1000.0));
     s.Group("cardiac", &SafetyMonitorConfig::cardiac, "cardiac phase from the ECG waves");
@@ -81,7 +88,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   dds::Writer<idl::SafetyModePubSubType> mode_writer(*participant, topics::kSafetyMode, clock, {node.name, "", {}});
   dds::Writer<idl::HeartStatePubSubType> heart_writer(*participant, topics::kHeartState, clock, {node.name, "", {}});
   std::mutex mutex;
-  safety::StreamWatch watch(cfg.watch, {.latch = cfg.latch, .recovery_s = cfg.recovery_s});
+  safety::StreamWatch watch(cfg.watch, {.latch = cfg.latch, .recovery_s = cfg.recovery_s, .ride_through_s = cfg.ride_through_s});
   safety::CardiacPhaseTracker cardiac(cfg.cardiac);
   safety::Decision published{safety::Mode::kEstop, "", ""};
   safety::CardiacPhase phase = safety::CardiacPhase::kUnknown;
@@ -173,6 +180,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     publish_heart(run.NowS(), true);
   }
   readers.clear();
+  spdlog::info("{} stream gaps ridden through (shorter than {:.0f} ms)", watch.ridden_through(), cfg.ride_through_s * 1e3);
   return 0;
 }
 

@@ -4,6 +4,7 @@ watch: [us/poi, ecg/wave, motion/predicted, robot/state, robot/command, surgeon/
 require_valid: [motion/predicted]  # watched topics whose samples must also be valid (motion/predicted: a prediction without measurements)
 latch: false  # a fault keeps RETRACT until restart
 recovery_s: 1.0  # unlatched: every stream clean this long before tracking resumes, s
+ride_through_s: 0.04  # a missed deadline retracts once the stream is this long silent (0: at once), s
 publish_rate_hz: 10.0  # periodic publication rate, Hz
 cardiac:  # cardiac phase from the ECG waves
   isovolumic_contraction_s: 0.05  # A after the R wave, s

@@ -42,6 +42,15 @@ void StreamWatch::OnSample(const std::string& topic, double t_s, bool valid) {
     return;
   }
   s.started = true;
+  if (s.gap_open) {  // the stream is back within the ride-through time
+    s.gap_open = false;
+    ++ridden_through_;
+    char what[128];
+    std::snprintf(what, sizeof what, "; rode through a %.0f ms gap in %s at t = %.3f s", (t_s - s.last_sample_t) * 1e3,
+                  topic.c_str(), s.last_sample_t);
+    last_ride_ = what;
+  }
+  s.last_sample_t = t_s;
   if (s.fault != StreamFault::kNone) {  // a sample: alive and in deadline again
     s.last_fault = s.fault;
     s.last_fault_t = s.fault_t;
@@ -51,13 +60,29 @@ void StreamWatch::OnSample(const std::string& topic, double t_s, bool valid) {
   Decide(t_s);
 }
 
-void StreamWatch::Tick(double t_s) { Decide(t_s); }
+void StreamWatch::Tick(double t_s) {
+  // A gap that outlasted the ride-through time is the missed deadline it began as.
+  for (auto& [topic, s] : streams_)
+    if (s.gap_open && t_s - s.last_sample_t > options_.ride_through_s) {
+      s.gap_open = false;
+      s.fault = StreamFault::kDeadlineMissed;
+      s.fault_t = t_s;
+    }
+  Decide(t_s);
+}
 
 void StreamWatch::OnFault(const std::string& topic, StreamFault fault, double t_s) {
   auto it = streams_.find(topic);
   if (it == streams_.end() || !it->second.started) return;  // a stream that never started is "waiting"
-  it->second.fault = fault;
-  it->second.fault_t = t_s;
+  Stream& s = it->second;
+  if (fault == StreamFault::kDeadlineMissed && s.fault == StreamFault::kNone && options_.ride_through_s > 0) {
+    s.gap_open = true;
+    Tick(t_s);  // a fault only if the gap is already longer than the ride-through time
+    return;
+  }
+  s.gap_open = false;
+  s.fault = fault;
+  s.fault_t = t_s;
   Decide(t_s);
 }
 
@@ -93,7 +118,7 @@ void StreamWatch::Decide(double t_s) {
     decision_ = {Mode::kRetract, "waiting for " + waiting, ""};
     return;
   }
-  decision_ = {Mode::kTracking, "every stream alive and in deadline", ""};
+  decision_ = {Mode::kTracking, "every stream alive and in deadline" + last_ride_, ""};
   tracked_ = true;
 }
 

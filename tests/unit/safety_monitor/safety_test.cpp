@@ -139,3 +139,61 @@ TEST(CardiacPhaseTracker, APrematureBeatIsAnIrregularity) {
 
 }  // namespace
 }  // namespace beatsync::safety
+
+namespace beatsync::safety {
+namespace {
+
+StreamWatch Tracking(double ride_through_s) {
+  StreamWatch w({"motion/predicted", "surgeon/command"}, {.latch = false, .recovery_s = 1.0, .ride_through_s = ride_through_s});
+  w.OnSample("motion/predicted", 0.00);
+  w.OnSample("surgeon/command", 0.00);
+  w.OnSample("motion/predicted", 1.00);
+  w.OnSample("surgeon/command", 1.00);
+  return w;
+}
+
+TEST(StreamWatch, AShortGapIsRiddenThroughAndReported) {
+  StreamWatch w = Tracking(0.04);
+  ASSERT_EQ(w.decision().mode, Mode::kTracking);
+  w.OnFault("motion/predicted", StreamFault::kDeadlineMissed, 1.021);  // 20 ms deadline, a host freeze
+  EXPECT_EQ(w.decision().mode, Mode::kTracking) << w.decision().reason;
+  w.Tick(1.03);
+  EXPECT_EQ(w.decision().mode, Mode::kTracking);
+  w.OnSample("motion/predicted", 1.027);
+  EXPECT_EQ(w.decision().mode, Mode::kTracking);
+  EXPECT_EQ(w.ridden_through(), 1);
+  EXPECT_NE(w.decision().reason.find("rode through a 27 ms gap in motion/predicted at t = 1.000 s"), std::string::npos)
+      << w.decision().reason;
+}
+
+TEST(StreamWatch, AGapLongerThanTheRideThroughRetracts) {
+  StreamWatch w = Tracking(0.04);
+  w.OnFault("surgeon/command", StreamFault::kDeadlineMissed, 1.020);
+  EXPECT_EQ(w.decision().mode, Mode::kTracking);
+  w.OnFault("surgeon/command", StreamFault::kDeadlineMissed, 1.038);  // 38 ms silent: inside
+  EXPECT_EQ(w.decision().mode, Mode::kTracking);
+  w.OnFault("surgeon/command", StreamFault::kDeadlineMissed, 1.060);  // 60 ms silent
+  EXPECT_EQ(w.decision().mode, Mode::kRetract);
+  EXPECT_EQ(w.decision().trigger, "surgeon/command");
+  EXPECT_EQ(w.ridden_through(), 0);
+  // Without further deadline events, the monitor's own tick ends the ride-through too.
+  StreamWatch v = Tracking(0.04);
+  v.OnFault("surgeon/command", StreamFault::kDeadlineMissed, 1.020);
+  v.Tick(1.035);
+  EXPECT_EQ(v.decision().mode, Mode::kTracking);
+  v.Tick(1.045);
+  EXPECT_EQ(v.decision().mode, Mode::kRetract);
+  // A writer that left is no gap to ride through.
+  StreamWatch u = Tracking(0.04);
+  u.OnFault("surgeon/command", StreamFault::kLivelinessLost, 1.010);
+  EXPECT_EQ(u.decision().mode, Mode::kRetract);
+}
+
+TEST(StreamWatch, WithoutARideThroughTimeAMissedDeadlineRetractsAtOnce) {
+  StreamWatch w = Tracking(0.0);
+  w.OnFault("motion/predicted", StreamFault::kDeadlineMissed, 1.021);
+  EXPECT_EQ(w.decision().mode, Mode::kRetract);
+}
+
+}  // namespace
+}  // namespace beatsync::safety

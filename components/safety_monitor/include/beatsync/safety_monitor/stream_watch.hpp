@@ -29,6 +29,11 @@ struct Decision {
 struct StreamWatchOptions {
   bool latch = false;       // a fault keeps RETRACT until restart
   double recovery_s = 1.0;  // unlatched: every stream clean this long before tracking resumes, s
+  // A missed deadline is a fault only once the stream has been silent this long since its last
+  // sample (0: at once). A shorter gap, one the controllers ride through on the prediction
+  // horizon and the surgeon's last offset they hold, is reported in the TRACKING reason and
+  // counted (ridden_through()), not retracted on.
+  double ride_through_s = 0.0;
 };
 
 class StreamWatch {
@@ -46,6 +51,8 @@ class StreamWatch {
   const Decision& decision() const { return decision_; }
   // Whether tracking was ever allowed.
   bool tracked() const { return tracked_; }
+  // Gaps ridden through (a deadline missed, then a sample within ride_through_s of the last).
+  int ridden_through() const { return ridden_through_; }
   const std::vector<std::string>& topics() const { return topics_; }
 
  private:
@@ -56,6 +63,8 @@ class StreamWatch {
     StreamFault last_fault = StreamFault::kNone;  // the fault it recovered from
     double last_fault_t = 0;
     double clean_since = -1e300;  // first sample after the last fault, s
+    double last_sample_t = -1e300;  // the last valid sample, s
+    bool gap_open = false;          // a deadline missed, not yet a fault (ride_through_s)
   };
   void Decide(double t_s);
 
@@ -65,6 +74,8 @@ class StreamWatch {
   Decision decision_;
   bool tracked_ = false;
   std::optional<Decision> latched_;
+  int ridden_through_ = 0;
+  std::string last_ride_;  // the last gap ridden through, for the TRACKING reason
 };
 
 }  // namespace beatsync::safety
