@@ -147,7 +147,7 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
   std::vector<TrackTrace> traces;
   std::optional<robot::PlantConfig> design;
   if (!design_plant.empty()) design = robot::LoadPlant(design_plant, args.config_dir);
-  std::vector<TrackMethod> methods = TrackMethods(world, plant, OwnMethods(world, args.config_dir), args.own_sets);
+  std::vector<TrackMethod> methods = TrackMethods(world, OwnMethods(world, args.config_dir), args.own_sets);
   if (model_oracle) {
     const std::vector<TrackMethod> oracles = ModelOracleMethods(methods);
     methods.insert(methods.end(), oracles.begin(), oracles.end());

@@ -43,12 +43,10 @@ TrackMethod OwnTrackMethod(const World& world, const system::MethodConfig& metho
   return m;
 }
 
-std::vector<TrackMethod> TrackMethods(const World& world, const robot::PlantConfig& plant,
-                                      const std::vector<system::MethodConfig>& own,
+std::vector<TrackMethod> TrackMethods(const World& world, const std::vector<system::MethodConfig>& own,
                                       const std::vector<std::string>& own_sets) {
   using motion::Prediction;
   using motion::Upsampling;
-  (void)plant;  // the input limits are the plant's (TrackingLaw applies them)
   std::vector<TrackMethod> rows;
   const int loop_horizon = std::max(world.system.loop.horizon_steps, 1);
   // A paper's row: its law as the paper configures it, resolved in the system as ours are.

@@ -98,7 +98,7 @@ TEST(ModelOracle, TrackRowsAreOursAgainAndLieBetweenTheFloorAndOurs) {
   const sim::Scenario s = sim::LoadScenario("bebek2007-ecg", testing::ConfigDir(), {"duration_s=20"});
   const World w = LoadWorld(s, testing::ConfigDir());
   const robot::PlantConfig plant = robot::LoadPlant(w.system.loop.plant, testing::ConfigDir());
-  const std::vector<TrackMethod> methods = TrackMethods(w, plant, OwnMethods(w, testing::ConfigDir()));
+  const std::vector<TrackMethod> methods = TrackMethods(w, OwnMethods(w, testing::ConfigDir()));
   const std::vector<TrackMethod> bounds = ModelOracleMethods(methods);
   ASSERT_EQ(bounds.size(), 2u);
   EXPECT_EQ(bounds[0].label, "LQ-MPC, model oracle");

@@ -45,14 +45,24 @@ TEST(StallDetector, TheThresholdIsExclusive) {
   EXPECT_TRUE(d.OnWake(5 * kMs + 1).has_value());
 }
 
-TEST(HostStallProbe, RunsAndStopsPromptly) {
-  RealClock clock;
+// The stalls a probe reports, kept from its thread.
+struct StallLog {
   std::mutex m;
   std::vector<HostStall> stalls;
-  HostStallProbe probe(clock, {.period_s = 0.001, .threshold_s = 0.005, .priority = 0}, [&](const HostStall& s) {
-    std::lock_guard<std::mutex> lock(m);
-    stalls.push_back(s);
-  });
+  HostStallProbe::OnStall Recorder() {
+    return [this](const HostStall& s) {
+      std::lock_guard<std::mutex> lock(m);
+      stalls.push_back(s);
+    };
+  }
+};
+
+TEST(HostStallProbe, RunsAndStopsPromptly) {
+  RealClock clock;
+  StallLog log;
+  std::mutex& m = log.m;
+  std::vector<HostStall>& stalls = log.stalls;
+  HostStallProbe probe(clock, {.period_s = 0.001, .threshold_s = 0.005, .priority = 0}, log.Recorder());
   EXPECT_NE(probe.description().find("every 1 ms, stall > 5 ms"), std::string::npos) << probe.description();
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   const auto t0 = std::chrono::steady_clock::now();
@@ -80,12 +90,10 @@ class FreezingClock : public Clock {
 
 TEST(HostStallProbe, SeesAFreezeOfItsThread) {
   FreezingClock clock;
-  std::mutex m;
-  std::vector<HostStall> stalls;
-  HostStallProbe probe(clock, {.period_s = 0.001, .threshold_s = 0.005, .priority = 0}, [&](const HostStall& s) {
-    std::lock_guard<std::mutex> lock(m);
-    stalls.push_back(s);
-  });
+  StallLog log;
+  std::mutex& m = log.m;
+  std::vector<HostStall>& stalls = log.stalls;
+  HostStallProbe probe(clock, {.period_s = 0.001, .threshold_s = 0.005, .priority = 0}, log.Recorder());
   // Wait (bounded) until the probe is well past its 20th wake-up.
   for (int i = 0; i < 400 && probe.wakeups() < 40; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   probe.Stop();

@@ -165,7 +165,7 @@ TEST(ClosingTheLoop, AFittedPlantTracksLikeTheTrueOne) {
   const sim::Scenario sc = sim::LoadScenario("bowthorpe2016-us", testing::ConfigDir(), {"duration_s=20"});
   const bench::World world = bench::LoadWorld(sc, testing::ConfigDir());
   const robot::PlantConfig truth = Plant(-0.5264, -16.2547);
-  for (const auto& m : bench::TrackMethods(world, truth, bench::OwnMethods(world, testing::ConfigDir()))) {
+  for (const auto& m : bench::TrackMethods(world, bench::OwnMethods(world, testing::ConfigDir()))) {
     // The robot integrates the true plant; the controller designs on the true or the fitted one.
     const auto a = bench::RunTrack(world, truth, m);
     const auto b = bench::RunTrack(world, truth, m, nullptr, &fitted);

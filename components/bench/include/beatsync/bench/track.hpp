@@ -72,9 +72,9 @@ TrackMethod OwnTrackMethod(const World& world, const system::MethodConfig& metho
 
 // The rows of the scenario's paper table (parameters from the paper, written here as the
 // papers' baselines) and ours (`own`: method files, OwnMethods). own_sets: overrides of our
-// estimators' config, as for PredictionMethods.
-std::vector<TrackMethod> TrackMethods(const World& world, const robot::PlantConfig& plant,
-                                      const std::vector<system::MethodConfig>& own,
+// estimators' config, as for PredictionMethods. The input limits are the plant's (the law applies
+// them), so the rows do not depend on the plant.
+std::vector<TrackMethod> TrackMethods(const World& world, const std::vector<system::MethodConfig>& own,
                                       const std::vector<std::string>& own_sets = {});
 
 // Each of our rows again, its estimate replaced by the model oracle ("LQ-MPC, model oracle": no
