@@ -26,8 +26,11 @@ class PingPair : public ::testing::Test {
 
 TEST_F(PingPair, DeadlineOnStopAndLivelinessOnKill) {
   RealClock clock;
-  NodeProcess sub("beatsync-ping", {"sub", "--events", "--name", "ping.sub", "--set", "report_period_s=0.1"}, Env());
-  NodeProcess pub("beatsync-ping", {"pub", "--name", "ping.pub"}, Env());
+  // At a real-time priority, as the manifests run every node: the bounds below are about DDS's
+  // deadline and lease, not about the other tests ctest runs beside this one on two cores.
+  NodeProcess sub("beatsync-ping",
+                  {"sub", "--events", "--name", "ping.sub", "--set", "report_period_s=0.1", "--rt-priority", "30"}, Env());
+  NodeProcess pub("beatsync-ping", {"pub", "--name", "ping.pub", "--rt-priority", "30"}, Env());
 
   // (a) samples arrive.
   auto progress = sub.WaitForJson([](const nlohmann::json& j) { return j.value("received", 0) >= 50; }, 15s);
