@@ -1,5 +1,6 @@
 // beatsync-ecg-eval: scores the streaming detector on WFDB records (MIT-BIH) beat by beat
-// after ANSI/AAMI EC57, or its P and T waves on the simulator's synthetic ECG.
+// after ANSI/AAMI EC57, its P and T waves on the simulator's synthetic ECG, or (--rhythm) the
+// safety monitor's cardiac state machine on the detected waves against the ectopic beats.
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -16,6 +17,7 @@
 #include "beatsync/ecg_detector/scorer.hpp"
 #include "beatsync/ecg_detector/two_lead.hpp"
 #include "beatsync/ecg_detector/wfdb.hpp"
+#include "beatsync/safety_monitor/cardiac_state.hpp"
 #include "beatsync/simulator/ecg.hpp"
 
 namespace beatsync::ecg {
@@ -26,10 +28,41 @@ struct RecordResult {
   BeatScore whole, ec57;
   double duration_s = 0;
   double detect_s = 0;
+  RhythmScore rhythm;
 };
 
+// The state machine on the waves as the live monitor gets them: in the order the detector
+// decided them, time moving on in the detector's 20 ms blocks between them. Returns the F
+// episodes.
+std::vector<RhythmEpisode> RunStateMachine(const std::vector<EcgWaveEvent>& waves,
+                                           const safety::CardiacStateConfig& config, double duration_s) {
+  safety::CardiacStateMachine machine(config);
+  std::vector<RhythmEpisode> episodes;
+  double tick = 0;
+  auto observe = [&](double now) {
+    if (machine.irregular() && (episodes.empty() || episodes.back().end_s < 1e17))
+      episodes.push_back({machine.irregular_since_s(), 1e18, safety::ToString(machine.cause()), machine.reason()});
+    else if (!machine.irregular() && !episodes.empty() && episodes.back().end_s > 1e17)
+      episodes.back().end_s = now;
+  };
+  for (const EcgWaveEvent& w : waves) {
+    for (; tick + 0.02 <= w.detected_s; tick += 0.02) {
+      machine.Tick(tick + 0.02);
+      observe(tick + 0.02);
+    }
+    machine.OnWave(w);
+    observe(w.detected_s);
+  }
+  for (; tick < duration_s; tick += 0.02) {
+    machine.Tick(tick + 0.02);
+    observe(tick + 0.02);
+  }
+  return episodes;
+}
+
 RecordResult Evaluate(const std::string& base, const std::string& name, int lead, int second_lead,
-                      const DetectorOptions& options, const TwoLeadOptions& two_lead) {
+                      const DetectorOptions& options, const TwoLeadOptions& two_lead,
+                      const safety::CardiacStateConfig* rhythm) {
   const wfdb::Record rec = wfdb::ReadRecord(base, "atr");
   if (lead < 0) {
     // The modified limb lead II where the record has it (record 114 has its leads swapped).
@@ -52,10 +85,16 @@ RecordResult Evaluate(const std::string& base, const std::string& name, int lead
   const std::vector<float> x = physical(lead);
   const std::vector<float> x2 = second_lead >= 0 ? physical(second_lead) : std::vector<float>{};
   std::vector<double> beats;
+  std::vector<AnnotatedBeat> labelled;
+  std::string rhythm_now;
   std::vector<Interval> vf;  // ventricular flutter / fibrillation: '[' .. ']'
   for (const auto& a : rec.annotations) {
     const double t = static_cast<double>(a.sample) / fs;
-    if (wfdb::IsBeat(a.code)) beats.push_back(t);
+    if (wfdb::IsBeat(a.code)) {
+      beats.push_back(t);
+      labelled.push_back({t, wfdb::Mnemonic(a.code), rhythm_now});
+    }
+    if (wfdb::Mnemonic(a.code) == '+') rhythm_now = a.aux.substr(0, a.aux.find('\0'));
     if (a.code == 32) vf.push_back({t, 1e18});
     if (a.code == 33 && !vf.empty()) vf.back().end_s = t;
   }
@@ -78,6 +117,7 @@ RecordResult Evaluate(const std::string& base, const std::string& name, int lead
   r.duration_s = static_cast<double>(x.size()) / fs;
   r.whole = ScoreBeats(beats, waves, 0.15, 0.0, 1e18, vf);
   r.ec57 = ScoreBeats(beats, waves, 0.15, 300.0, 1e18, vf);
+  if (rhythm) r.rhythm = ScoreRhythm(labelled, RunStateMachine(waves, *rhythm, r.duration_s), r.duration_s, 0.4, 10, vf);
   return r;
 }
 
@@ -105,18 +145,61 @@ nlohmann::json ScoreJson(const BeatScore& s) {
   return {{"tp", s.tp}, {"fn", s.fn}, {"fp", s.fp}, {"se", s.sensitivity_pct()}, {"ppv", s.ppv_pct()}};
 }
 
+nlohmann::json RhythmJson(const RhythmScore& s, bool list_errors) {
+  std::vector<double> ms;
+  for (double d : s.delay_s) ms.push_back(1e3 * d);
+  const Summary d = Summarize(ms);
+  nlohmann::json j = {{"ectopic_beats", s.ectopic}, {"found", s.found}, {"sensitivity_pct", s.sensitivity_pct()},
+                      {"entries", s.entries}, {"false_entries", s.false_entries},
+                      {"false_entries_in_sinus_rhythm", s.false_in_sinus}, {"hours", s.hours},
+                      {"false_alarms_per_hour", s.false_per_hour()}, {"time_in_f_pct", s.time_in_f_pct()}, {"delay_ms_median", ms.empty() ? 0.0 : d.p50},
+                      {"delay_ms_p95", ms.empty() ? 0.0 : d.p95}, {"delays", ms.size()},
+                      {"false_entries_by_cause", s.false_by_cause}};
+  if (list_errors) {
+    j["missed_s"] = s.missed_s;
+    j["false_entry_s"] = s.false_entry_s;
+    j["episodes"] = nlohmann::json::array();
+    for (const auto& e : s.episodes)
+      j["episodes"].push_back({{"begin_s", e.begin_s}, {"end_s", std::min(e.end_s, 3600.0 * s.hours)}, {"reason", e.reason}});
+  }
+  return j;
+}
+
+void PrintRhythm(std::FILE* out, const std::vector<RecordResult>& results, const RhythmScore& total) {
+  std::fprintf(out, "\nRhythm: the cardiac state machine's entries into F against the ectopic beats (A a J S V E F)\n");
+  std::fprintf(out, "%-8s | %7s %7s %8s | %7s %7s %8s | %9s %9s | %6s\n", "record", "ectopic", "found", "Se %", "entries",
+               "false", "false/h", "delay p50", "p95 ms", "F %");
+  auto row = [&](const std::string& name, const RhythmScore& s) {
+    std::vector<double> ms;
+    for (double d : s.delay_s) ms.push_back(1e3 * d);
+    const Summary d = Summarize(ms);
+    std::fprintf(out, "%-8s | %7ld %7ld %8.2f | %7ld %7ld %8.2f | %9.0f %9.0f | %6.1f\n", name.c_str(), s.ectopic, s.found,
+                 s.sensitivity_pct(), s.entries, s.false_entries, s.false_per_hour(), ms.empty() ? 0.0 : d.p50,
+                 ms.empty() ? 0.0 : d.p95, s.time_in_f_pct());
+  };
+  for (const auto& r : results) row(r.record, r.rhythm);
+  row("total", total);
+  std::fprintf(out, "false entries: %ld (%ld where the reference rhythm is sinus or paced), %.1f h; by cause:", total.false_entries,
+               total.false_in_sinus, total.hours);
+  for (const auto& [cause, n] : total.false_by_cause) std::fprintf(out, " %s %ld,", cause.c_str(), n);
+  std::fprintf(out, "\n");
+}
+
 int RunDatabase(const std::string& db, const std::string& list, int lead, int second_lead, const std::string& json_path,
-                const DetectorOptions& options, const TwoLeadOptions& two_lead, bool list_errors) {
+                const DetectorOptions& options, const TwoLeadOptions& two_lead, bool list_errors,
+                const safety::CardiacStateConfig* rhythm) {
   const auto records = RecordsOf(db, list);
   if (records.empty()) throw InputError(db + ": no records (no RECORDS file and no .hea)");
   std::vector<RecordResult> results;
   BeatScore whole, ec57;
+  RhythmScore rhythm_total;
   double duration = 0, detect = 0;
   for (std::size_t i = 0; i < records.size(); ++i) {
     std::fprintf(stderr, "\recg-eval: %zu/%zu %s   ", i + 1, records.size(), records[i].c_str());
     std::fflush(stderr);
-    results.push_back(Evaluate(db + "/" + records[i], records[i], lead, second_lead, options, two_lead));
+    results.push_back(Evaluate(db + "/" + records[i], records[i], lead, second_lead, options, two_lead, rhythm));
     whole.Add(results.back().whole);
+    rhythm_total.Add(results.back().rhythm);
     ec57.Add(results.back().ec57);
     duration += results.back().duration_s;
     detect += results.back().detect_s;
@@ -139,6 +222,7 @@ int RunDatabase(const std::string& db, const std::string& list, int lead, int se
                ec57.ppv_pct());
   std::fprintf(out, "detection latency (decision - beat): median %.1f ms, p95 %.1f ms; %.0f x real time (%.1f h of ECG in %.2f s)\n",
                lat.p50, lat.p95, duration / detect, duration / 3600, detect);
+  if (rhythm) PrintRhythm(out, results, rhythm_total);
   nlohmann::json j;
   j["records"] = nlohmann::json::array();
   for (const auto& r : results) {
@@ -156,6 +240,15 @@ int RunDatabase(const std::string& db, const std::string& list, int lead, int se
   j["gross"]["latency_ms_p95"] = lat.p95;
   j["gross_ec57"] = ScoreJson(ec57);
   j["realtime_factor"] = duration / detect;
+  if (rhythm) {
+    nlohmann::json rj = {{"records", nlohmann::json::array()}, {"total", RhythmJson(rhythm_total, false)}};
+    for (const auto& r : results) {
+      nlohmann::json jr = RhythmJson(r.rhythm, list_errors);
+      jr["record"] = r.record;
+      rj["records"].push_back(jr);
+    }
+    j["rhythm"] = rj;
+  }
   WriteJson(json_path, j);
   return 0;
 }
@@ -243,7 +336,17 @@ int main(int argc, char** argv) {
   app.add_option("--two-lead-set", two_lead_sets, "Override one two-lead option: key=value (repeatable), e.g. min_agreement=0.9");
   app.add_option("--json", json_path, "Write the scores as JSON (- for stdout)");
   app.add_option("--set", sets, "Override one detector option: key=value (repeatable), e.g. threshold_fraction=0.25");
-  app.add_flag("--errors", list_errors, "JSON: list each record's missed beats (fn_s) and false detections (fp_s)");
+  app.add_flag("--errors", list_errors,
+               "JSON: list each record's missed beats (fn_s) and false detections (fp_s); with --rhythm its missed "
+               "ectopic beats (missed_s) and false entries into F (false_entry_s)");
+  bool rhythm = false;
+  std::vector<std::string> rhythm_sets;
+  auto* rhythm_flag = app.add_flag("--rhythm", rhythm,
+                                   "Also run the safety monitor's cardiac state machine on the waves and score its "
+                                   "entries into F (irregularity) against the ectopic beats");
+  app.add_option("--rhythm-set", rhythm_sets,
+                 "Override one state-machine option: key=value (repeatable; the safety monitor's 'cardiac' keys)")
+      ->needs(rhythm_flag);
   auto* synthetic_flag = app.add_flag("--synthetic", synthetic, "Score P and T waves on the simulated ECG instead");
   app.add_option("--noise", noise, "Synthetic: noise levels, mV")->capture_default_str()->needs(synthetic_flag);
   app.add_option("--rate", rate, "Synthetic: sampling rate, Hz")->capture_default_str()->needs(synthetic_flag);
@@ -274,7 +377,10 @@ int main(int argc, char** argv) {
           throw InputError("--second-lead '" + second_lead + "': give a signal index, 'other' or 'none'");
         }
       }
-      return ecg::RunDatabase(db, records, lead, second, json_path, options, two_lead, list_errors);
+      safety::CardiacStateConfig cardiac;
+      for (const auto& a : rhythm_sets) config::ApplyOverride(cardiac, a, "--rhythm-set");
+      return ecg::RunDatabase(db, records, lead, second, json_path, options, two_lead, list_errors,
+                              rhythm ? &cardiac : nullptr);
     } catch (const wfdb::WfdbError& e) {
       throw InputError(e.what());
     }

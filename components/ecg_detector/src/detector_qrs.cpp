@@ -169,11 +169,16 @@ void EcgDetector::AcceptQrs(const Pair& p, double now, bool searchback, std::vec
   last_qrs_amp_ = p.amplitude();
   last_qrs_fast_ = FastSlope(p);
   next_searchback_t_ = t_r + options_.searchback_rr * (rhythm_->rr_s > 0 ? rhythm_->rr_s : 1.0);
-  out->push_back({EcgWaveKind::kQrs, t_r, current_input_t_, rhythm_->rr_s, p.amplitude(), revises});
   if (options_.detect_p_and_t) {
-    // A T or P wave that was still being looked for is decided now.
+    // A T or P wave that was still being looked for is decided now, before the QRS: the waves
+    // go out in the order they occurred.
     if (t_window_end_ > 0) CloseTWindow(now, out);
     if (!p_found_ && p_window_end_ > 0) ClosePWindow(out);
+  }
+  const double match = MatchTemplate(t_r);
+  out->push_back({EcgWaveKind::kQrs, t_r, current_input_t_, rhythm_->rr_s, p.amplitude(), std::fabs(p.b.t - p.a.t),
+                  match, revises});
+  if (options_.detect_p_and_t) {
     const double rr = rhythm_->rr_s > 0 ? rhythm_->rr_s : 0.8;
     t_window_end_ = t_r + 0.1 + 0.35 * std::sqrt(rr);
     t_best_.reset();
@@ -186,6 +191,66 @@ void EcgDetector::AcceptQrs(const Pair& p, double now, bool searchback, std::vec
     if (t_level_ == 0) t_level_ = 0.2 * last_qrs_amp_;
     if (p_level_ == 0) p_level_ = 0.1 * last_qrs_amp_;
   }
+}
+
+double EcgDetector::MatchTemplate(double t_r) {
+  constexpr double kBeforeS = 0.12, kAfterS = 0.02;  // the window around the R wave (what is seen when it is decided)
+  constexpr int kMaxLag = 16;                       // samples (64 ms): the R time of a beat may sit on another wave of it
+  constexpr double kRefine = 0.9;                   // a beat this alike refines the template
+  constexpr int kTemplateMisses = 8;                // a run of this many unlike beats replaces it
+  const double delay = DyadicWaveletTransform::DelaySamples(kShapeScale) / kInternalRateHz;
+  const std::size_t j = static_cast<std::size_t>(kShapeScale - 1);
+  const std::size_t n = static_cast<std::size_t>((kBeforeS + kAfterS) * kInternalRateHz);
+  // The signal from kMaxLag samples before the window to its end (or to now, if earlier).
+  std::vector<double> signal;
+  signal.reserve(n + 2 * kMaxLag);
+  const double from = t_r - kBeforeS - kMaxLag / kInternalRateHz;
+  for (std::size_t i = 0; i < history_.size() && signal.size() < n + 2 * kMaxLag; ++i)
+    if (history_t_[i] - delay >= from) signal.push_back(history_[i][j]);
+  RhythmState& r = *rhythm_;
+  const bool whole = signal.size() >= n + kMaxLag;  // the unshifted window is all there
+  if (r.qrs_template.empty()) {
+    if (whole) r.qrs_template.assign(signal.begin() + kMaxLag, signal.begin() + kMaxLag + static_cast<long>(n));
+    return 1.0;
+  }
+  // The best Pearson correlation over shifts of up to kMaxLag samples, where at least 3/4 of
+  // the template overlaps what has been seen.
+  double best = -1;
+  int best_lag = 0;
+  for (int lag = -kMaxLag; lag <= kMaxLag; ++lag) {
+    const std::size_t start = static_cast<std::size_t>(kMaxLag + lag);
+    if (start >= signal.size()) break;
+    const std::size_t m = std::min(n, signal.size() - start);
+    if (4 * m < 3 * n) continue;
+    double sa = 0, sb = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      sa += signal[start + i];
+      sb += r.qrs_template[i];
+    }
+    const double ma = sa / static_cast<double>(m), mb = sb / static_cast<double>(m);
+    double ab = 0, aa = 0, bb = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      const double x = signal[start + i] - ma, y = r.qrs_template[i] - mb;
+      ab += x * y;
+      aa += x * x;
+      bb += y * y;
+    }
+    const double c = aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : 0.0;
+    if (c > best) {
+      best = c;
+      best_lag = lag;
+    }
+  }
+  if (best < -0.99) return 1.0;  // too little of the beat seen to compare
+  const std::size_t start = static_cast<std::size_t>(kMaxLag + best_lag);
+  if (best >= kRefine && signal.size() >= start + n) {
+    for (std::size_t i = 0; i < n; ++i) r.qrs_template[i] += 0.1 * (signal[start + i] - r.qrs_template[i]);
+    r.template_misses = 0;
+  } else if (best < kRefine && ++r.template_misses >= kTemplateMisses && whole) {
+    r.qrs_template.assign(signal.begin() + kMaxLag, signal.begin() + kMaxLag + static_cast<long>(n));
+    r.template_misses = 0;
+  }
+  return best;
 }
 
 void EcgDetector::SearchBack(double now, std::vector<EcgWaveEvent>* out) {

@@ -5,6 +5,7 @@
 namespace beatsync::ecg::detail {
 constexpr int kQrsScale = 4;   // W_{2^4}: QRS pairs, and P/T pairs
 constexpr int kRScale = 2;     // W_{2^2}: R wave zero crossing
+constexpr int kShapeScale = 3; // W_{2^3}: the QRS shape the beat template compares
 constexpr double kLearnS = 2.0;
 constexpr double kHistoryS = 4.0;
 constexpr double kPtPairWindowS = 0.25;

@@ -106,4 +106,86 @@ WaveScore ScoreWaves(const std::vector<double>& truth, const std::vector<EcgWave
   return s;
 }
 
+bool IsEctopic(char label) {
+  switch (label) {
+    case 'A': case 'a': case 'J': case 'S':  // supraventricular ectopic (AAMI S)
+    case 'V': case 'E':                      // ventricular ectopic (AAMI V)
+    case 'F':                                // fusion of ventricular and normal (AAMI F)
+      return true;
+    default: return false;
+  }
+}
+
+void RhythmScore::Add(const RhythmScore& o) {
+  ectopic += o.ectopic;
+  found += o.found;
+  entries += o.entries;
+  false_entries += o.false_entries;
+  false_in_sinus += o.false_in_sinus;
+  hours += o.hours;
+  hours_in_f += o.hours_in_f;
+  delay_s.insert(delay_s.end(), o.delay_s.begin(), o.delay_s.end());
+  for (const auto& [cause, n] : o.false_by_cause) false_by_cause[cause] += n;
+}
+
+RhythmScore ScoreRhythm(const std::vector<AnnotatedBeat>& beats, const std::vector<RhythmEpisode>& episodes,
+                        double duration_s, double latency_s, int clean_beats, const std::vector<Interval>& excluded) {
+  RhythmScore s;
+  s.hours = duration_s / 3600.0;
+  s.episodes = episodes;
+  // The first episode that is open at some time in [a, b], if any.
+  auto open_in = [&](double a, double b) -> const RhythmEpisode* {
+    auto it = std::lower_bound(episodes.begin(), episodes.end(), a,
+                               [](const RhythmEpisode& e, double t) { return e.end_s <= t; });
+    return it != episodes.end() && it->begin_s <= b ? &*it : nullptr;
+  };
+  for (std::size_t i = 0; i < beats.size(); ++i) {
+    if (!IsEctopic(beats[i].label)) continue;
+    const double r = beats[i].t_s;
+    const double until = (i + 1 < beats.size() ? beats[i + 1].t_s : duration_s) + latency_s;
+    ++s.ectopic;
+    const RhythmEpisode* e = open_in(r, until);
+    if (!e) {
+      s.missed_s.push_back(r);
+      continue;
+    }
+    ++s.found;
+    if (e->begin_s > r) s.delay_s.push_back(e->begin_s - r);  // not open at the R wave: an entry
+  }
+  // The index of the nearest ectopic beat at or before each beat, and at or after it.
+  std::vector<long> prev(beats.size(), -1), next(beats.size(), -1);
+  long last = -1;
+  for (std::size_t i = 0; i < beats.size(); ++i) {
+    if (IsEctopic(beats[i].label)) last = static_cast<long>(i);
+    prev[i] = last;
+  }
+  last = -1;
+  for (std::size_t i = beats.size(); i-- > 0;) {
+    if (IsEctopic(beats[i].label)) last = static_cast<long>(i);
+    next[i] = last;
+  }
+  for (const RhythmEpisode& e : episodes) {
+    ++s.entries;
+    s.hours_in_f += (std::min(e.end_s, duration_s) - std::min(e.begin_s, duration_s)) / 3600.0;
+    if (std::any_of(excluded.begin(), excluded.end(),
+                    [&](const Interval& x) { return e.begin_s >= x.begin_s && e.begin_s < x.end_s; }))
+      continue;
+    // The reference beat just before the entry.
+    auto it = std::upper_bound(beats.begin(), beats.end(), e.begin_s,
+                               [](double t, const AnnotatedBeat& b) { return t < b.t_s; });
+    if (it == beats.begin()) continue;  // before the first beat: nothing to compare
+    const long k = static_cast<long>(it - beats.begin()) - 1;
+    const bool near_before = prev[static_cast<std::size_t>(k)] >= 0 && k - prev[static_cast<std::size_t>(k)] < clean_beats;
+    const long after = k + 1 < static_cast<long>(beats.size()) ? next[static_cast<std::size_t>(k + 1)] : -1;
+    const bool near_after = after >= 0 && after - k <= clean_beats;
+    if (near_before || near_after) continue;
+    ++s.false_entries;
+    s.false_entry_s.push_back(e.begin_s);
+    ++s.false_by_cause[e.cause];
+    const std::string& rhythm = beats[static_cast<std::size_t>(k)].rhythm;
+    if (rhythm == "(N" || rhythm == "(SBR" || rhythm == "(P" || rhythm.empty()) ++s.false_in_sinus;
+  }
+  return s;
+}
+
 }  // namespace beatsync::ecg

@@ -48,6 +48,8 @@ inline EcgWaveEvent FromIdl(const EcgWave& w, const RunClock& run) {
   e.detected_s = run.ToSeconds(w.detected_ns());
   e.rr_s = w.rr_s();
   e.amplitude = w.amplitude();
+  e.width_s = w.width_s();
+  e.template_match = w.template_match();
   e.revises_previous = w.revises_previous();
   return e;
 }
@@ -59,6 +61,8 @@ inline void ToIdl(const EcgWaveEvent& e, const RunClock& run, EcgWave* out) {
   out->detected_ns(run.ToSystemNs(e.detected_s));
   out->rr_s(e.rr_s);
   out->amplitude(e.amplitude);
+  out->width_s(e.width_s);
+  out->template_match(e.template_match);
   out->revises_previous(e.revises_previous);
 }
 

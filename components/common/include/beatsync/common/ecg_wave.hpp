@@ -20,6 +20,13 @@ struct EcgWaveEvent {
   double detected_s = 0;    // when the detector decided (>= wave_time_s)
   double rr_s = 0;          // the detector's current RR estimate (0 until known)
   double amplitude = 0;     // detector-specific strength of the detection
+  // QRS: the time between the two modulus maxima of opposite sign that bracket the R wave (a
+  // measure of the QRS's width: a ventricular beat's is wider); 0 when not measured.
+  double width_s = 0;
+  // QRS: the correlation (-1..1) of its shape with the dominant beat's, the detector's running
+  // template of the beats like it; a ventricular or aberrant beat matches poorly. 1 when not
+  // measured (the first beat).
+  double template_match = 1;
   // A QRS that replaces the detector's previous QRS: that one was another wave (a large P
   // wave before a long PR interval), and this is its beat. Consumers drop the previous QRS.
   bool revises_previous = false;

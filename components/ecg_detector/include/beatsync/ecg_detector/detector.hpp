@@ -16,7 +16,13 @@
 //      is decided when the hold ends. A pair inside the refractory period that is at least as
 //      large and clearly steeper than the QRS just reported revises it (that was a P wave):
 //      it is reported with revises_previous, and consumers drop the previous QRS;
-//   4. T: the largest W_{2^4} pair in a window after the QRS that scales with sqrt(RR);
+//   4. every QRS is correlated with the dominant beat's shape (W_{2^3} from 120 ms before the
+//      R wave to 20 ms after, what has been seen when the QRS is decided; the best of shifts up
+//      to 64 ms, as the R time of one beat may sit on another wave of it than the template's), a
+//      template that the beats matching it (r >= 0.9) refine and a run of 8 beats unlike it
+//      replaces; the match and the QRS's width (the time between its pair of maxima) go out
+//      with it, for the rhythm monitor;
+//   5. T: the largest W_{2^4} pair in a window after the QRS that scales with sqrt(RR);
 //      P: the largest W_{2^4} pair in the window from there to 60 ms before the expected
 //      next QRS, both of its maxima after the T wave's (else the T wave's falling edge with
 //      the P wave's rising one is a pair: 65 ms early on the simulated heart at 120 bpm).
@@ -135,7 +141,13 @@ class EcgDetector {
     std::optional<double> last_qrs_t;
     std::deque<double> rr_recent;
     double rr_s = 0;
+    // The dominant beat's QRS shape (W_{2^3} around the R wave), and how many QRS in a row
+    // have not matched it (a new dominant beat after kTemplateMisses).
+    std::vector<double> qrs_template;
+    int template_misses = 0;
   };
+  // The QRS's shape around t_r, its match with the template, and the template updated.
+  double MatchTemplate(double t_r);
   RevisableState<RhythmState> rhythm_;
   bool last_qrs_revised_ = false;
   // T and P search.
