@@ -5,7 +5,9 @@
 // robot applies the strongest live writer's command. Both run the same law on the same inputs,
 // and their observers propagate with the input the robot reports it held, so the standby is in
 // step when it takes over. The law starts from the first measured position it receives. The
-// primary also writes haptic/feedback for the surgeon.
+// primary also writes haptic/feedback for the surgeon. In FEEDBACK_ONLY (the safety monitor's
+// answer to an irregular rhythm) the law tracks the last measured POI (us/poi, in the robot
+// frame) held over its horizon, the prediction off, as paper 002 proposes for arrhythmias.
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -22,6 +24,7 @@
 #include "beatsync/common/stats.hpp"
 #include "beatsync/controller/prediction.hpp"
 #include "beatsync/controller/tracking_law.hpp"
+#include "beatsync/idl/ImagingPubSubTypes.h"
 #include "beatsync/idl/MotionPubSubTypes.h"
 #include "beatsync/idl/RobotPubSubTypes.h"
 #include "beatsync/idl/SafetyPubSubTypes.h"
@@ -79,7 +82,9 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   std::mutex mutex;
   std::optional<Prediction> prediction;
   std::optional<double> surgeon_offset_m;
+  std::optional<double> measured_poi_m;  // the last valid us/poi
   idl::SafetyModeKind mode = idl::MODE_RETRACT;
+  std::uint64_t feedback_only_cycles = 0;
   std::vector<double> compute_us, age_ms;
   std::uint64_t cycles = 0, stale = 0;
 
@@ -97,6 +102,12 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   surgeon_options.on_sample = [&](const idl::SurgeonCommand& s, const dds::ReceiveInfo&) {
     std::lock_guard<std::mutex> lock(mutex);
     surgeon_offset_m = s.offset_m();
+  };
+  dds::ReaderOptions<idl::PoiMeasurementPubSubType> poi_options;
+  poi_options.on_sample = [&](const idl::PoiMeasurement& m, const dds::ReceiveInfo&) {
+    if (!m.valid() || !std::isfinite(m.poi_position_m())) return;
+    std::lock_guard<std::mutex> lock(mutex);
+    measured_poi_m = m.poi_position_m();
   };
   dds::ReaderOptions<idl::SafetyModePubSubType> mode_options;
   mode_options.on_sample = [&](const idl::SafetyMode& m, const dds::ReceiveInfo&) {
@@ -124,10 +135,16 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     control::LawInputs in;
     in.measured_position_m = s.position_m();
     in.surgeon_offset_m = *surgeon_offset_m;
-    in.poi_m = [&](double offset_s) { return prediction->At(t_ns + SecondsToNs(offset_s)); };
+    const bool feedback_only = mode == idl::MODE_FEEDBACK_ONLY && measured_poi_m;
+    if (feedback_only) {
+      ++feedback_only_cycles;
+      in.poi_m = [&](double) { return *measured_poi_m; };  // no prediction: the measurement, held
+    } else {
+      in.poi_m = [&](double offset_s) { return prediction->At(t_ns + SecondsToNs(offset_s)); };
+    }
     in.applied_last_input = s.command_current_a();
     const double u = law->Update(in);
-    const double poi_now = prediction->At(t_ns);
+    const double poi_now = feedback_only ? *measured_poi_m : prediction->At(t_ns);
     command.header().stamp_acquired_ns(t_ns);
     command.motion_seq(prediction->seq);
     command.state_seq(s.header().seq());
@@ -149,6 +166,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   dds::Reader<idl::PredictedMotionPubSubType> pred_reader(*participant, topics::kMotionPredicted, pred_options);
   dds::Reader<idl::SurgeonCommandPubSubType> surgeon_reader(*participant, topics::kSurgeonCommand, surgeon_options);
   dds::Reader<idl::SafetyModePubSubType> mode_reader(*participant, topics::kSafetyMode, mode_options);
+  dds::Reader<idl::PoiMeasurementPubSubType> poi_reader(*participant, topics::kUsPoi, poi_options);
   dds::Reader<idl::RobotStatePubSubType> state_reader(*participant, topics::kRobotState, state_options);
   spdlog::info("{}: system '{}', method '{}': law {}, {} reference steps of {:.2f} ms, plant '{}', design '{}'", role,
                sys.name, method.label, control::ToString(law_config.law), control::ReferenceSteps(law_config), dt * 1e3,
@@ -157,8 +175,8 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   while (!Shutdown::Requested()) Shutdown::WaitFor(std::chrono::milliseconds(100));
   std::lock_guard<std::mutex> lock(mutex);
   const Summary c = Summarize(compute_us), a = Summarize(age_ms);
-  spdlog::info("{} cycles; compute p50 {:.0f} us p99 {:.0f} us; prediction age p50 {:.2f} ms p99 {:.2f} ms", cycles, c.p50,
-               c.p99, a.p50, a.p99);
+  spdlog::info("{} cycles ({} in FEEDBACK_ONLY); compute p50 {:.0f} us p99 {:.0f} us; prediction age p50 {:.2f} ms p99 {:.2f} ms", cycles, feedback_only_cycles,
+               c.p50, c.p99, a.p50, a.p99);
   return 0;
 }
 

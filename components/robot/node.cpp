@@ -108,7 +108,9 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
   dds::ReaderOptions<idl::SafetyModePubSubType> mode_options;
   mode_options.on_sample = [&](const idl::SafetyMode& m, const dds::ReceiveInfo&) {
     std::lock_guard<std::mutex> lock(mutex);
-    robot.OnSafetyMode(run.NowS(), m.mode() == idl::MODE_TRACKING, m.reason());
+    // FEEDBACK_ONLY follows the commands as TRACKING does (the controllers drop the prediction);
+    // RETRACT and ESTOP retract.
+    robot.OnSafetyMode(run.NowS(), m.mode() == idl::MODE_TRACKING || m.mode() == idl::MODE_FEEDBACK_ONLY, m.reason());
   };
   mode_options.on_event = [&](const dds::StreamEvent& e) {
     // A silent safety monitor is a fault: the robot does not follow without one.

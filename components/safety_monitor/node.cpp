@@ -1,9 +1,12 @@
-// beatsync-safety-monitor: watches the streams the loop depends on and publishes safety/mode:
-// TRACKING while every one of them is alive and in deadline, RETRACT with the stream and the
-// fault as the reason when one is not (latched, or until every stream has been clean for
-// recovery_s). Also heart/state: the cardiac phase and the
-// heart rate from the detected ECG waves. Both on change and at 10 Hz.
+// beatsync-safety-monitor: publishes safety/mode, the mode every node obeys
+// (safety_monitor/mode_arbiter.hpp): ESTOP on a tool-tissue violation, RETRACT on a stream fault
+// that cannot be ridden through or a limit fault (limits.hpp, checked on every sample it
+// receives), FEEDBACK_ONLY while the cardiac state machine (paper 002 Fig. 8) is in F, TRACKING
+// otherwise. Also heart/state: the cardiac state and the heart rate from the detected ECG waves.
+// Both on change and at 10 Hz.
+#include <cmath>
 #include <memory>
+#include <optional>
 #include <mutex>
 #include <set>
 
@@ -16,9 +19,9 @@
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/idl/convert.hpp"
+#include "beatsync/controller/prediction.hpp"
 #include "beatsync/idl/topics.hpp"
-#include "beatsync/safety_monitor/cardiac_phase.hpp"
-#include "beatsync/safety_monitor/stream_watch.hpp"
+#include "beatsync/safety_monitor/mode_arbiter.hpp"
 
 namespace beatsync {
 namespace {
@@ -38,7 +41,8 @@ struct SafetyMonitorConfig {
   // own 50 ms watchdog, which still retracts on a silent command stream by itself.
   double ride_through_s = 0.04;
   double publish_rate_hz = 10.0;  // safety/mode and heart/state, besides every change
-  safety::CardiacPhaseConfig cardiac;  // the cardiac phase from the ECG waves
+  safety::CardiacStateConfig cardiac;  // the cardiac state machine on the ECG waves
+  safety::LimitsConfig limits;         // the limits checked on every sample
 
   static void Describe(config::Schema<SafetyMonitorConfig>& s) {
     s.Field("watch", &SafetyMonitorConfig::watch, "topics that must be alive and in deadline to track");
@@ -66,7 +70,8 @@ struct SafetyMonitorConfig {
             "a missed deadline retracts once the stream is this long silent (0: at once), s", config::InRange(0.0, 1.0));
     s.Field("publish_rate_hz", &SafetyMonitorConfig::publish_rate_hz, "periodic publication rate, Hz",
             config::InRange(4.0, 1000.0));
-    s.Group("cardiac", &SafetyMonitorConfig::cardiac, "cardiac phase from the ECG waves");
+    s.Group("cardiac", &SafetyMonitorConfig::cardiac, "the cardiac state machine (paper 002 Fig. 8) on the ECG waves");
+    s.Group("limits", &SafetyMonitorConfig::limits, "the limits checked on every sample received");
   }
 };
 
@@ -88,14 +93,17 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   dds::Writer<idl::SafetyModePubSubType> mode_writer(*participant, topics::kSafetyMode, clock, {node.name, "", {}});
   dds::Writer<idl::HeartStatePubSubType> heart_writer(*participant, topics::kHeartState, clock, {node.name, "", {}});
   std::mutex mutex;
-  safety::StreamWatch watch(cfg.watch, {.latch = cfg.latch, .recovery_s = cfg.recovery_s, .ride_through_s = cfg.ride_through_s});
-  safety::CardiacPhaseTracker cardiac(cfg.cardiac);
+  safety::ModeArbiter arbiter(cfg.watch, {.latch = cfg.latch, .recovery_s = cfg.recovery_s, .ride_through_s = cfg.ride_through_s},
+                              cfg.cardiac, cfg.limits);
+  safety::StreamWatch& watch = arbiter.streams();
+  safety::CardiacStateMachine& cardiac = arbiter.cardiac();
+  safety::Limits& limits = arbiter.limits();
   safety::Decision published{safety::Mode::kEstop, "", ""};
   safety::CardiacPhase phase = safety::CardiacPhase::kUnknown;
   double phase_entered = 0;
 
   auto publish_mode = [&](bool force) {
-    const safety::Decision& d = watch.decision();
+    const safety::Decision& d = arbiter.Decide(run.NowS());
     if (!force && d.mode == published.mode && d.reason == published.reason) return;
     if (d.mode != published.mode || d.reason != published.reason)
       spdlog::log(d.mode == safety::Mode::kTracking ? spdlog::level::info : spdlog::level::warn, "{}: {}",
@@ -122,8 +130,49 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     h.state_entered_ns(run.ToSystemNs(phase_entered));
     h.rr_s(cardiac.rr_s());
     h.heart_rate_bpm(cardiac.heart_rate_bpm());
-    h.reason(ToString(p));
+    h.reason(cardiac.irregular() ? cardiac.reason() : std::string(ToString(p)));
     heart_writer.Write(h);
+  };
+
+  // The limits on one sample: its header and values, then what the loop's own values say.
+  std::optional<control::PredictionHorizon> horizon;
+  std::int64_t horizon_t0_ns = 0;
+  limits.SetPrediction([&](double t_s) { return horizon->At(NsToSeconds(run.ToSystemNs(t_s) - horizon_t0_ns)); });
+  auto CheckSample = [&](const auto& s, const std::string& topic, double now) -> std::optional<safety::LimitViolation> {
+    using Sample = std::decay_t<decltype(s)>;
+    const auto& h = s.header();
+    auto check = [&](double stamp_s, std::initializer_list<double> values) {
+      return limits.OnSample(topic, h.source_id(), now, stamp_s, h.seq(), values);
+    };
+    const double stamp = run.ToSeconds(h.stamp_acquired_ns());
+    if constexpr (std::is_same_v<Sample, idl::RobotState>) {
+      if (auto v = check(stamp, {s.position_m(), s.velocity_m_s(), s.current_a(), s.command_current_a()})) return v;
+      return horizon ? limits.OnToolPosition(now, stamp, s.position_m()) : std::nullopt;
+    } else if constexpr (std::is_same_v<Sample, idl::RobotCommand>) {
+      if (auto v = check(stamp, {s.current_a(), s.reference_m()})) return v;
+      return limits.OnCommand(h.source_id(), now, stamp, s.current_a());
+    } else if constexpr (std::is_same_v<Sample, idl::PredictedMotion>) {
+      for (double x : s.poi_m())
+        if (!std::isfinite(x)) return check(stamp, {x});
+      if (auto v = check(stamp, {s.dt_s()})) return v;
+      if (s.valid() && !s.poi_m().empty() && s.dt_s() > 0) {
+        horizon = control::PredictionHorizon{s.dt_s(), s.poi_m()};
+        horizon_t0_ns = s.t0_ns();
+      }
+      return std::nullopt;
+    } else if constexpr (std::is_same_v<Sample, idl::SurgeonCommand>) {
+      if (auto v = check(stamp, {s.offset_m(), s.offset_velocity_m_s()})) return v;
+      limits.SetSurgeonOffset(s.offset_m());
+      return std::nullopt;
+    } else if constexpr (std::is_same_v<Sample, idl::PoiMeasurement>) {
+      return s.valid() ? check(stamp, {s.poi_position_m(), s.tool_poi_distance_m()}) : check(stamp, {});
+    } else if constexpr (std::is_same_v<Sample, idl::EcgWave>) {
+      // A wave is stamped with its own time, which the detector decides up to a second later:
+      // its decision time is the sample's acquisition.
+      return check(run.ToSeconds(s.detected_ns()), {s.rr_s(), s.amplitude()});
+    } else {
+      return check(stamp, {});
+    }
   };
 
   std::vector<std::shared_ptr<void>> readers;
@@ -140,7 +189,9 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     options.on_sample = [&, topic, watch_it, check_valid](const Sample& s, const dds::ReceiveInfo&) {
       std::lock_guard<std::mutex> lock(mutex);
       const double now = run.NowS();
+      if (auto v = CheckSample(s, topic, now)) arbiter.OnViolation(*v);
       if constexpr (std::is_same_v<Sample, idl::EcgWave>) {
+        cardiac.Tick(now);
         cardiac.OnWave(idl::FromIdl(s, run));
         publish_heart(now, false);
       }
@@ -148,8 +199,8 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
         bool valid = true;
         if constexpr (requires { s.valid(); }) valid = !check_valid || s.valid();
         watch.OnSample(topic, now, valid);
-        publish_mode(false);
       }
+      publish_mode(false);
     };
     if (watch_it) {
       options.on_event = [&, topic](const dds::StreamEvent& e) {
@@ -175,12 +226,13 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   while (!Shutdown::Requested()) {
     Shutdown::WaitFor(period);
     std::lock_guard<std::mutex> lock(mutex);
-    watch.Tick(run.NowS());
+    cardiac.Tick(run.NowS());
     publish_mode(true);
     publish_heart(run.NowS(), true);
   }
   readers.clear();
-  spdlog::info("{} stream gaps ridden through (shorter than {:.0f} ms)", watch.ridden_through(), cfg.ride_through_s * 1e3);
+  spdlog::info("{} stream gaps ridden through (shorter than {:.0f} ms); {} limit violations; {} entries into F",
+               watch.ridden_through(), cfg.ride_through_s * 1e3, arbiter.violations(), cardiac.entries_into_f());
   return 0;
 }
 
@@ -189,7 +241,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
 
 int main(int argc, char** argv) {
   using namespace beatsync;
-  CLI::App app{"beatsync-safety-monitor: stream liveness and deadlines -> safety/mode; ECG waves -> heart/state"};
+  CLI::App app{"beatsync-safety-monitor: streams, limits and the cardiac state -> safety/mode; ECG waves -> heart/state"};
   NodeOptions node;
   AddNodeOptions(app, node, "safety-monitor");
   return RunProgram("beatsync-safety-monitor", app, [&] {

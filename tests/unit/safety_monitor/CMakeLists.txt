@@ -1,1 +1,1 @@
-beatsync_add_test(safety_unit_tests SOURCES safety_test.cpp DEPS beatsync_safety)
+beatsync_add_test(safety_unit_tests SOURCES safety_test.cpp cardiac_state_test.cpp DEPS beatsync_safety beatsync_wfdb)

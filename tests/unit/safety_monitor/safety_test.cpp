@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "beatsync/safety_monitor/cardiac_phase.hpp"
+#include <cmath>
+
+#include "beatsync/safety_monitor/limits.hpp"
+#include "beatsync/safety_monitor/mode_arbiter.hpp"
 #include "beatsync/safety_monitor/stream_watch.hpp"
 
 namespace beatsync::safety {
@@ -90,52 +93,6 @@ TEST(StreamWatch, FaultsBeforeAStreamStartedAndUnwatchedTopicsAreIgnored) {
   EXPECT_EQ(w.decision().mode, Mode::kTracking);
 }
 
-EcgWaveEvent Wave(EcgWaveKind k, double t) { return {k, t, t + 0.1, 0, 1}; }
-
-TEST(CardiacPhaseTracker, FollowsTheWavesThroughABeat) {
-  CardiacPhaseTracker c;
-  EXPECT_EQ(c.PhaseAt(0), CardiacPhase::kUnknown);
-  c.OnWave(Wave(EcgWaveKind::kQrs, 0.0));
-  c.OnWave(Wave(EcgWaveKind::kQrs, 1.0));  // RR known from the second beat
-  EXPECT_DOUBLE_EQ(c.rr_s(), 1.0);
-  EXPECT_DOUBLE_EQ(c.heart_rate_bpm(), 60.0);
-  EXPECT_EQ(c.PhaseAt(1.02), CardiacPhase::kIsovolumicContraction);
-  EXPECT_EQ(c.PhaseAt(1.2), CardiacPhase::kEjection);  // no T yet
-  c.OnWave(Wave(EcgWaveKind::kT, 1.3));
-  EXPECT_EQ(c.PhaseAt(1.35), CardiacPhase::kEjection);
-  EXPECT_EQ(c.PhaseAt(1.42), CardiacPhase::kIsovolumicRelaxation);
-  EXPECT_EQ(c.PhaseAt(1.6), CardiacPhase::kVentricularFilling);
-  c.OnWave(Wave(EcgWaveKind::kP, 1.85));
-  EXPECT_EQ(c.PhaseAt(1.9), CardiacPhase::kAtrialSystole);
-}
-
-TEST(CardiacPhaseTracker, ARevisedQrsIsForgotten) {
-  CardiacPhaseTracker c;
-  for (int i = 0; i < 5; ++i) c.OnWave(Wave(EcgWaveKind::kQrs, i * 1.0));
-  c.OnWave(Wave(EcgWaveKind::kQrs, 4.8));  // the P wave of the beat at 5.0, taken for its QRS
-  EXPECT_TRUE(c.irregular());
-  EcgWaveEvent revised = Wave(EcgWaveKind::kQrs, 5.0);
-  revised.revises_previous = true;
-  c.OnWave(revised);
-  EXPECT_FALSE(c.irregular());
-  EXPECT_DOUBLE_EQ(c.rr_s(), 1.0);
-  EXPECT_EQ(c.PhaseAt(5.02), CardiacPhase::kIsovolumicContraction);
-  // A beat reported late and out of order changes nothing.
-  c.OnWave(Wave(EcgWaveKind::kQrs, 3.5));
-  EXPECT_FALSE(c.irregular());
-  EXPECT_DOUBLE_EQ(c.rr_s(), 1.0);
-}
-
-TEST(CardiacPhaseTracker, APrematureBeatIsAnIrregularity) {
-  CardiacPhaseTracker c;
-  for (int i = 0; i < 5; ++i) c.OnWave(Wave(EcgWaveKind::kQrs, i * 1.0));
-  EXPECT_FALSE(c.irregular());
-  c.OnWave(Wave(EcgWaveKind::kQrs, 4.6));  // 40 % early
-  EXPECT_TRUE(c.irregular());
-  EXPECT_EQ(c.PhaseAt(4.7), CardiacPhase::kIrregularity);
-  c.OnWave(Wave(EcgWaveKind::kQrs, 5.6));  // back to the median RR
-  EXPECT_FALSE(c.irregular());
-}
 
 }  // namespace
 }  // namespace beatsync::safety
@@ -193,6 +150,116 @@ TEST(StreamWatch, WithoutARideThroughTimeAMissedDeadlineRetractsAtOnce) {
   StreamWatch w = Tracking(0.0);
   w.OnFault("motion/predicted", StreamFault::kDeadlineMissed, 1.021);
   EXPECT_EQ(w.decision().mode, Mode::kRetract);
+}
+
+// ---- Limits: each on a hand-made stream, faulting on the sample that breaks it ----------------
+
+TEST(Limits, NonFiniteFutureStaleAndOutOfOrderSamplesAreFaultsOfTheirTopic) {
+  Limits l;
+  EXPECT_FALSE(l.OnSample("us/poi", "imaging", 1.0, 0.8, 1, {0.01}));
+  auto v = l.OnSample("us/poi", "imaging", 1.02, 0.82, 2, {std::nan("")});
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->fault, LimitFault::kNotFinite);
+  EXPECT_EQ(v->topic, "us/poi");
+  EXPECT_NE(v->reason.find("value 0 of seq 2 from 'imaging' is nan"), std::string::npos) << v->reason;
+  v = l.OnSample("us/poi", "imaging", 1.04, 1.1, 3, {0.01});  // acquired 60 ms after now
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->fault, LimitFault::kFutureStamp);
+  v = l.OnSample("us/poi", "imaging", 2.0, 1.4, 4, {0.01});  // 600 ms old
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->fault, LimitFault::kStaleSample);
+  EXPECT_FALSE(l.OnSample("us/poi", "imaging", 2.0, 1.9, 5, {0.01}));
+  v = l.OnSample("us/poi", "imaging", 2.01, 1.95, 5, {0.01});  // the same seq again
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->fault, LimitFault::kOutOfOrder);
+  v = l.OnSample("us/poi", "imaging", 2.02, 1.85, 6, {0.01});  // a stamp before the last
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->fault, LimitFault::kOutOfOrder);
+  // Another writer of the topic has its own order.
+  EXPECT_FALSE(l.OnSample("us/poi", "imaging-2", 2.02, 1.96, 1, {0.01}));
+  // Limits at their bounds pass.
+  EXPECT_FALSE(l.OnSample("robot/state", "robot", 3.0, 3.0 + 0.005, 1, {0.0}));
+  EXPECT_FALSE(l.OnSample("robot/state", "robot", 3.6, 3.1, 2, {0.0}));
+}
+
+TEST(Limits, TheToolPastTheTissueSurfacePlusTheMargin) {
+  Limits l;  // margin 0.5 mm
+  l.SetPrediction([](double t) { return 0.005 * std::sin(t); });
+  EXPECT_FALSE(l.OnToolPosition(1.0, 1.0, 0.005 * std::sin(1.0) + 0.0004));
+  auto v = l.OnToolPosition(1.01, 1.01, 0.005 * std::sin(1.01) + 0.0006);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->fault, LimitFault::kToolTissue);
+  EXPECT_NE(v->reason.find("0.60 mm past the predicted POI (margin 0.50 mm)"), std::string::npos) << v->reason;
+  EXPECT_TRUE(ModeArbiter::IsEstop(*v));
+}
+
+TEST(Limits, TheTrackingErrorBoundAppliesWhileTrackingAfterTheApproach) {
+  Limits l;  // 10 mm, after 5 s of tracking
+  l.SetPrediction([](double) { return 0.0; });
+  l.SetSurgeonOffset(-0.002);
+  EXPECT_FALSE(l.OnToolPosition(1.0, 1.0, -0.02));  // not tracking: no bound
+  l.SetTracking(true, 1.0);
+  EXPECT_FALSE(l.OnToolPosition(5.9, 5.9, -0.02)) << "the approach";
+  EXPECT_FALSE(l.OnToolPosition(6.1, 6.1, -0.0119));
+  auto v = l.OnToolPosition(6.2, 6.2, -0.0121);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->fault, LimitFault::kTrackingError);
+  EXPECT_FALSE(ModeArbiter::IsEstop(*v));
+  l.SetTracking(false, 6.3);  // FEEDBACK_ONLY or RETRACT: no bound
+  EXPECT_FALSE(l.OnToolPosition(6.3, 6.3, -0.03));
+}
+
+TEST(Limits, TheCommandsMagnitudeAndSlew) {
+  Limits l;  // 3.05 A, 1000 A/s
+  EXPECT_FALSE(l.OnCommand("controller", 1.0, 1.00, 3.0));
+  EXPECT_FALSE(l.OnCommand("controller", 1.01, 1.01, -3.0)) << "a full swing in a period: 600 A/s";
+  auto v = l.OnCommand("controller", 1.02, 1.02, -3.1);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->fault, LimitFault::kCommandMagnitude);
+  EXPECT_EQ(v->topic, "robot/command");
+  v = l.OnCommand("controller", 1.021, 1.021, 0.0);  // 3.1 A in 1 ms
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->fault, LimitFault::kCommandSlew);
+  // Each writer's slew is its own: the standby's first command is no jump.
+  EXPECT_FALSE(l.OnCommand("controller-backup", 1.022, 1.022, 2.0));
+}
+
+TEST(ModeArbiter, EstopLatchesRetractRecoversAndIrregularityIsFeedbackOnly) {
+  ModeArbiter a({"robot/state"}, {.latch = false, .recovery_s = 0.5}, {}, {});
+  a.streams().OnSample("robot/state", 0.0);
+  EXPECT_EQ(a.Decide(0.0).mode, Mode::kTracking);
+  // A limit fault: RETRACT at once, TRACKING again after the recovery time.
+  a.OnViolation({LimitFault::kCommandSlew, "robot/command", "robot/command: command slew: ...", 1.0});
+  EXPECT_EQ(a.decision().mode, Mode::kRetract);
+  EXPECT_EQ(a.decision().trigger, "robot/command");
+  a.streams().OnSample("robot/state", 1.4);
+  EXPECT_EQ(a.Decide(1.4).mode, Mode::kRetract);
+  a.streams().OnSample("robot/state", 1.51);
+  EXPECT_EQ(a.Decide(1.51).mode, Mode::kTracking);
+  // Irregularity: FEEDBACK_ONLY.
+  double r = 2.0;
+  auto qrs = [&](double t, double match = 0.95) {
+    EcgWaveEvent w;
+    w.wave_time_s = t;
+    w.detected_s = t + 0.09;
+    w.template_match = match;
+    a.cardiac().OnWave(w);
+  };
+  for (int i = 0; i < 10; ++i, r += 0.8) qrs(r);
+  a.streams().OnSample("robot/state", r);
+  EXPECT_EQ(a.Decide(r).mode, Mode::kTracking);
+  qrs(r - 0.8 + 0.4, 0.2);
+  EXPECT_EQ(a.Decide(r).mode, Mode::kFeedbackOnly);
+  EXPECT_NE(a.decision().reason.find("irregularity: premature beat"), std::string::npos) << a.decision().reason;
+  // A stream fault during FEEDBACK_ONLY retracts (the more severe).
+  a.streams().OnFault("robot/state", StreamFault::kLivelinessLost, r + 0.1);
+  EXPECT_EQ(a.Decide(r + 0.1).mode, Mode::kRetract);
+  // The tool past the tissue: ESTOP, and it stays.
+  a.OnViolation({LimitFault::kToolTissue, "robot/state", "tool past the tissue surface: ...", r + 0.2});
+  EXPECT_EQ(a.decision().mode, Mode::kEstop);
+  a.streams().OnSample("robot/state", r + 10);
+  EXPECT_EQ(a.Decide(r + 100).mode, Mode::kEstop);
+  EXPECT_EQ(a.violations(), 2);
 }
 
 }  // namespace

@@ -21,7 +21,7 @@ using dds::Topic;
 inline constexpr Topic<idl::UsFramePubSubType> kUsFrame{
     "us/frame", "UsFrame", "simulator (or scanner bridge)", "imaging, recorder"};
 inline constexpr Topic<idl::PoiMeasurementPubSubType> kUsPoi{
-    "us/poi", "PoiMeasurement", "imaging", "motion_predictor, safety_monitor, recorder"};
+    "us/poi", "PoiMeasurement", "imaging", "motion_predictor, controller, safety_monitor, recorder"};
 inline constexpr Topic<idl::EcgSamplesPubSubType> kEcgSamples{
     "ecg/samples", "EcgSamples", "simulator (or ECG source)", "ecg_detector, recorder"};
 inline constexpr Topic<idl::EcgWavePubSubType> kEcgWave{
