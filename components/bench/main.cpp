@@ -172,6 +172,17 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
                  Fig(p.rms_mm).c_str(), row.paper_ref.c_str());
   }
   std::fprintf(out, "(%.2f s wall for %.0f s simulated)\n", r.elapsed_s, r.duration_s);
+  if (!r.rows.empty() && r.rows.front().safety_monitor) {
+    std::fprintf(out, "\nThe safety monitor's cardiac state machine on the detected waves: FEEDBACK_ONLY (prediction off, "
+                      "the last measured POI held) while it is in F\n");
+    std::fprintf(out, "%-*s | %8s %7s %8s | %9s %9s %9s | %9s\n", width, "method", "FO s", "entries", "first s",
+                 "MAE TRK", "MAE FO", "peak FO", "past mm");
+    for (const auto& row : r.rows)
+      std::fprintf(out, "%-*s | %8.1f %7ld %8.2f | %9.3f %9.3f %9.3f | %9.3f\n", width, row.method.c_str(),
+                   row.feedback_only_s, row.feedback_only_entries, row.first_feedback_only_s, row.error_tracking.mae,
+                   row.error_feedback_only.mae, row.error_feedback_only.peak, row.max_past_tissue_mm);
+    std::fprintf(out, "(past mm: the furthest the tool came past the POI, tool - POI; above 0 is beyond the tissue surface)\n");
+  }
   nlohmann::json j = {{"scenario", r.scenario}, {"seed", r.seed}, {"duration_s", r.duration_s},
                       {"plant", r.plant},       {"elapsed_s", r.elapsed_s}};
   j["rows"] = nlohmann::json::array();
@@ -184,6 +195,13 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
     if (row.model_oracle) jr["oracle_knows_breathing"] = row.oracle_knows_breathing;
     jr["input_rms"] = row.input_rms;
     jr["saturated_steps"] = row.saturated_steps;
+    jr["max_past_tissue_mm"] = row.max_past_tissue_mm;
+    if (row.safety_monitor)
+      jr["safety_monitor"] = {{"feedback_only_s", row.feedback_only_s},
+                              {"feedback_only_entries", row.feedback_only_entries},
+                              {"first_feedback_only_s", row.first_feedback_only_s},
+                              {"tracking", MetricsJson(row.error_tracking)},
+                              {"feedback_only", MetricsJson(row.error_feedback_only)}};
     if (row.paper)
       jr["paper"] = {{"mae_mm", Num(row.paper->mae_mm)}, {"ise_mm2", Num(row.paper->ise_mm2)},
                      {"peak_mm", Num(row.paper->peak_mm)}, {"rms_mm", Num(row.paper->rms_mm)}, {"ref", row.paper_ref}};

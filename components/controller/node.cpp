@@ -6,8 +6,9 @@
 // and their observers propagate with the input the robot reports it held, so the standby is in
 // step when it takes over. The law starts from the first measured position it receives. The
 // primary also writes haptic/feedback for the surgeon. In FEEDBACK_ONLY (the safety monitor's
-// answer to an irregular rhythm) the law tracks the last measured POI (us/poi, in the robot
-// frame) held over its horizon, the prediction off, as paper 002 proposes for arrhythmias.
+// answer to an irregular rhythm) the prediction is off: the law holds the surgeon's offset from
+// the nearest approach of the measured POI (us/poi, in the robot frame) over the last 2 s
+// (controller/feedback_only.hpp), so the tool stays off the tissue through the irregular beats.
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -22,6 +23,7 @@
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/common/stats.hpp"
+#include "beatsync/controller/feedback_only.hpp"
 #include "beatsync/controller/prediction.hpp"
 #include "beatsync/controller/tracking_law.hpp"
 #include "beatsync/idl/ImagingPubSubTypes.h"
@@ -82,7 +84,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   std::mutex mutex;
   std::optional<Prediction> prediction;
   std::optional<double> surgeon_offset_m;
-  std::optional<double> measured_poi_m;  // the last valid us/poi
+  control::FeedbackOnlyReference held_poi;  // us/poi's nearest approach, for FEEDBACK_ONLY
   idl::SafetyModeKind mode = idl::MODE_RETRACT;
   std::uint64_t feedback_only_cycles = 0;
   std::vector<double> compute_us, age_ms;
@@ -107,7 +109,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   poi_options.on_sample = [&](const idl::PoiMeasurement& m, const dds::ReceiveInfo&) {
     if (!m.valid() || !std::isfinite(m.poi_position_m())) return;
     std::lock_guard<std::mutex> lock(mutex);
-    measured_poi_m = m.poi_position_m();
+    held_poi.Add(run.ToSeconds(m.header().stamp_acquired_ns()), m.poi_position_m());
   };
   dds::ReaderOptions<idl::SafetyModePubSubType> mode_options;
   mode_options.on_sample = [&](const idl::SafetyMode& m, const dds::ReceiveInfo&) {
@@ -135,16 +137,17 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     control::LawInputs in;
     in.measured_position_m = s.position_m();
     in.surgeon_offset_m = *surgeon_offset_m;
-    const bool feedback_only = mode == idl::MODE_FEEDBACK_ONLY && measured_poi_m;
+    const std::optional<double> held = held_poi.Held();
+    const bool feedback_only = mode == idl::MODE_FEEDBACK_ONLY && held;
     if (feedback_only) {
       ++feedback_only_cycles;
-      in.poi_m = [&](double) { return *measured_poi_m; };  // no prediction: the measurement, held
+      in.poi_m = [&](double) { return *held; };  // no prediction: the nearest approach, held
     } else {
       in.poi_m = [&](double offset_s) { return prediction->At(t_ns + SecondsToNs(offset_s)); };
     }
     in.applied_last_input = s.command_current_a();
     const double u = law->Update(in);
-    const double poi_now = feedback_only ? *measured_poi_m : prediction->At(t_ns);
+    const double poi_now = feedback_only ? *held : prediction->At(t_ns);
     command.header().stamp_acquired_ns(t_ns);
     command.motion_seq(prediction->seq);
     command.state_seq(s.header().seq());

@@ -5,10 +5,12 @@
 
 #include "beatsync/bench/model_oracle.hpp"
 #include "beatsync/controller/feedback.hpp"
+#include "beatsync/controller/feedback_only.hpp"
 #include "beatsync/controller/prediction.hpp"
 #include "beatsync/haptic_master/surgeon_script.hpp"
 #include "beatsync/motion_predictor/hermite.hpp"
 #include "beatsync/motion_predictor/signal_history.hpp"
+#include "beatsync/safety_monitor/cardiac_state.hpp"
 #include "beatsync/simulator/sensor.hpp"
 
 namespace beatsync::bench {
@@ -45,7 +47,15 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
   control::TrackingLaw law(method.law, plant, design, dt, robot.position_m());
 
   std::size_t next_meas = 0, next_wave = 0;
-  std::vector<double> errors, inputs;
+  std::vector<double> errors, inputs, errors_fo, errors_tracking;
+  // The safety monitor's cardiac state machine on the same waves (bench_safety_monitor): in F,
+  // the law holds the surgeon's offset from the nearest approach of the measured POI, as the
+  // live controllers do in FEEDBACK_ONLY (controller/feedback_only.hpp).
+  safety::CardiacStateMachine cardiac;
+  control::FeedbackOnlyReference held_poi;
+  bool was_fo = false;
+  double max_past = -1e300;
+  TrackRow row;
   int saturated = 0;
   // The prediction the law reads, filled at every tick as the live predictor publishes it
   // (motion/predicted) and read through the same class as the live controller reads it.
@@ -62,6 +72,7 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
         const auto& m = world.poi_measurements[next_meas++];
         if (estimator) estimator->AddMeasurement({m.t_acquired_s, m.value_mm, m.valid});
         if (m.valid) poi_up.Add(m.t_acquired_s, m.value_mm);
+        if (m.valid) held_poi.Add(m.t_acquired_s, m.value_mm);
       }
     } else {
       // A frame is taken at t_acq: the image shows the tool and the POI at that instant.
@@ -78,8 +89,13 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
     }
     while (next_wave < world.waves.size() && world.waves[next_wave].detected_s <= t) {
       if (estimator) estimator->AddWave(world.waves[next_wave]);
+      if (sc.bench_safety_monitor) cardiac.OnWave(world.waves[next_wave]);
       ++next_wave;
     }
+    if (sc.bench_safety_monitor) cardiac.Tick(t);
+    const std::optional<double> held = held_poi.Held();
+    const bool feedback_only = sc.bench_safety_monitor && cardiac.irregular() && held &&
+                               method.sensing == Sensing::kRegisteredPoi && !method.exact_reference;
     // The delayed, upsampled distance D^- (tau = t - lag) and, for Approach 2, the delayed POI.
     const double tau = t - lag;
     std::optional<double> delayed_distance;
@@ -99,7 +115,9 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
     in.surgeon_offset_m = 1e-3 * s_mm;
     for (std::size_t j = 0; j < prediction.values.size(); ++j) {
       const double tj = t + static_cast<double>(j) * dt;
-      prediction.values[j] = method.exact_reference ? world.heart.PoiMm(tj) : estimator->EstimateAt(tj);
+      prediction.values[j] = feedback_only          ? *held
+                             : method.exact_reference ? world.heart.PoiMm(tj)
+                                                      : estimator->EstimateAt(tj);
     }
     in.poi_m = [&](double offset_s) { return 1e-3 * prediction.At(offset_s); };
     if (delayed_distance) in.delayed_distance_m = 1e-3 * *delayed_distance;
@@ -111,6 +129,14 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
     if (t >= world.system.loop.tracking_start_s) {
       errors.push_back(error);
       inputs.push_back(u);
+      (feedback_only ? errors_fo : errors_tracking).push_back(error);
+      max_past = std::max(max_past, tool_mm - poi_mm);
+      if (feedback_only) {
+        row.feedback_only_s += dt;
+        if (!was_fo) ++row.feedback_only_entries;
+        if (row.first_feedback_only_s < 0) row.first_feedback_only_s = t;
+      }
+      was_fo = feedback_only;
     }
     if (trace) {
       trace->t_s.push_back(t);
@@ -120,11 +146,15 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
       trace->poi_mm.push_back(poi_mm);
       trace->tool_mm.push_back(tool_mm);
       trace->input.push_back(u);
+      trace->feedback_only.push_back(feedback_only);
     }
     robot.Step(u, dt);
   }
-  TrackRow row;
   row.method = method.label;
+  row.safety_monitor = sc.bench_safety_monitor;
+  row.error_feedback_only = ComputeErrorMetrics(errors_fo);
+  row.error_tracking = ComputeErrorMetrics(errors_tracking);
+  row.max_past_tissue_mm = max_past;
   row.paper_method = method.paper_method;
   row.exact_reference = method.exact_reference;
   row.model_oracle = method.model_oracle;

@@ -63,7 +63,8 @@ std::vector<AnnotatedBeat> DrawRrProcess(const Scenario& sc, std::mt19937_64& rn
 
 HeartSimulator::HeartSimulator(const Scenario& scenario) : scenario_(scenario) {
   std::mt19937_64 rng(static_cast<std::uint64_t>(scenario.seed) * 0x9E3779B97F4A7C15ULL + 1);
-  std::vector<AnnotatedBeat> times = DrawRrProcess(scenario, rng);
+  std::vector<AnnotatedBeat> times =
+      scenario.recorded_beats.empty() ? DrawRrProcess(scenario, rng) : scenario.recorded_beats;
   beats_.reserve(times.size());
   for (std::size_t i = 0; i < times.size(); ++i) {
     Beat b;

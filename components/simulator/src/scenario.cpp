@@ -2,6 +2,9 @@
 
 #include <filesystem>
 
+#include "beatsync/common/error.hpp"
+#include "beatsync/ecg_detector/wfdb.hpp"
+
 namespace beatsync::sim {
 
 using config::InRange;
@@ -92,6 +95,42 @@ void ArrhythmiaConfig::Describe(Schema<ArrhythmiaConfig>& s) {
           InRange(0.0, 0.5));
   s.Field("pvc_prematurity", &ArrhythmiaConfig::pvc_prematurity, "how early a PVC comes, fraction of RR",
           InRange(0.05, 0.7));
+  s.Field("record", &ArrhythmiaConfig::record,
+          "WFDB record (path without extension, from the scenario's folder) whose annotated beats replace the RR "
+          "process (empty: the RR process)");
+  s.Field("record_from_s", &ArrhythmiaConfig::record_from_s, "where in the record the scenario starts, s",
+          InRange(0.0, 1e6));
+}
+
+std::vector<AnnotatedBeat> ReadRecordedBeats(const std::string& base, double from_s, double duration_s) {
+  double rate = 360.0;
+  try {
+    if (std::filesystem::exists(base + ".hea")) {
+      const auto hea = wfdb::ReadFileBytes(base + ".hea");
+      rate = wfdb::ParseHeader(std::string(hea.begin(), hea.end()), base + ".hea").sampling_frequency;
+    }
+    std::vector<AnnotatedBeat> out;
+    double last = -1;
+    for (const auto& a : wfdb::ParseAnnotations(wfdb::ReadFileBytes(base + ".atr"), base + ".atr")) {
+      if (!wfdb::IsBeat(a.code)) continue;
+      const double t = static_cast<double>(a.sample) / rate;
+      last = t;
+      if (t < from_s || t > from_s + duration_s + 10.0) continue;
+      char type = 'N';
+      switch (wfdb::Mnemonic(a.code)) {
+        case 'V': case 'E': case 'F': type = 'V'; break;
+        case 'A': case 'a': case 'J': case 'S': case 'j': case 'e': type = 'A'; break;
+        default: break;
+      }
+      out.push_back({t - from_s, type});
+    }
+    if (last < from_s + duration_s)
+      throw InputError(base + ".atr: the record's beats end at " + config::FormatDouble(last) + " s, before record_from_s + duration_s = " +
+                       config::FormatDouble(from_s + duration_s) + " s");
+    return out;
+  } catch (const wfdb::WfdbError& e) {
+    throw InputError(std::string("arrhythmia.record: ") + e.what());
+  }
 }
 
 void Scenario::Describe(Schema<Scenario>& s) {
@@ -115,6 +154,8 @@ void Scenario::Describe(Schema<Scenario>& s) {
   s.Group("surgeon", &Scenario::surgeon, "scripted surgeon");
   s.Field("system", &Scenario::system, "system it runs under (config/system/NAME.yaml or a path)", config::NotEmpty());
   s.Field("bench_methods", &Scenario::bench_methods, "the bench's own rows: method files (empty: the system's method)");
+  s.Field("bench_safety_monitor", &Scenario::bench_safety_monitor,
+          "the bench runs the cardiac state machine and drops the prediction while it is in F");
 }
 
 Scenario LoadScenario(const std::string& name_or_file, const std::string& config_dir,
@@ -123,6 +164,11 @@ Scenario LoadScenario(const std::string& name_or_file, const std::string& config
   Scenario s = config::LoadFile<Scenario>(path);
   for (const auto& o : overrides) config::ApplyOverride(s, o);
   if (seed >= 0) config::ApplyOverride(s, "seed=" + std::to_string(seed));
+  if (!s.arrhythmia.record.empty()) {
+    std::filesystem::path record = s.arrhythmia.record;
+    if (record.is_relative()) record = std::filesystem::path(path).parent_path() / record;
+    s.recorded_beats = ReadRecordedBeats(record.lexically_normal().string(), s.arrhythmia.record_from_s, s.duration_s);
+  }
   return s;
 }
 

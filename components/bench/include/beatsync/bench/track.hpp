@@ -42,6 +42,7 @@ struct TrackMethod {
 
 struct TrackTrace {
   std::vector<double> t_s, surgeon_mm, distance_mm, error_mm, poi_mm, tool_mm, input;
+  std::vector<bool> feedback_only;  // the bench's safety monitor in F (bench_safety_monitor)
 };
 
 struct TrackRow {
@@ -55,6 +56,16 @@ struct TrackRow {
   ErrorMetrics error;
   double input_rms = 0;
   int saturated_steps = 0;
+  // With the scenario's bench_safety_monitor: the time the row spent in FEEDBACK_ONLY (the
+  // cardiac state machine in F), its entries, the error then and the first entry's time.
+  bool safety_monitor = false;
+  double feedback_only_s = 0;
+  long feedback_only_entries = 0;
+  double first_feedback_only_s = -1;
+  ErrorMetrics error_feedback_only;
+  ErrorMetrics error_tracking;  // while TRACKING (prediction on)
+  // The furthest the tool came past the POI (tool - POI, mm; > 0 is beyond the tissue surface).
+  double max_past_tissue_mm = 0;
 };
 
 struct TrackReport {

@@ -24,12 +24,6 @@ struct Beat {
   std::vector<std::complex<double>> shape;  // per-beat template harmonics (index 0 unused)
 };
 
-// An annotated beat time, e.g. from a .atr file.
-struct AnnotatedBeat {
-  double time_s;
-  char type;
-};
-
 // The cardiac cycle states of paper 002 Fig. 8 (beatsync/common/cardiac_phase.hpp).
 using CardiacState = CardiacPhase;
 
@@ -63,7 +57,8 @@ struct BeatCoefficientPrior {
 
 class HeartSimulator {
  public:
-  // Draws the beats, breaths and per-beat variation for [0, duration_s + margin).
+  // Draws the beats (or takes the scenario's recorded ones), breaths and per-beat variation for
+  // [0, duration_s + margin).
   explicit HeartSimulator(const Scenario& scenario);
   // Same, with beat times and types given (from a record) instead of the RR process.
   HeartSimulator(const Scenario& scenario, const std::vector<AnnotatedBeat>& beats);

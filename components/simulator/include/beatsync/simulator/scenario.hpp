@@ -83,12 +83,31 @@ struct SensorConfig {
   static void Describe(config::Schema<SensorConfig>& s);
 };
 
-// Arrhythmia episodes (premature beats, pauses) on top of the RR process.
+// An annotated beat time: 'N' a normal (sinus) beat, 'V' a ventricular one (a PVC: no P wave,
+// a wide QRS and its own motion), 'A' a supraventricular premature one (normal QRS).
+struct AnnotatedBeat {
+  double time_s;
+  char type;
+};
+
+// Arrhythmia episodes: random premature beats on top of the RR process, or the real beat
+// sequence of an MIT-BIH record.
 struct ArrhythmiaConfig {
   double pvc_probability = 0.0;       // chance that a beat is a premature ventricular contraction
   double pvc_prematurity = 0.35;      // a PVC comes this fraction of RR early, then a compensatory pause
+  // A WFDB record (path without extension, relative to the scenario file's folder) whose
+  // reference annotations (.atr; the rate from its .hea, else 360 Hz) give the beat times and
+  // labels from record_from_s on, replacing the RR process: V, E and F beats are ventricular, A,
+  // a, J, S, j and e supraventricular, the rest normal. Empty: the RR process.
+  std::string record;
+  double record_from_s = 0.0;         // where in the record the scenario starts, s
   static void Describe(config::Schema<ArrhythmiaConfig>& s);
 };
+
+// The beat sequence of a record (ArrhythmiaConfig::record) from from_s for duration_s, times
+// from from_s, labels mapped as above. Throws InputError naming the file on a missing or short
+// record.
+std::vector<AnnotatedBeat> ReadRecordedBeats(const std::string& record_base, double from_s, double duration_s);
 
 enum class PaperTable { kNone, kBowthorpe2016, kBowthorpeMultirate, kBebek2007 };
 
@@ -111,6 +130,11 @@ struct Scenario {
   std::string system = "bowthorpe2016-us";
   // The bench's own rows (method files, config/methods/NAME.yaml); empty: the system's method.
   std::vector<std::string> bench_methods;
+  // The bench runs the safety monitor's cardiac state machine on the detected waves, and its
+  // rows drop the prediction while it is in F (FEEDBACK_ONLY), as the live controllers do.
+  bool bench_safety_monitor = false;
+  // Filled by LoadScenario from arrhythmia.record (not a key of the file).
+  std::vector<AnnotatedBeat> recorded_beats;
   static void Describe(config::Schema<Scenario>& s);
 };
 
