@@ -54,6 +54,28 @@ def main(bin_dir, config_dir):
         check("bench predict rows", len(j["rows"]) >= 2, f"rows {j['rows']}")
     j = json_stdout("ecg-eval --json -", [b("beatsync-ecg-eval"), "--synthetic", "--noise", "0.01", "--seeds", "1",
                                           "--json", "-"] + env_config)
+    # Rhythm scoring on the records in tests/data: 119's bigeminy is found beat by beat.
+    mitdb = os.path.join(os.path.dirname(config_dir.rstrip("/")), "tests", "data", "mitdb")
+    j = json_stdout("ecg-eval --rhythm --json -", [b("beatsync-ecg-eval"), "--db", mitdb, "--records", "100,119",
+                                                   "--rhythm", "--json", "-"])
+    if j is not None:
+        rec = {r["record"]: r for r in j["rhythm"]["records"]}
+        check("ecg-eval --rhythm 119", rec["119"]["sensitivity_pct"] >= 99.0, f"{rec['119']}")
+        total = j["rhythm"]["total"]
+        check("ecg-eval --rhythm keys", all(k in total for k in
+              ["sensitivity_pct", "false_alarms_per_hour", "delay_ms_median", "delay_ms_p95"]), f"{total}")
+    # The arrhythmia scenario: the bench's rows go to FEEDBACK_ONLY at the first PVC (25.3 s).
+    j = json_stdout("bench track mitdb119-bigeminy", [b("beatsync-bench"), "track", "--scenario", "mitdb119-bigeminy",
+                                                     "--duration", "40", "--json", "-"] + env_config)
+    if j is not None:
+        s = j["rows"][-1].get("safety_monitor", {})
+        check("bench track mitdb119-bigeminy", s.get("feedback_only_s", 0) > 5 and
+              25.3 < s.get("first_feedback_only_s", 0) < 25.3 + 0.9, f"{s}")
+    # A record that is not there is an error naming the file.
+    r = run([b("beatsync-bench"), "track", "--scenario", "mitdb119-bigeminy", "--set", "arrhythmia.record=nowhere/999",
+             "--duration", "8"] + env_config, timeout=60)
+    check("scenario with a missing record", r.returncode == 2 and "nowhere/999.atr" in r.stderr,
+          f"exit {r.returncode}: {r.stderr.strip()[-300:]}")
 
     # scripts/main.sh passes --scenario bowthorpe2016-us --duration 30 before the user's options.
     r = run([b("beatsync-live"), "--scenario", "bowthorpe2016-us", "--duration", "30", "--scenario", "no-such-scenario",

@@ -40,6 +40,7 @@ struct SafetyMonitorConfig {
   // prediction horizon (200 ms with LQ-MPC) and the surgeon's last offset. Below the robot's
   // own 50 ms watchdog, which still retracts on a silent command stream by itself.
   double ride_through_s = 0.04;
+  int resume_beats = 2;  // after a retraction, QRS seen with every input healthy before following again
   double publish_rate_hz = 10.0;  // safety/mode and heart/state, besides every change
   safety::CardiacStateConfig cardiac;  // the cardiac state machine on the ECG waves
   safety::LimitsConfig limits;         // the limits checked on every sample
@@ -68,6 +69,9 @@ struct SafetyMonitorConfig {
             "unlatched: every stream clean this long before tracking resumes, s", config::InRange(0.0, 600.0));
     s.Field("ride_through_s", &SafetyMonitorConfig::ride_through_s,
             "a missed deadline retracts once the stream is this long silent (0: at once), s", config::InRange(0.0, 1.0));
+    s.Field("resume_beats", &SafetyMonitorConfig::resume_beats,
+            "after a retraction, QRS seen with every input healthy again before following (0: none)",
+            config::IntInRange(0, 100));
     s.Field("publish_rate_hz", &SafetyMonitorConfig::publish_rate_hz, "periodic publication rate, Hz",
             config::InRange(4.0, 1000.0));
     s.Group("cardiac", &SafetyMonitorConfig::cardiac, "the cardiac state machine (paper 002 Fig. 8) on the ECG waves");
@@ -94,7 +98,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   dds::Writer<idl::HeartStatePubSubType> heart_writer(*participant, topics::kHeartState, clock, {node.name, "", {}});
   std::mutex mutex;
   safety::ModeArbiter arbiter(cfg.watch, {.latch = cfg.latch, .recovery_s = cfg.recovery_s, .ride_through_s = cfg.ride_through_s},
-                              cfg.cardiac, cfg.limits);
+                              cfg.cardiac, cfg.limits, cfg.resume_beats);
   safety::StreamWatch& watch = arbiter.streams();
   safety::CardiacStateMachine& cardiac = arbiter.cardiac();
   safety::Limits& limits = arbiter.limits();

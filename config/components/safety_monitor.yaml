@@ -5,6 +5,7 @@ require_valid: [motion/predicted]  # watched topics whose samples must also be v
 latch: false  # a fault keeps RETRACT until restart
 recovery_s: 1.0  # unlatched: every stream clean this long before tracking resumes, s
 ride_through_s: 0.04  # a missed deadline retracts once the stream is this long silent (0: at once), s
+resume_beats: 2  # after a retraction, QRS seen with every input healthy again before following (0: none)
 publish_rate_hz: 10.0  # periodic publication rate, Hz
 cardiac:  # the cardiac state machine (paper 002 Fig. 8) on the ECG waves
   isovolumic_contraction_s: 0.05  # A -> B this long after the R wave without an aortic-valve sensor, s
@@ -30,4 +31,5 @@ limits:  # the limits checked on every sample received
   max_tracking_error_m: 0.01  # |tool - (POI + surgeon offset)| above this while tracking is a fault, m
   tracking_error_after_s: 5.0  # the tracking-error bound applies once tracking has lasted this long, s
   max_current_a: 3.05  # |command current| above this is a fault, A
-  max_slew_a_per_s: 1000.0  # command change faster than this is a fault, A/s
+  max_slew_a_per_s: 0.0  # command change faster than this is a fault, A/s (0: off; the laws here step rail to rail in a period)
+  min_slew_interval_s: 0.01  # the slew is measured over at least this (the control period), s

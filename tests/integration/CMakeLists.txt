@@ -1,10 +1,10 @@
 beatsync_add_test(dds_integration_tests
-  SOURCES dds_profile_test.cpp ping_test.cpp launcher_test.cpp replay_test.cpp ecg_test.cpp
+  SOURCES dds_profile_test.cpp ping_test.cpp launcher_test.cpp replay_test.cpp ecg_test.cpp safety_monitor_test.cpp
   DEPS beatsync_dds beatsync_idl beatsync_recorder
   LABELS integration)
 # The process tests run the node programs.
 add_dependencies(dds_integration_tests beatsync-ping beatsync-launch beatsync-recorder beatsync-replay
-  beatsync-ecg-source beatsync-ecg-detector)
+  beatsync-ecg-source beatsync-ecg-detector beatsync-safety-monitor)
 
 # The whole system live for 10 s (beatsync-live), alone on the machine.
 beatsync_add_test(live_integration_tests SOURCES live_test.cpp DEPS beatsync_common nlohmann_json::nlohmann_json

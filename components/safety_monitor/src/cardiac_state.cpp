@@ -120,6 +120,7 @@ void CardiacStateMachine::OnQrs(const EcgWaveEvent& w) {
   if (!w.revises_previous && beat_->last_r >= 0 && w.wave_time_s <= beat_->last_r) return;
   beat_.BeforeQrs(w.revises_previous);  // a revision restores the state from before the QRS it replaces
   Beat& b = *beat_;
+  ++b.beats;
   const double now = w.detected_s;
   aortic_opens_ = aortic_closes_ = mitral_opens_ = -1;
   if (b.last_r < 0) {  // the first beat: nothing to compare

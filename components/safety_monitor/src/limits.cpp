@@ -1,5 +1,6 @@
 #include "beatsync/safety_monitor/limits.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -32,8 +33,11 @@ void LimitsConfig::Describe(config::Schema<LimitsConfig>& s) {
           "the tracking-error bound applies once tracking has lasted this long, s", config::InRange(0.0, 600.0));
   s.Field("max_current_a", &LimitsConfig::max_current_a, "|command current| above this is a fault, A",
           config::InRange(0.0, 1000.0));
-  s.Field("max_slew_a_per_s", &LimitsConfig::max_slew_a_per_s, "command change faster than this is a fault, A/s",
+  s.Field("max_slew_a_per_s", &LimitsConfig::max_slew_a_per_s,
+          "command change faster than this is a fault, A/s (0: off; the laws here step rail to rail in a period)",
           config::InRange(0.0, 1e9));
+  s.Field("min_slew_interval_s", &LimitsConfig::min_slew_interval_s,
+          "the slew is measured over at least this (the control period), s", config::InRange(1e-4, 1.0));
 }
 
 std::optional<LimitViolation> Limits::OnSample(const std::string& topic, const std::string& writer, double now_s,
@@ -105,8 +109,9 @@ std::optional<LimitViolation> Limits::OnCommand(const std::string& writer, doubl
     return fault(LimitFault::kCommandMagnitude);
   }
   auto it = last_command_.find(writer);
-  if (it != last_command_.end() && stamp_s > it->second.stamp_s) {
-    const double slew = std::fabs(current_a - it->second.current_a) / (stamp_s - it->second.stamp_s);
+  if (config_.max_slew_a_per_s > 0 && it != last_command_.end() && stamp_s > it->second.stamp_s) {
+    const double slew = std::fabs(current_a - it->second.current_a) /
+                        std::max(stamp_s - it->second.stamp_s, config_.min_slew_interval_s);
     if (slew > config_.max_slew_a_per_s) {
       std::snprintf(why, sizeof why, "%.3f -> %.3f A in %.1f ms from '%s': %.0f A/s (limit %.0f A/s)", it->second.current_a,
                     current_a, (stamp_s - it->second.stamp_s) * 1e3, writer.c_str(), slew, config_.max_slew_a_per_s);

@@ -5,12 +5,13 @@
 namespace beatsync::safety {
 
 ModeArbiter::ModeArbiter(std::vector<std::string> topics, const StreamWatchOptions& streams,
-                         const CardiacStateConfig& cardiac, const LimitsConfig& limits)
+                         const CardiacStateConfig& cardiac, const LimitsConfig& limits, int resume_beats)
     : streams_(std::move(topics), streams),
       cardiac_(cardiac),
       limits_(limits),
       recovery_s_(streams.recovery_s),
-      latch_(streams.latch) {
+      latch_(streams.latch),
+      resume_beats_(resume_beats) {
   Decide(0.0);
 }
 
@@ -43,6 +44,25 @@ const Decision& ModeArbiter::Decide(double now_s) {
   } else {
     decision_ = streams_.decision();
   }
+  const bool follows = decision_.mode == Mode::kTracking || decision_.mode == Mode::kFeedbackOnly;
+  if (!follows) {
+    if (ever_followed_) retracted_after_tracking_ = true;
+    healthy_at_beat_.reset();
+  } else if (retracted_after_tracking_ && cardiac_.beats() == 0) {
+    retracted_after_tracking_ = false;  // no ECG at this site: no beats to wait for
+  } else if (retracted_after_tracking_) {
+    if (!healthy_at_beat_) healthy_at_beat_ = cardiac_.beats();
+    const std::int64_t seen = cardiac_.beats() - *healthy_at_beat_;
+    if (seen < resume_beats_) {
+      char what[96];
+      std::snprintf(what, sizeof what, "recovering: every input healthy; %lld of %d beats seen since",
+                    static_cast<long long>(seen), resume_beats_);
+      decision_ = {Mode::kRetract, what, "ecg/wave"};
+    } else {
+      retracted_after_tracking_ = false;
+    }
+  }
+  if (decision_.mode == Mode::kTracking || decision_.mode == Mode::kFeedbackOnly) ever_followed_ = true;
   limits_.SetTracking(decision_.mode == Mode::kTracking, now_s);
   return decision_;
 }

@@ -210,22 +210,32 @@ TEST(Limits, TheTrackingErrorBoundAppliesWhileTrackingAfterTheApproach) {
 }
 
 TEST(Limits, TheCommandsMagnitudeAndSlew) {
-  Limits l;  // 3.05 A, 1000 A/s
-  EXPECT_FALSE(l.OnCommand("controller", 1.0, 1.00, 3.0));
-  EXPECT_FALSE(l.OnCommand("controller", 1.01, 1.01, -3.0)) << "a full swing in a period: 600 A/s";
-  auto v = l.OnCommand("controller", 1.02, 1.02, -3.1);
-  ASSERT_TRUE(v);
-  EXPECT_EQ(v->fault, LimitFault::kCommandMagnitude);
-  EXPECT_EQ(v->topic, "robot/command");
-  v = l.OnCommand("controller", 1.021, 1.021, 0.0);  // 3.1 A in 1 ms
+  {
+    Limits l;  // 3.05 A; slew off
+    EXPECT_FALSE(l.OnCommand("controller", 1.0, 1.00, 3.0));
+    EXPECT_FALSE(l.OnCommand("controller", 1.01, 1.01, -3.0)) << "a full swing in a period";
+    auto v = l.OnCommand("controller", 1.02, 1.02, -3.1);
+    ASSERT_TRUE(v);
+    EXPECT_EQ(v->fault, LimitFault::kCommandMagnitude);
+    EXPECT_EQ(v->topic, "robot/command");
+    EXPECT_NE(v->reason.find("-3.100 A from 'controller' (limit 3.050 A)"), std::string::npos) << v->reason;
+  }
+  LimitsConfig c;
+  c.max_slew_a_per_s = 200;  // a smooth law's bound
+  Limits l(c);
+  EXPECT_FALSE(l.OnCommand("controller", 1.0, 1.00, 0.0));
+  EXPECT_FALSE(l.OnCommand("controller", 1.01, 1.01, 1.9)) << "190 A/s";
+  auto v = l.OnCommand("controller", 1.02, 1.02, -0.2);  // 2.1 A in 10 ms
   ASSERT_TRUE(v);
   EXPECT_EQ(v->fault, LimitFault::kCommandSlew);
+  // Two commands 1 ms apart (bunched after a host stall) are one control step: 1.5 A over 10 ms.
+  EXPECT_FALSE(l.OnCommand("controller", 1.021, 1.021, 1.3));
   // Each writer's slew is its own: the standby's first command is no jump.
-  EXPECT_FALSE(l.OnCommand("controller-backup", 1.022, 1.022, 2.0));
+  EXPECT_FALSE(l.OnCommand("controller-backup", 1.022, 1.022, -2.0));
 }
 
 TEST(ModeArbiter, EstopLatchesRetractRecoversAndIrregularityIsFeedbackOnly) {
-  ModeArbiter a({"robot/state"}, {.latch = false, .recovery_s = 0.5}, {}, {});
+  ModeArbiter a({"robot/state"}, {.latch = false, .recovery_s = 0.5}, {}, {}, /*resume_beats=*/0);
   a.streams().OnSample("robot/state", 0.0);
   EXPECT_EQ(a.Decide(0.0).mode, Mode::kTracking);
   // A limit fault: RETRACT at once, TRACKING again after the recovery time.
@@ -260,6 +270,31 @@ TEST(ModeArbiter, EstopLatchesRetractRecoversAndIrregularityIsFeedbackOnly) {
   a.streams().OnSample("robot/state", r + 10);
   EXPECT_EQ(a.Decide(r + 100).mode, Mode::kEstop);
   EXPECT_EQ(a.violations(), 2);
+}
+
+TEST(ModeArbiter, AfterARetractionTrackingWaitsForBeatsWithEveryInputHealthy) {
+  ModeArbiter a({"robot/state"}, {.latch = false, .recovery_s = 0.5}, {}, {}, /*resume_beats=*/2);
+  auto qrs = [&](double t) {
+    EcgWaveEvent w;
+    w.wave_time_s = t;
+    w.detected_s = t + 0.09;
+    a.cardiac().OnWave(w);
+  };
+  a.streams().OnSample("robot/state", 0.0);
+  EXPECT_EQ(a.Decide(0.0).mode, Mode::kTracking) << "the first start needs no beats";
+  for (int i = 0; i < 10; ++i) qrs(0.8 * i);
+  a.streams().OnFault("robot/state", StreamFault::kLivelinessLost, 8.0);
+  EXPECT_EQ(a.Decide(8.0).mode, Mode::kRetract);
+  a.streams().OnSample("robot/state", 8.1);
+  qrs(8.0);  // a beat before the streams are clean again does not count
+  a.streams().OnSample("robot/state", 8.7);
+  EXPECT_EQ(a.Decide(8.7).mode, Mode::kRetract);
+  EXPECT_NE(a.decision().reason.find("recovering: every input healthy; 0 of 2 beats"), std::string::npos)
+      << a.decision().reason;
+  qrs(8.8);
+  EXPECT_EQ(a.Decide(8.9).mode, Mode::kRetract);
+  qrs(9.6);
+  EXPECT_EQ(a.Decide(9.7).mode, Mode::kTracking) << a.decision().reason;
 }
 
 }  // namespace

@@ -99,6 +99,7 @@ class CardiacStateMachine {
   double irregular_since_s() const { return beat_->irregular_since_s; }
   int regular_beats() const { return beat_->regular_run; }  // in a row, toward leaving F
   std::int64_t entries_into_f() const { return beat_->entries; }
+  std::int64_t beats() const { return beat_->beats; }  // QRS taken (a revised one counts once)
   double rr_s() const { return beat_->rr_s; }
   double median_rr_s() const;
   double heart_rate_bpm() const { return beat_->rr_s > 0 ? 60.0 / beat_->rr_s : 0.0; }
@@ -120,6 +121,7 @@ class CardiacStateMachine {
     int settled_run = 0;   // regular beats in a row at any rate
     double rr_at_entry = 0;  // the median RR when F began
     std::int64_t entries = 0;
+    std::int64_t beats = 0;
     double missing_flagged_for = -1;  // the R wave after which a missing QRS was flagged
   };
   void OnQrs(const EcgWaveEvent& wave);

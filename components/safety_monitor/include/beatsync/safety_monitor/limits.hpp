@@ -7,8 +7,8 @@
 //     negative offset) is a tool-tissue violation;
 //   - the tracking error: |position - (POI + the surgeon's offset)| above max_tracking_error_m,
 //     checked while tracking with prediction once tracking_error_after_s has passed;
-//   - the command: |current| above max_current_a, or its change between two commands of one
-//     writer faster than max_slew_a_per_s.
+//   - the command: |current| above max_current_a, or (where set) its change between two
+//     commands of one writer faster than max_slew_a_per_s.
 // Each fault is named with its topic, the value and the limit, at the time of the sample that
 // broke it: the monitor changes the mode on that sample, inside one control period.
 #pragma once
@@ -42,7 +42,13 @@ struct LimitsConfig {
   double max_tracking_error_m = 0.01;   // |tool - (POI + offset)| above this, while tracking, m
   double tracking_error_after_s = 5.0;  // ... once tracking has lasted this long (the approach), s
   double max_current_a = 3.05;          // |command current| above this, A (the laws saturate at 3)
-  double max_slew_a_per_s = 1000.0;     // command change between two commands above this, A/s (full range in 6 ms)
+  // Command change between two commands of a writer, over their stamps' interval but at least
+  // min_slew_interval_s (commands bunched after a host stall are one control step each), above
+  // this, A/s. 0: off, the default: the laws here step rail to rail within a period (4.6 A in
+  // 10 ms in a 10-minute live run), so no bound below the magnitude bound's own 610 A/s holds
+  // them; set it for a law that should be smooth.
+  double max_slew_a_per_s = 0.0;
+  double min_slew_interval_s = 0.01;    // the control period
   static void Describe(config::Schema<LimitsConfig>& s);
 };
 

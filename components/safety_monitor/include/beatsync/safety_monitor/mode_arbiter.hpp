@@ -10,6 +10,10 @@
 //   FEEDBACK_ONLY  the cardiac state machine is in F (irregularity): the controllers track the
 //                  measured POI without prediction, until the machine's recovery beats.
 //   TRACKING       otherwise.
+// After a RETRACT that followed tracking, TRACKING (or FEEDBACK_ONLY) comes back only once every
+// input is healthy again and resume_beats QRS have come since: the loop re-engages on a beat it
+// has seen, not in the middle of one it missed (where no QRS has ever come, a site without
+// ECG, there is nothing to wait for).
 #pragma once
 
 #include <optional>
@@ -25,7 +29,7 @@ namespace beatsync::safety {
 class ModeArbiter {
  public:
   ModeArbiter(std::vector<std::string> topics, const StreamWatchOptions& streams, const CardiacStateConfig& cardiac,
-              const LimitsConfig& limits);
+              const LimitsConfig& limits, int resume_beats = 2);
 
   StreamWatch& streams() { return streams_; }
   CardiacStateMachine& cardiac() { return cardiac_; }
@@ -50,6 +54,10 @@ class ModeArbiter {
   std::optional<LimitViolation> last_violation_;
   Decision decision_;
   long violations_ = 0;
+  int resume_beats_;
+  bool retracted_after_tracking_ = false;
+  bool ever_followed_ = false;
+  std::optional<std::int64_t> healthy_at_beat_;  // the beat count when every input was healthy again
 };
 
 }  // namespace beatsync::safety
