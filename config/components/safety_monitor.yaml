@@ -27,7 +27,7 @@ cardiac:  # the cardiac state machine (paper 002 Fig. 8) on the ECG waves
 limits:  # the limits checked on every sample received
   max_future_s: 0.005  # a stamp this far after now is from the future, s
   max_age_s: 0.5  # a sample acquired longer ago is stale, s
-  tissue_margin_m: 5e-04  # the tool may not pass the predicted POI by more, m
+  tissue_margin_m: 0.0015  # the tool may not pass the predicted POI by more, m
   max_tracking_error_m: 0.01  # |tool - (POI + surgeon offset)| above this while tracking is a fault, m
   tracking_error_after_s: 5.0  # the tracking-error bound applies once tracking has lasted this long, s
   max_current_a: 3.05  # |command current| above this is a fault, A

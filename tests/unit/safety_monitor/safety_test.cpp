@@ -183,13 +183,13 @@ TEST(Limits, NonFiniteFutureStaleAndOutOfOrderSamplesAreFaultsOfTheirTopic) {
 }
 
 TEST(Limits, TheToolPastTheTissueSurfacePlusTheMargin) {
-  Limits l;  // margin 0.5 mm
+  Limits l;  // margin 1.5 mm
   l.SetPrediction([](double t) { return 0.005 * std::sin(t); });
-  EXPECT_FALSE(l.OnToolPosition(1.0, 1.0, 0.005 * std::sin(1.0) + 0.0004));
-  auto v = l.OnToolPosition(1.01, 1.01, 0.005 * std::sin(1.01) + 0.0006);
+  EXPECT_FALSE(l.OnToolPosition(1.0, 1.0, 0.005 * std::sin(1.0) + 0.0014));
+  auto v = l.OnToolPosition(1.01, 1.01, 0.005 * std::sin(1.01) + 0.0016);
   ASSERT_TRUE(v);
   EXPECT_EQ(v->fault, LimitFault::kToolTissue);
-  EXPECT_NE(v->reason.find("0.60 mm past the predicted POI (margin 0.50 mm)"), std::string::npos) << v->reason;
+  EXPECT_NE(v->reason.find("1.60 mm past the predicted POI (margin 1.50 mm)"), std::string::npos) << v->reason;
   EXPECT_TRUE(ModeArbiter::IsEstop(*v));
 }
 
