@@ -9,6 +9,7 @@ against the simulator's truth) from the gap's start to 0.5 s after it, beside th
 run's unperturbed stretches.
 
   scripts/gap_sweep.py --node beatsync-motion-predictor --gaps 20 30 50 80 120 200 --out runs/gaps
+  scripts/gap_sweep.py --monitor-set ride_through_s=0.3 ...   # the far side: what riding through would do
 """
 import argparse
 import json
@@ -33,12 +34,27 @@ def main():
     ap.add_argument("--first", type=float, default=10.0, help="seconds after the run starts to the first gap")
     ap.add_argument("--out", default="runs/gaps", help="output folder (recording, report)")
     ap.add_argument("--json", help="write the table as JSON here")
+    ap.add_argument("--monitor-set", action="append", default=[],
+                    help="a safety-monitor parameter for this run, key=value (repeatable), e.g. ride_through_s=0.3")
     args = ap.parse_args()
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    os.makedirs(args.out, exist_ok=True)
+    manifest = os.path.join(root, "deploy/manifests/single-host.yaml")
+    if args.monitor_set:
+        # The manifest with the monitor's arguments extended (the line "args: []" after its executable).
+        text = open(manifest).read()
+        anchor = "    executable: beatsync-safety-monitor\n    args: []"
+        if anchor not in text:
+            sys.exit(f"gap_sweep: {manifest}: no '{anchor.strip()}' to extend with --monitor-set")
+        extra = ", ".join(f'--set, "{kv}"' for kv in args.monitor_set)
+        text = text.replace(anchor, f"    executable: beatsync-safety-monitor\n    args: [{extra}]")
+        manifest = os.path.join(args.out, "manifest.yaml")
+        with open(manifest, "w") as f:
+            f.write(text)
     duration = args.first + args.spacing * len(args.gaps) + 3
     env = dict(os.environ, BEATSYNC_CONFIG_DIR=os.path.join(root, "config"))
     live = subprocess.Popen([os.path.join(root, "build/bin/beatsync-live"), "--scenario", "bowthorpe2016-us",
-                             "--duration", str(duration), "--output-dir", args.out, "--json", os.path.join(args.out, "summary.json")],
+                             "--duration", str(duration), "--manifest", manifest, "--output-dir", args.out, "--json", os.path.join(args.out, "summary.json")],
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     # The run's clock starts when the simulator does: wait for the node, then for the first gap.
     deadline = time.monotonic() + 30

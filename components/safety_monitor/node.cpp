@@ -40,6 +40,20 @@ struct SafetyMonitorConfig {
   // prediction horizon (200 ms with LQ-MPC) and the surgeon's last offset. Below the robot's
   // own 50 ms watchdog, which still retracts on a silent command stream by itself.
   double ride_through_s = 0.04;
+  // Longer lines where the loop holds what covers the gap (scripts/gap_sweep.py measured both
+  // sides: motion/predicted gaps up to 200 ms ridden through cost nothing against the 220 ms
+  // horizon); robot/state and robot/command keep 40 ms, below the robot's own 50 ms watchdog.
+  struct TopicRideThrough {
+    std::string topic;
+    double gap_s = 0.04;
+    static void Describe(config::Schema<TopicRideThrough>& s) {
+      s.Field("topic", &TopicRideThrough::topic, "a watched topic", config::NotEmpty());
+      s.Field("gap_s", &TopicRideThrough::gap_s, "its gaps up to this long are ridden through, s",
+              config::InRange(0.0, 1.0));
+    }
+  };
+  std::vector<TopicRideThrough> ride_through_topics = {
+      {topics::kMotionPredicted.name, 0.15}, {topics::kSurgeonCommand.name, 0.15}, {topics::kUsPoi.name, 0.15}};
   int resume_beats = 2;  // after a retraction, QRS seen with every input healthy before following again
   double publish_rate_hz = 10.0;  // safety/mode and heart/state, besides every change
   safety::CardiacStateConfig cardiac;  // the cardiac state machine on the ECG waves
@@ -69,6 +83,13 @@ struct SafetyMonitorConfig {
             "unlatched: every stream clean this long before tracking resumes, s", config::InRange(0.0, 600.0));
     s.Field("ride_through_s", &SafetyMonitorConfig::ride_through_s,
             "a missed deadline retracts once the stream is this long silent (0: at once), s", config::InRange(0.0, 1.0));
+    s.List("ride_through_topics", &SafetyMonitorConfig::ride_through_topics,
+           "per topic, the gap ridden through instead of ride_through_s");
+    s.Check("ride_through_topics", [](const SafetyMonitorConfig& c) -> std::string {
+      for (const auto& r : c.ride_through_topics)
+        if (std::find(c.watch.begin(), c.watch.end(), r.topic) == c.watch.end()) return "'" + r.topic + "' is not in watch";
+      return "";
+    });
     s.Field("resume_beats", &SafetyMonitorConfig::resume_beats,
             "after a retraction, QRS seen with every input healthy again before following (0: none)",
             config::IntInRange(0, 100));
@@ -99,6 +120,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   std::mutex mutex;
   safety::ModeArbiter arbiter(cfg.watch, {.latch = cfg.latch, .recovery_s = cfg.recovery_s, .ride_through_s = cfg.ride_through_s},
                               cfg.cardiac, cfg.limits, cfg.resume_beats);
+  for (const auto& r : cfg.ride_through_topics) arbiter.streams().SetRideThrough(r.topic, r.gap_s);
   safety::StreamWatch& watch = arbiter.streams();
   safety::CardiacStateMachine& cardiac = arbiter.cardiac();
   safety::Limits& limits = arbiter.limits();

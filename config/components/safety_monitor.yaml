@@ -5,6 +5,13 @@ require_valid: [motion/predicted]  # watched topics whose samples must also be v
 latch: false  # a fault keeps RETRACT until restart
 recovery_s: 1.0  # unlatched: every stream clean this long before tracking resumes, s
 ride_through_s: 0.04  # a missed deadline retracts once the stream is this long silent (0: at once), s
+ride_through_topics:  # per topic, the gap ridden through instead of ride_through_s
+  - topic: motion/predicted  # a watched topic
+    gap_s: 0.15  # its gaps up to this long are ridden through, s
+  - topic: surgeon/command  # a watched topic
+    gap_s: 0.15  # its gaps up to this long are ridden through, s
+  - topic: us/poi  # a watched topic
+    gap_s: 0.15  # its gaps up to this long are ridden through, s
 resume_beats: 2  # after a retraction, QRS seen with every input healthy again before following (0: none)
 publish_rate_hz: 10.0  # periodic publication rate, Hz
 cardiac:  # the cardiac state machine (paper 002 Fig. 8) on the ECG waves

@@ -63,7 +63,7 @@ void StreamWatch::OnSample(const std::string& topic, double t_s, bool valid) {
 void StreamWatch::Tick(double t_s) {
   // A gap that outlasted the ride-through time is the missed deadline it began as.
   for (auto& [topic, s] : streams_)
-    if (s.gap_open && t_s - s.last_sample_t > options_.ride_through_s) {
+    if (s.gap_open && t_s - s.last_sample_t > RideThrough(topic)) {
       s.gap_open = false;
       s.fault = StreamFault::kDeadlineMissed;
       s.fault_t = t_s;
@@ -75,7 +75,7 @@ void StreamWatch::OnFault(const std::string& topic, StreamFault fault, double t_
   auto it = streams_.find(topic);
   if (it == streams_.end() || !it->second.started) return;  // a stream that never started is "waiting"
   Stream& s = it->second;
-  if (fault == StreamFault::kDeadlineMissed && s.fault == StreamFault::kNone && options_.ride_through_s > 0) {
+  if (fault == StreamFault::kDeadlineMissed && s.fault == StreamFault::kNone && RideThrough(topic) > 0) {
     s.gap_open = true;
     Tick(t_s);  // a fault only if the gap is already longer than the ride-through time
     return;

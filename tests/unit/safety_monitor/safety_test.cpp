@@ -152,6 +152,34 @@ TEST(StreamWatch, WithoutARideThroughTimeAMissedDeadlineRetractsAtOnce) {
   EXPECT_EQ(w.decision().mode, Mode::kRetract);
 }
 
+TEST(StreamWatch, APerTopicLineRidesThroughLongerGapsWhereTheLoopHoldsWhatCoversThem) {
+  StreamWatch w({"motion/predicted", "robot/state"}, {.latch = false, .recovery_s = 1.0, .ride_through_s = 0.04});
+  w.SetRideThrough("motion/predicted", 0.15);
+  w.OnSample("motion/predicted", 0.0);
+  w.OnSample("robot/state", 0.0);
+  for (double t = 0.01; t < 1.0; t += 0.01) w.OnSample("robot/state", t);
+  w.OnSample("motion/predicted", 1.0);
+  w.OnFault("motion/predicted", StreamFault::kDeadlineMissed, 1.02);  // silent since 1.0
+  w.OnSample("robot/state", 1.1);
+  w.Tick(1.14);
+  EXPECT_EQ(w.decision().mode, Mode::kTracking) << "140 ms: inside the 150 ms line";
+  w.OnSample("motion/predicted", 1.14);
+  EXPECT_EQ(w.ridden_through(), 1);
+  w.OnFault("motion/predicted", StreamFault::kDeadlineMissed, 1.16);
+  w.Tick(1.30);
+  EXPECT_EQ(w.decision().mode, Mode::kRetract) << "160 ms: past it";
+  // robot/state keeps the 40 ms line.
+  StreamWatch v({"motion/predicted", "robot/state"}, {.latch = false, .recovery_s = 1.0, .ride_through_s = 0.04});
+  v.SetRideThrough("motion/predicted", 0.15);
+  v.OnSample("motion/predicted", 0.0);
+  v.OnSample("robot/state", 0.0);
+  v.OnFault("robot/state", StreamFault::kDeadlineMissed, 0.02);
+  v.OnSample("motion/predicted", 0.03);
+  v.Tick(0.05);
+  EXPECT_EQ(v.decision().mode, Mode::kRetract);
+  EXPECT_EQ(v.decision().trigger, "robot/state");
+}
+
 // ---- Limits: each on a hand-made stream, faulting on the sample that breaks it ----------------
 
 TEST(Limits, NonFiniteFutureStaleAndOutOfOrderSamplesAreFaultsOfTheirTopic) {

@@ -39,6 +39,13 @@ struct StreamWatchOptions {
 class StreamWatch {
  public:
   StreamWatch(std::vector<std::string> topics, StreamWatchOptions options);
+  // Per topic, another line than ride_through_s: the controllers cover a gap in
+  // motion/predicted from the horizon they hold, one in surgeon/command from its last offset.
+  void SetRideThrough(const std::string& topic, double gap_s) { ride_through_by_topic_[topic] = gap_s; }
+  double RideThrough(const std::string& topic) const {
+    auto it = ride_through_by_topic_.find(topic);
+    return it != ride_through_by_topic_.end() ? it->second : options_.ride_through_s;
+  }
   // Time passes (s): a recovery may complete.
   void Tick(double t_s);
   // A sample arrived on topic at time t (s). One that says it is not valid (a prediction made
@@ -75,6 +82,7 @@ class StreamWatch {
   bool tracked_ = false;
   std::optional<Decision> latched_;
   int ridden_through_ = 0;
+  std::map<std::string, double> ride_through_by_topic_;
   std::string last_ride_;  // the last gap ridden through, for the TRACKING reason
 };
 
