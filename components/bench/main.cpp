@@ -173,14 +173,15 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
   }
   std::fprintf(out, "(%.2f s wall for %.0f s simulated)\n", r.elapsed_s, r.duration_s);
   if (!r.rows.empty() && r.rows.front().safety_monitor) {
-    std::fprintf(out, "\nThe safety monitor's cardiac state machine on the detected waves: FEEDBACK_ONLY (prediction off, "
-                      "the last measured POI held) while it is in F\n");
-    std::fprintf(out, "%-*s | %8s %7s %8s | %9s %9s %9s | %9s\n", width, "method", "FO s", "entries", "first s",
-                 "MAE TRK", "MAE FO", "peak FO", "past mm");
+    std::fprintf(out, "\nThe safety monitor's cardiac state machine on the detected waves: FEEDBACK_ONLY (prediction off: "
+                      "the surgeon's offset from the POI's nearest approach in 2 s, held) while it is in F\n");
+    std::fprintf(out, "%-*s | %8s %7s %8s | %9s %9s %9s | %9s %9s\n", width, "method", "FO s", "entries", "first s",
+                 "MAE TRK", "MAE FO", "peak FO", "past mm", "in FO");
     for (const auto& row : r.rows)
-      std::fprintf(out, "%-*s | %8.1f %7ld %8.2f | %9.3f %9.3f %9.3f | %9.3f\n", width, row.method.c_str(),
+      std::fprintf(out, "%-*s | %8.1f %7ld %8.2f | %9.3f %9.3f %9.3f | %9.3f %9.3f\n", width, row.method.c_str(),
                    row.feedback_only_s, row.feedback_only_entries, row.first_feedback_only_s, row.error_tracking.mae,
-                   row.error_feedback_only.mae, row.error_feedback_only.peak, row.max_past_tissue_mm);
+                   row.error_feedback_only.mae, row.error_feedback_only.peak, row.max_past_tissue_mm,
+                   row.max_past_feedback_only_mm);
     std::fprintf(out, "(past mm: the furthest the tool came past the POI, tool - POI; above 0 is beyond the tissue surface)\n");
   }
   nlohmann::json j = {{"scenario", r.scenario}, {"seed", r.seed}, {"duration_s", r.duration_s},
@@ -200,6 +201,7 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
       jr["safety_monitor"] = {{"feedback_only_s", row.feedback_only_s},
                               {"feedback_only_entries", row.feedback_only_entries},
                               {"first_feedback_only_s", row.first_feedback_only_s},
+                              {"max_past_tissue_feedback_only_mm", row.max_past_feedback_only_mm},
                               {"tracking", MetricsJson(row.error_tracking)},
                               {"feedback_only", MetricsJson(row.error_feedback_only)}};
     if (row.paper)

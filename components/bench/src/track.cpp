@@ -132,6 +132,7 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
       (feedback_only ? errors_fo : errors_tracking).push_back(error);
       max_past = std::max(max_past, tool_mm - poi_mm);
       if (feedback_only) {
+        row.max_past_feedback_only_mm = std::max(row.max_past_feedback_only_mm, tool_mm - poi_mm);
         row.feedback_only_s += dt;
         if (!was_fo) ++row.feedback_only_entries;
         if (row.first_feedback_only_s < 0) row.first_feedback_only_s = t;
