@@ -86,8 +86,12 @@ struct SafetyMonitorConfig {
     s.List("ride_through_topics", &SafetyMonitorConfig::ride_through_topics,
            "per topic, the gap ridden through instead of ride_through_s");
     s.Check("ride_through_topics", [](const SafetyMonitorConfig& c) -> std::string {
+      // A line for a topic not watched is unused (watch may be narrowed without it); one for
+      // a topic the system does not have is a mistake.
+      std::vector<std::string> all;
+      topics::ForEachTopic([&](const auto& topic) { all.emplace_back(topic.name); });
       for (const auto& r : c.ride_through_topics)
-        if (std::find(c.watch.begin(), c.watch.end(), r.topic) == c.watch.end()) return "'" + r.topic + "' is not in watch";
+        if (std::find(all.begin(), all.end(), r.topic) == all.end()) return "'" + r.topic + "' is not a topic of the system";
       return "";
     });
     s.Field("resume_beats", &SafetyMonitorConfig::resume_beats,

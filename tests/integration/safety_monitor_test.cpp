@@ -20,7 +20,9 @@ namespace {
 using namespace std::chrono_literals;
 using testing::NodeProcess;
 
-constexpr int kDomain = 156;
+// Each test its own domain: ctest runs them side by side.
+constexpr int kDomainEstop = 156;
+constexpr int kDomainStale = 157;
 
 struct ModeLog {
   std::mutex mutex;
@@ -41,16 +43,16 @@ struct ModeLog {
 
 class SafetyMonitorOverDds : public ::testing::Test {
  protected:
-  void SetUp() override {
+  void Start(int domain) {
     monitor_ = std::make_unique<NodeProcess>(
         "beatsync-safety-monitor",
         std::vector<std::string>{"--set", "require_valid=[]", "--set", "watch=[robot/state]", "--set", "recovery_s=0.3"},
-        std::vector<std::pair<std::string, std::string>>{{"BEATSYNC_DOMAIN", std::to_string(kDomain)},
+        std::vector<std::pair<std::string, std::string>>{{"BEATSYNC_DOMAIN", std::to_string(domain)},
                                                          {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
     dds::ParticipantOptions o;
     o.profiles_dir = testing::ConfigDir() + "/dds";
     o.profile = "single_host";
-    o.domain = kDomain;
+    o.domain = domain;
     o.name = "safety-test";
     participant_ = dds::Participant::Create(o);
     dds::ReaderOptions<idl::SafetyModePubSubType> ro;
@@ -107,6 +109,7 @@ class SafetyMonitorOverDds : public ::testing::Test {
 };
 
 TEST_F(SafetyMonitorOverDds, ANonFinitePositionIsAnEstopThatStays) {
+  Start(kDomainEstop);
   ASSERT_TRUE(StreamUntil(idl::MODE_TRACKING, 0, 15s)) << monitor_->AllOutput();
   const std::size_t before = log_.size();
   const std::int64_t sent = Publish(std::nan(""));
@@ -132,6 +135,7 @@ TEST_F(SafetyMonitorOverDds, ANonFinitePositionIsAnEstopThatStays) {
 }
 
 TEST_F(SafetyMonitorOverDds, AStaleSampleRetractsAndTheStreamRecovers) {
+  Start(kDomainStale);
   ASSERT_TRUE(StreamUntil(idl::MODE_TRACKING, 0, 15s)) << monitor_->AllOutput();
   const std::size_t before = log_.size();
   Publish(-0.01, 2.0);  // acquired 2 s ago
