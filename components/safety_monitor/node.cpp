@@ -19,9 +19,9 @@
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/idl/convert.hpp"
-#include "beatsync/controller/prediction.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "beatsync/safety_monitor/mode_arbiter.hpp"
+#include "sample_limits.hpp"
 
 namespace beatsync {
 namespace {
@@ -164,47 +164,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     heart_writer.Write(h);
   };
 
-  // The limits on one sample: its header and values, then what the loop's own values say.
-  std::optional<control::PredictionHorizon> horizon;
-  std::int64_t horizon_t0_ns = 0;
-  limits.SetPrediction([&](double t_s) { return horizon->At(NsToSeconds(run.ToSystemNs(t_s) - horizon_t0_ns)); });
-  auto CheckSample = [&](const auto& s, const std::string& topic, double now) -> std::optional<safety::LimitViolation> {
-    using Sample = std::decay_t<decltype(s)>;
-    const auto& h = s.header();
-    auto check = [&](double stamp_s, std::initializer_list<double> values) {
-      return limits.OnSample(topic, h.source_id(), now, stamp_s, h.seq(), values);
-    };
-    const double stamp = run.ToSeconds(h.stamp_acquired_ns());
-    if constexpr (std::is_same_v<Sample, idl::RobotState>) {
-      if (auto v = check(stamp, {s.position_m(), s.velocity_m_s(), s.current_a(), s.command_current_a()})) return v;
-      return horizon ? limits.OnToolPosition(now, stamp, s.position_m()) : std::nullopt;
-    } else if constexpr (std::is_same_v<Sample, idl::RobotCommand>) {
-      if (auto v = check(stamp, {s.current_a(), s.reference_m()})) return v;
-      return limits.OnCommand(h.source_id(), now, stamp, s.current_a());
-    } else if constexpr (std::is_same_v<Sample, idl::PredictedMotion>) {
-      for (double x : s.poi_m())
-        if (!std::isfinite(x)) return check(stamp, {x});
-      if (auto v = check(stamp, {s.dt_s()})) return v;
-      if (s.valid() && !s.poi_m().empty() && s.dt_s() > 0) {
-        horizon = control::PredictionHorizon{s.dt_s(), s.poi_m()};
-        horizon_t0_ns = s.t0_ns();
-      }
-      return std::nullopt;
-    } else if constexpr (std::is_same_v<Sample, idl::SurgeonCommand>) {
-      if (auto v = check(stamp, {s.offset_m(), s.offset_velocity_m_s()})) return v;
-      limits.SetSurgeonOffset(s.offset_m());
-      return std::nullopt;
-    } else if constexpr (std::is_same_v<Sample, idl::PoiMeasurement>) {
-      return s.valid() ? check(stamp, {s.poi_position_m(), s.tool_poi_distance_m()}) : check(stamp, {});
-    } else if constexpr (std::is_same_v<Sample, idl::EcgWave>) {
-      // A wave is stamped with its own time, which the detector decides up to a second later:
-      // its decision time is the sample's acquisition.
-      return check(run.ToSeconds(s.detected_ns()), {s.rr_s(), s.amplitude()});
-    } else {
-      return check(stamp, {});
-    }
-  };
-
+  SampleLimits sample_limits(limits, run);
   std::vector<std::shared_ptr<void>> readers;
   const std::set<std::string> watched(cfg.watch.begin(), cfg.watch.end());
   topics::ForEachTopic([&](const auto& entry) {
@@ -219,7 +179,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     options.on_sample = [&, topic, watch_it, check_valid](const Sample& s, const dds::ReceiveInfo&) {
       std::lock_guard<std::mutex> lock(mutex);
       const double now = run.NowS();
-      if (auto v = CheckSample(s, topic, now)) arbiter.OnViolation(*v);
+      if (auto v = sample_limits.Check(s, topic, now)) arbiter.OnViolation(*v);
       if constexpr (std::is_same_v<Sample, idl::EcgWave>) {
         cardiac.Tick(now);
         cardiac.OnWave(idl::FromIdl(s, run));
