@@ -21,6 +21,13 @@ double Percentile(std::vector<double> values, double q) {
   return PercentileOfSorted(values, q);
 }
 
+double UpperMedian(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
 Summary Summarize(const std::vector<double>& values) {
   Summary s;
   s.count = values.size();

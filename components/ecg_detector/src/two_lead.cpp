@@ -1,5 +1,7 @@
 #include "beatsync/ecg_detector/two_lead.hpp"
 
+#include "beatsync/common/stats.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -115,8 +117,7 @@ double TwoLeadDetector::Rr() const {
   std::vector<double> rr;
   for (std::size_t i = t.size() > kRrIntervals + 1 ? t.size() - kRrIntervals - 1 : 0; i + 1 < t.size(); ++i)
     rr.push_back(t[i + 1] - t[i]);
-  std::nth_element(rr.begin(), rr.begin() + static_cast<long>(rr.size() / 2), rr.end());
-  return rr[rr.size() / 2];
+  return UpperMedian(std::move(rr));
 }
 
 void TwoLeadDetector::Report(const EcgWaveEvent& qrs, std::vector<EcgWaveEvent>* out) {
@@ -159,9 +160,7 @@ void TwoLeadDetector::Decide(double now, std::vector<EcgWaveEvent>* out) {
     // ... and it looks like the second lead's beats: of their size within size_ratio (a
     // noise burst or a T wave taken for a QRS rarely is).
     if (options_.size_ratio > 0 && !matched_amplitude_.empty()) {
-      std::vector<double> a(matched_amplitude_.begin(), matched_amplitude_.end());
-      std::nth_element(a.begin(), a.begin() + static_cast<long>(a.size() / 2), a.end());
-      const double typical = a[a.size() / 2];
+      const double typical = UpperMedian({matched_amplitude_.begin(), matched_amplitude_.end()});
       if (c.amplitude < typical / options_.size_ratio || c.amplitude > typical * options_.size_ratio) continue;
     }
     // In a gap: no beat reported within min_rr_fraction of the RR on either side.

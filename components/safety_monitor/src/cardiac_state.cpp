@@ -68,12 +68,6 @@ void CardiacStateConfig::Describe(config::Schema<CardiacStateConfig>& s) {
 
 CardiacStateMachine::CardiacStateMachine(const CardiacStateConfig& config) : config_(config) {}
 
-double CardiacStateMachine::Median(const std::deque<double>& v) const {
-  if (v.empty()) return 0;
-  std::vector<double> sorted(v.begin(), v.end());
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-  return sorted[sorted.size() / 2];
-}
 
 double CardiacStateMachine::median_rr_s() const { return Median(beat_->rr); }
 

@@ -7,6 +7,13 @@
 namespace beatsync {
 namespace {
 
+TEST(Stats, UpperMedianIsTheMiddleValueOrTheUpperOfTheTwo) {
+  EXPECT_DOUBLE_EQ(UpperMedian({}), 0.0);
+  EXPECT_DOUBLE_EQ(UpperMedian({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_DOUBLE_EQ(UpperMedian({4.0, 1.0, 3.0, 2.0}), 3.0);
+  EXPECT_DOUBLE_EQ(UpperMedian({0.8, 0.8, 0.5, 0.8, 1.1}), 0.8);
+}
+
 TEST(Stats, PercentileInterpolatesLinearly) {
   std::vector<double> v = {4, 1, 3, 2};  // sorted 1 2 3 4
   EXPECT_DOUBLE_EQ(Percentile(v, 0.0), 1.0);

@@ -21,6 +21,10 @@ struct Summary {
 // Linear-interpolated percentile (q in [0, 1]) of unsorted values; 0 for an empty set.
 double Percentile(std::vector<double> values, double q);
 
+// The element at size / 2 once sorted: the median of an odd count, the upper of the two middle
+// values of an even one (a value of the set, as the running RR medians want); 0 for an empty set.
+double UpperMedian(std::vector<double> values);
+
 Summary Summarize(const std::vector<double>& values);
 
 // Tracking-error metrics as the papers define them (paper 000 sec. V, paper 001 sec. IV).

@@ -35,6 +35,7 @@
 #include "beatsync/common/config.hpp"
 #include "beatsync/common/ecg_wave.hpp"
 #include "beatsync/common/qrs_revision.hpp"
+#include "beatsync/common/stats.hpp"
 
 namespace beatsync::safety {
 
@@ -126,7 +127,7 @@ class CardiacStateMachine {
   };
   void OnQrs(const EcgWaveEvent& wave);
   void EnterF(double now_s, Irregularity cause, const std::string& reason);
-  double Median(const std::deque<double>& v) const;
+  static double Median(const std::deque<double>& v) { return UpperMedian({v.begin(), v.end()}); }
 
   CardiacStateConfig config_;
   RevisableState<Beat> beat_;
