@@ -1,10 +1,10 @@
 // What the tool tracks in FEEDBACK_ONLY (the safety monitor's answer to an irregular rhythm,
 // paper 002: the feedforward, the prediction, off): the POI's nearest approach toward the tool
-// over the last window_s of measurements, held. Tracking the delayed measurement itself would
-// follow the heart 170 ms late and push the tool into the tissue by up to the motion's swing (on
-// the bench's record-119 scenario: 8.4 mm past it); holding the surgeon's offset from the
-// nearest the tissue came keeps the tool off the tissue through the irregular beats, at the cost
-// of not following them. The window slides, so slow drifts (breathing) are followed.
+// over the last window_s of measurements, held. Tracking the delayed measurement itself follows
+// the heart 170 ms late and pushes the tool into the tissue (on the bench's record-119 scenario
+// in FEEDBACK_ONLY: 5.6 mm past it with LQ-MPC); holding the surgeon's offset from the nearest
+// the tissue came keeps the tool off it (2.7 mm at the closest) through the irregular beats, at
+// the cost of not following them. The window slides, so slow drifts (breathing) are followed.
 // The tool approaches from below (tool - POI > 0 is past the tissue surface), so the nearest
 // approach is the window's minimum.
 #pragma once

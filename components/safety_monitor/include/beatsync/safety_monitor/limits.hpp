@@ -39,8 +39,8 @@ struct LimitsConfig {
   double max_future_s = 0.005;          // a stamp this far after now is from the future, s
   double max_age_s = 0.5;               // a sample acquired longer ago is stale, s (the POI's ~0.2 s delay fits)
   // The tool may not pass the predicted POI by more, m. The margin covers the prediction's own
-  // error: a prediction that moved 4 mm at once put the tool 1.06 mm past a POI it was 3 mm
-  // from in truth (a 10-minute live run, 0.5 mm margin: a false ESTOP).
+  // error: in a 10-minute live run with 0.5 mm the monitor saw the tool 1.06 mm past the
+  // predicted POI while it was 0.45 mm short of the true one (an ESTOP on a 1.5 mm prediction error).
   double tissue_margin_m = 0.0015;
   double max_tracking_error_m = 0.01;   // |tool - (POI + offset)| above this, while tracking, m
   double tracking_error_after_s = 5.0;  // ... once tracking has lasted this long (the approach), s
