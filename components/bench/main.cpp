@@ -105,6 +105,8 @@ std::string Fig(double v) {
   return buf;
 }
 
+bool HasFeedbackOnly(const TrackTrace& t) { return t.feedback_only.size() == t.t_s.size() && !t.t_s.empty(); }
+
 void WritePlots(const std::string& dir, const TrackReport& r, const std::vector<TrackTrace>& traces) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
@@ -117,11 +119,14 @@ void WritePlots(const std::string& dir, const TrackReport& r, const std::vector<
     std::ofstream out(csv);
     if (!out) throw InputError("cannot write '" + csv + "'");
     out << "# " << r.rows[i].method << " | " << r.scenario << " seed " << r.seed << "\n";
-    out << "t_s,surgeon_mm,distance_mm,error_mm,poi_mm,tool_mm,input\n";
+    out << "t_s,surgeon_mm,distance_mm,error_mm,poi_mm,tool_mm,input" << (HasFeedbackOnly(traces[i]) ? ",feedback_only" : "") << "\n";
     const TrackTrace& t = traces[i];
-    for (std::size_t k = 0; k < t.t_s.size(); ++k)
+    for (std::size_t k = 0; k < t.t_s.size(); ++k) {
       out << t.t_s[k] << ',' << t.surgeon_mm[k] << ',' << t.distance_mm[k] << ',' << t.error_mm[k] << ','
-          << t.poi_mm[k] << ',' << t.tool_mm[k] << ',' << t.input[k] << '\n';
+          << t.poi_mm[k] << ',' << t.tool_mm[k] << ',' << t.input[k];
+      if (HasFeedbackOnly(t)) out << ',' << (t.feedback_only[k] ? 1 : 0);
+      out << '\n';
+    }
     files.push_back(csv);
   }
   const std::string script = std::string(BEATSYNC_SOURCE_DIR) + "/scripts/plot_track.py";
@@ -175,13 +180,13 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
   if (!r.rows.empty() && r.rows.front().safety_monitor) {
     std::fprintf(out, "\nThe safety monitor's cardiac state machine on the detected waves: FEEDBACK_ONLY (prediction off: "
                       "the surgeon's offset from the POI's nearest approach in 2 s, held) while it is in F\n");
-    std::fprintf(out, "%-*s | %8s %7s %8s | %9s %9s %9s | %9s %9s\n", width, "method", "FO s", "entries", "first s",
-                 "MAE TRK", "MAE FO", "peak FO", "past mm", "in FO");
+    std::fprintf(out, "%-*s | %8s %7s %8s | %9s %9s %9s | %9s %8s %9s\n", width, "method", "FO s", "entries", "first s",
+                 "MAE TRK", "MAE FO", "peak FO", "past mm", "at s", "in FO");
     for (const auto& row : r.rows)
-      std::fprintf(out, "%-*s | %8.1f %7ld %8.2f | %9.3f %9.3f %9.3f | %9.3f %9.3f\n", width, row.method.c_str(),
+      std::fprintf(out, "%-*s | %8.1f %7ld %8.2f | %9.3f %9.3f %9.3f | %9.3f %8.2f %9.3f\n", width, row.method.c_str(),
                    row.feedback_only_s, row.feedback_only_entries, row.first_feedback_only_s, row.error_tracking.mae,
                    row.error_feedback_only.mae, row.error_feedback_only.peak, row.max_past_tissue_mm,
-                   row.max_past_feedback_only_mm);
+                   row.max_past_tissue_t_s, row.max_past_feedback_only_mm);
     std::fprintf(out, "(past mm: the furthest the tool came past the POI, tool - POI; above 0 is beyond the tissue surface)\n");
   }
   nlohmann::json j = {{"scenario", r.scenario}, {"seed", r.seed}, {"duration_s", r.duration_s},
@@ -197,6 +202,7 @@ int RunTrackCommand(const ScenarioArgs& args, const std::string& plot_dir, const
     jr["input_rms"] = row.input_rms;
     jr["saturated_steps"] = row.saturated_steps;
     jr["max_past_tissue_mm"] = row.max_past_tissue_mm;
+    jr["max_past_tissue_t_s"] = row.max_past_tissue_t_s;
     if (row.safety_monitor)
       jr["safety_monitor"] = {{"feedback_only_s", row.feedback_only_s},
                               {"feedback_only_entries", row.feedback_only_entries},

@@ -7,6 +7,10 @@ label: LQ-MPC, ECG-template
 description: ECG-locked beat template + receding-horizon LQ tracking, 20-period horizon
 estimator:
   kind: beat_template
+  beat_template:
+    # The image tracker's rare large errors (0.8 mm against a 0.1 mm sd, on the fast strokes)
+    # are left out of the fits unless the next frame confirms them (docs/results.md).
+    outlier_gate_sd: 4
 law:
   law: rhmpc
   rhmpc:

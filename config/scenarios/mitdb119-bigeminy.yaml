@@ -12,6 +12,9 @@ heart:
   rate_bpm: 69
   motion:
     peak_to_peak_mm: 10
+    # A beat relaxes at the pace of the RR before it; an early PVC cuts it short (not a motion
+    # stretched over each beat's own, future, RR).
+    diastole: paced
 breathing:
   rms_mm: 0
   amplitude_modulation: 0

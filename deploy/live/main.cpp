@@ -170,6 +170,7 @@ int Run(const LiveOptions& o) {
   }
   j["samples_lost"] = report.samples_lost;
   j["retracting_states"] = report.retracting_states;
+  j["tool_past_tissue"] = {{"max_mm", report.max_past_tissue_mm}, {"t_s", report.max_past_tissue_t_s}};
   j["deadline_misses_unexplained"] = report.deadline_misses_unexplained();
   j["safety_retractions"] = report.safety_retractions;
   j["safety_retractions_in_host_stalls"] = report.safety_retractions_in_host_stalls;

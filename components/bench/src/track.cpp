@@ -130,7 +130,10 @@ TrackRow RunTrack(const World& world, const robot::PlantConfig& plant, const Tra
       errors.push_back(error);
       inputs.push_back(u);
       (feedback_only ? errors_fo : errors_tracking).push_back(error);
-      max_past = std::max(max_past, tool_mm - poi_mm);
+      if (tool_mm - poi_mm > max_past) {
+        max_past = tool_mm - poi_mm;
+        row.max_past_tissue_t_s = t;
+      }
       if (feedback_only) {
         row.max_past_feedback_only_mm = std::max(row.max_past_feedback_only_mm, tool_mm - poi_mm);
         row.feedback_only_s += dt;

@@ -52,6 +52,10 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
           "the fits compete on forecasts this far ahead, s (about the sensor delay)", config::InRange(0.0, 1.0));
   s.Field("min_beats", &BeatTemplateConfig::min_beats, "beats learned before the estimate is ready",
           [](const int& b) { return (b >= 1 && b <= 50) ? std::string() : std::string("must be in [1, 50]"); });
+  s.Field("outlier_gate_sd", &BeatTemplateConfig::outlier_gate_sd,
+          "a sample whose innovation (against the estimate before it came) exceeds this many robust sd is left "
+          "out of the fits unless the next sample deviates the same way (0: no gate)",
+          config::InRange(0.0, 100.0));
   s.Field("rr_min_s", &BeatTemplateConfig::rr_min_s, "shortest accepted R-R interval, s", config::InRange(0.1, 1.0));
   s.Field("rr_max_s", &BeatTemplateConfig::rr_max_s, "longest accepted R-R interval, s", config::InRange(0.5, 5.0));
   s.Check("blend_end", [](const BeatTemplateConfig& c) {
@@ -133,8 +137,8 @@ void BeatTemplateEstimator::AddMeasurement(const PoiSample& sample) {
   if (fallback_) fallback_->AddMeasurement(sample);
   if (!sample.valid) return;
   if (!samples_.empty() && sample.t_acquired_s <= samples_.back().t) return;
-  const Sample s{sample.t_acquired_s, sample.value_mm, 0.0, ~std::uint64_t{0}};
-  ScoreCandidates(s);
+  Sample s{sample.t_acquired_s, sample.value_mm};
+  if (Gate(s)) ScoreCandidates(s);
   samples_.push_back(s);
   const double keep = 3.0 * std::max(config_.max_beat_s, 4.0 * std::max(config_.flat_window_s, config_.trend_window_s));
   while (samples_.size() > 2 && samples_.front().t < sample.t_acquired_s - keep) samples_.pop_front();
@@ -142,6 +146,36 @@ void BeatTemplateEstimator::AddMeasurement(const PoiSample& sample) {
   have_value_ = true;
   LearnCompletedBeats();
   Refit();
+}
+
+bool BeatTemplateEstimator::Gate(Sample& s) {
+  // One imaging sample off by 0.8 mm on the ejection stroke, carried forward with the residual's
+  // slope and the short trend fit, moved the forecast 170 ms ahead by 3 mm. A lone outlier is
+  // left out of the fits; a real change shows in the next sample too, which restores both.
+  if (config_.outlier_gate_sd <= 0 || !TemplateReady()) return true;
+  const double z = s.y - Evaluate(s.t);
+  s.innovation = z;
+  constexpr std::size_t kFirst = 20;
+  constexpr double kWeight = 0.01;  // EMA weight of a new squared innovation (about 100 samples)
+  if (first_innovations_.size() < kFirst) {
+    first_innovations_.push_back(std::fabs(z));
+    if (first_innovations_.size() == kFirst) {
+      std::vector<double> a = first_innovations_;
+      std::nth_element(a.begin(), a.begin() + kFirst / 2, a.end());
+      innovation_var_ = std::pow(1.4826 * a[kFirst / 2], 2);
+    }
+    return true;
+  }
+  const double bound = config_.outlier_gate_sd * std::sqrt(innovation_var_);
+  innovation_var_ += kWeight * (std::min(z * z, bound * bound) - innovation_var_);
+  if (std::fabs(z) <= bound) return true;
+  Sample* previous = samples_.empty() ? nullptr : &samples_.back();
+  if (previous && previous->weight == 0 && previous->innovation * z > 0) {
+    previous->weight = 1;  // two in a row, the same way: the heart did it
+    return true;
+  }
+  s.weight = 0;
+  return false;
 }
 
 double BeatTemplateEstimator::Evaluate(double t) const {

@@ -40,6 +40,7 @@ BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& 
   for (auto it = samples_.rbegin(); it != samples_.rend(); ++it) {
     const double u = it->t - t_n;
     if (u < -4.0 * c.window_s) break;
+    if (it->weight == 0) continue;  // a suspected outlier
     const auto T = SampleTemplate(*it);
     if (!T) continue;
     const double w = std::exp(u / c.window_s);
@@ -70,6 +71,7 @@ BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& 
     // This beat's RR, from how its samples so far deviate along the template's RR slope.
     double sgg = 0, srg = 0;
     for (auto it = samples_.rbegin(); it != samples_.rend() && it->t > r_waves_.back(); ++it) {
+      if (it->weight == 0) continue;
       const auto T = SampleTemplate(*it);
       const auto dT = SampleRrDerivative(*it);
       if (!T || !dT) continue;
@@ -88,6 +90,7 @@ BeatTemplateEstimator::Fit BeatTemplateEstimator::FitCandidate(const Candidate& 
   int count = 0;
   for (auto it = samples_.rbegin(); it != samples_.rend(); ++it) {
     if (t_n - it->t > config_.residual_window_s && count >= 3) break;
+    if (it->weight == 0) continue;
     const double r = it->y - fit.Baseline(it->t) -
                      fit.s * (fit.rr_shift != 0 ? TemplateAt(it->t, fit.rr_shift) : SampleTemplate(*it)).value_or(0.0);
     const double u = it->t - t_n;

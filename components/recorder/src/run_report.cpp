@@ -82,6 +82,10 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     const double f = std::clamp((s.t - truth_t[ti]) / (truth_t[ti + 1] - truth_t[ti]), 0.0, 1.0);
     const double poi = truth_poi[ti] + f * (truth_poi[ti + 1] - truth_poi[ti]);
     const double e_mm = 1e3 * ((s.y - poi) - surgeon_off[si]);
+    if (1e3 * (s.y - poi) > r.max_past_tissue_mm) {
+      r.max_past_tissue_mm = 1e3 * (s.y - poi);
+      r.max_past_tissue_t_s = s.t;
+    }
     errors.push_back(e_mm);
     if (!s.retracting) errors_following.push_back(e_mm);
     r.error_t_s.push_back(s.t);
@@ -242,6 +246,8 @@ std::string FormatReport(const RunReport& r) {
     const ErrorMetrics& f = r.tracking_following;
     add("  %8.3f %8.3f %8.3f %8.3f %8zu  while following\n", f.mae, f.ise, f.peak, f.rms, f.count);
   }
+  add("  tool past the tissue (tool - true POI, > 0 beyond the surface): furthest %.3f mm at t = %.2f s\n",
+      r.max_past_tissue_mm, r.max_past_tissue_t_s);
   add("\nPipeline stages, ms (from the samples' stamps)\n");
   add("  %-11s %7s %7s %7s %7s  %s\n", "hop", "p50", "p99", "max", "n", "spans");
   for (const auto& h : r.hops)

@@ -208,34 +208,75 @@ double HeartSimulator::BreathingMm(double t_s, double* phase) const {
   return breathing_scale_mm_ * BreathShape(p);
 }
 
-int HeartSimulator::MotionAt(double t_s, double breath_phase, double* phase, double* gain) const {
+int HeartSimulator::MotionAt(double t_s, double breath_phase, double* phase, double* gain, double* carry_mm) const {
   const double emd = scenario_.heart.motion.emd_s;
+  *carry_mm = 0.0;
   // The motion of beat n runs from its onset O_n = R_n + emd to O_{n+1}.
   const int motion_beat = BeatIndexAt(t_s - emd);
   if (motion_beat < 0) return -1;
   const Beat& b = beats_[static_cast<std::size_t>(motion_beat)];
   const double tau = t_s - (b.r_time_s + emd);
-  const double duration = b.rr_s;
-  // Systole keeps roughly its duration (scaling with sqrt(RR), as QT does); diastole absorbs the rest.
-  const double ts = std::min(systole_fraction_ * reference_rr_s_ * std::sqrt(duration / reference_rr_s_),
-                             0.8 * duration);
-  const double fs = systole_fraction_;
-  *phase = tau < ts ? fs * tau / ts : fs + (1.0 - fs) * (tau - ts) / (duration - ts);
   // Breathing modulates the heartbeat's amplitude (paper 002 sec. I-B, after Cuvillon 2005).
   *gain = scale_mm_ * (1.0 + scenario_.breathing.amplitude_modulation * std::sin(kTwoPi * breath_phase));
+  if (scenario_.heart.motion.diastole == DiastoleTiming::kStretched) {
+    const double duration = b.rr_s;
+    // Systole keeps roughly its duration (scaling with sqrt(RR), as QT does); diastole absorbs the rest.
+    const double ts = std::min(systole_fraction_ * reference_rr_s_ * std::sqrt(duration / reference_rr_s_),
+                               0.8 * duration);
+    const double fs = systole_fraction_;
+    *phase = tau < ts ? fs * tau / ts : fs + (1.0 - fs) * (tau - ts) / (duration - ts);
+    return motion_beat;
+  }
+  *phase = PacedPhase(motion_beat, tau);
+  // A beat cut short (the next one came before its motion ended) leaves the wall where it was;
+  // this beat's contraction starts from there, the handed-over offset fading over its systole.
+  if (motion_beat > 0) {
+    const Beat& prev = beats_[static_cast<std::size_t>(motion_beat - 1)];
+    const double cut_phase = PacedPhase(motion_beat - 1, prev.rr_s);
+    if (cut_phase < 1.0) {
+      const double left = prev.amplitude * (EvalShape(prev.shape, cut_phase) - EvalShape(prev.shape, 0.0));
+      *carry_mm = *gain * left * (1.0 - Ramp(tau, 0.0, PacedSystoleS(motion_beat)));
+    }
+  }
   return motion_beat;
+}
+
+double HeartSimulator::PacedSystoleS(int beat) const {
+  // The pace is the previous RR's: what the heart has when the beat starts (the first beat: its own).
+  const double pace = beats_[static_cast<std::size_t>(beat > 0 ? beat - 1 : beat)].rr_s;
+  return std::min(systole_fraction_ * reference_rr_s_ * std::sqrt(pace / reference_rr_s_), 0.8 * pace);
+}
+
+double HeartSimulator::PacedPhase(int beat, double tau) const {
+  const Beat& b = beats_[static_cast<std::size_t>(beat)];
+  const double pace = beats_[static_cast<std::size_t>(beat > 0 ? beat - 1 : beat)].rr_s;
+  const double ts = PacedSystoleS(beat);
+  const double fs = systole_fraction_;
+  // Systole, relaxation and diastasis at the pace's rate.
+  auto free_phase = [&](double t) { return t < ts ? fs * t / ts : fs + (1.0 - fs) * (t - ts) / (pace - ts); };
+  // The atrial kick (the template's last part) follows the next beat's P wave, so it ends at the
+  // next beat's motion onset and lasts what it lasts at the pace; the diastasis holds until it
+  // starts. A ventricular beat has no P wave: the motion runs on until that beat cuts it.
+  constexpr double kDiastasisEnd = 0.82;
+  const bool next_has_p = beat + 1 < static_cast<int>(beats_.size()) && beats_[static_cast<std::size_t>(beat) + 1].type != 'V';
+  if (!next_has_p) return std::min(free_phase(tau), 1.0);
+  const double atrial_s = (1.0 - kDiastasisEnd) * (pace - ts) / (1.0 - fs);
+  const double atrial_start = std::max(0.0, b.rr_s - atrial_s);
+  if (tau < atrial_start) return std::min(free_phase(tau), kDiastasisEnd);
+  const double from = std::min(free_phase(atrial_start), kDiastasisEnd);
+  return std::min(1.0, from + (1.0 - from) * (tau - atrial_start) / (b.rr_s - atrial_start));
 }
 
 HeartTruth HeartSimulator::At(double t_s) const {
   HeartTruth out;
   double breath_phase = 0.0;
   out.breathing_mm = BreathingMm(t_s, &breath_phase);
-  double phase = 0.0, gain = 0.0;
-  const int motion_beat = MotionAt(t_s, breath_phase, &phase, &gain);
+  double phase = 0.0, gain = 0.0, carry_mm = 0.0;
+  const int motion_beat = MotionAt(t_s, breath_phase, &phase, &gain, &carry_mm);
   if (motion_beat >= 0) {
     const Beat& b = beats_[static_cast<std::size_t>(motion_beat)];
     const double g = baseline_ + b.amplitude * (EvalShape(b.shape, phase) - EvalShape(b.shape, 0.0));
-    out.heartbeat_mm = gain * g;
+    out.heartbeat_mm = gain * g + carry_mm;
   } else {
     out.heartbeat_mm = scale_mm_ * baseline_;
   }
@@ -268,14 +309,15 @@ PoiRegressor HeartSimulator::RegressorAt(double t_s) const {
   PoiRegressor r;
   double breath_phase = 0.0;
   const double breathing = BreathingMm(t_s, &breath_phase);
-  double phase = 0.0, gain = 0.0;
-  r.motion_beat = MotionAt(t_s, breath_phase, &phase, &gain);
+  double phase = 0.0, gain = 0.0, carry_mm = 0.0;
+  r.motion_beat = MotionAt(t_s, breath_phase, &phase, &gain, &carry_mm);
   r.breathing_mm = breathing;
   if (r.motion_beat < 0) {
     r.offset_mm = scenario_.poi_offset_mm + breathing + scale_mm_ * baseline_;
     return r;
   }
-  r.offset_mm = scenario_.poi_offset_mm + breathing + gain * baseline_;
+  // The wall position a cut-short beat handed over is the previous beat's, known by now.
+  r.offset_mm = scenario_.poi_offset_mm + breathing + gain * baseline_ + carry_mm;
   const std::size_t harmonics = template_.size() - 1;
   r.row.resize(2 * harmonics);
   for (std::size_t h = 1; h <= harmonics; ++h) {

@@ -39,6 +39,10 @@ void BeatMotionConfig::Describe(Schema<BeatMotionConfig>& s) {
   s.Field("amplitude_sd", &BeatMotionConfig::amplitude_sd, "beat-to-beat amplitude variation, fraction",
           InRange(0.0, 0.5));
   s.Field("shape_sd", &BeatMotionConfig::shape_sd, "beat-to-beat shape variation, fraction", InRange(0.0, 0.5));
+  s.Enum("diastole", &BeatMotionConfig::diastole,
+         "how a beat's motion fits its RR: stretched (over its own RR) or paced (at the previous RR's "
+         "pace, the diastasis absorbing the rest)",
+         {{"stretched", DiastoleTiming::kStretched}, {"paced", DiastoleTiming::kPaced}});
   s.Check("peak_to_peak_mm", [](const BeatMotionConfig& m) {
     return (m.peak_to_peak_mm > 0 || m.rms_mm > 0) ? std::string()
                                                    : std::string("either peak_to_peak_mm or rms_mm must be > 0");

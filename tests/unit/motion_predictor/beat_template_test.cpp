@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <random>
 #include <numbers>
 
 #include "beatsync/motion_predictor/pipeline.hpp"
@@ -332,6 +334,68 @@ TEST(BeatTemplate, ARevisedRWaveIsReplaced) {
   ASSERT_EQ(err.size(), clean_err.size());
   for (std::size_t i = 0; i < err.size(); ++i) ASSERT_NEAR(err[i], clean_err[i], 1e-9) << "sample " << i;
   EXPECT_NEAR(e.predicted_rr(), 0.95, 1e-9);
+}
+
+// Beats at 34 Hz with 0.1 mm of noise; `offset(t)` is added to the frame acquired at t. Returns
+// the largest |estimate now - truth - offset_truth(t)| over [from, to) (`mean`: the mean instead).
+double LargestErrorWithFrameOffsets(double gate_sd, const std::function<double(double)>& offset,
+                                    const std::function<double(double)>& offset_truth, double from, double to,
+                                    bool mean = false) {
+  Beats b;
+  for (int k = 0; k < 30; ++k) b.r.push_back(0.3 + k * 0.9 + 0.03 * std::sin(k * 1.3));
+  BeatTemplateConfig c;
+  c.outlier_gate_sd = gate_sd;
+  BeatTemplateEstimator e(c);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  const double dt = 0.01, frame = 1.0 / 34, delay = 0.111;
+  std::size_t next_r = 0;
+  double next_frame = 0, largest = 0, sum = 0;
+  int n = 0;
+  for (double t = 0; t < to; t += dt) {
+    while (next_frame + delay <= t) {
+      e.AddMeasurement({next_frame, b.Motion(next_frame) + noise(rng) + offset(next_frame), true});
+      next_frame += frame;
+    }
+    while (next_r < b.r.size() && b.r[next_r] + 0.08 <= t) {
+      e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.08, 0, 1});
+      ++next_r;
+    }
+    e.Advance(t, dt);
+    if (t >= from) {
+      const double error = std::fabs(e.EstimateAt(t) - b.Motion(t) - offset_truth(t));
+      largest = std::max(largest, error);
+      sum += error;
+      ++n;
+    }
+  }
+  return mean ? sum / std::max(n, 1) : largest;
+}
+
+TEST(BeatTemplate, ALoneOutlierOnTheStrokeIsLeftOutOfTheFits) {
+  // One frame 1 mm off on the rising stroke of the beat from R = 18.3 s (its frames at 34 Hz).
+  const double bad = std::floor((18.3 + 0.1) * 34) / 34;
+  auto outlier = [bad](double t) { return std::fabs(t - bad) < 1e-6 ? 1.0 : 0.0; };
+  auto none = [](double) { return 0.0; };
+  const double gated = LargestErrorWithFrameOffsets(4.0, outlier, none, bad + 0.111, bad + 0.5);
+  const double ungated = LargestErrorWithFrameOffsets(0.0, outlier, none, bad + 0.111, bad + 0.5);
+  const double clean = LargestErrorWithFrameOffsets(0.0, none, none, bad + 0.111, bad + 0.5);
+  EXPECT_GT(ungated, clean + 0.5) << "without the gate the outlier moves the estimate (the test can tell)";
+  EXPECT_LT(gated, clean + 0.15) << "ungated " << ungated << ", clean " << clean;
+}
+
+TEST(BeatTemplate, AChangeTheNextFrameConfirmsIsFollowed) {
+  // The heart's level steps by 1.5 mm at 18.4 s and stays: the gate holds the first frame back,
+  // the second confirms it, and the estimate follows as without the gate.
+  auto step = [](double t) { return t >= 18.4 ? 1.5 : 0.0; };
+  // From two frames after the step reached the estimator, for 0.4 s (mean absolute error).
+  const double from = 18.4 + 0.111 + 2.0 / 34, to = from + 0.4;
+  const double gated = LargestErrorWithFrameOffsets(4.0, step, step, from, to, true);
+  const double ungated = LargestErrorWithFrameOffsets(0.0, step, step, from, to, true);
+  EXPECT_LT(gated, ungated + 0.1) << "ungated " << ungated;
+  // Two seconds on, the step is in the level (a gate that kept rejecting would stay 1.5 mm off).
+  const double later = LargestErrorWithFrameOffsets(4.0, step, step, 20.5, 21.5);
+  EXPECT_LT(later, 0.8) << "ungated " << LargestErrorWithFrameOffsets(0.0, step, step, 20.5, 21.5);
 }
 
 TEST(BeatTemplate, NotReadyWithoutBeats) {

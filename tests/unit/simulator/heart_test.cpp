@@ -86,6 +86,70 @@ TEST(Heart, SystoleKeepsItsDurationWhenRrChanges) {
   EXPECT_LT(pd.stddev, 0.3 * r.stddev) << "systole timing varies far less than RR";
 }
 
+// Beat times every `rr` s from 0.5 s, with a premature ventricular beat `prematurity` early in
+// place of beat `pvc` (and the compensatory pause after it).
+std::vector<AnnotatedBeat> BeatsWithPvc(double rr, int pvc, double prematurity) {
+  std::vector<AnnotatedBeat> out;
+  for (int i = 0; i < 12; ++i) {
+    if (i == pvc) out.push_back({0.5 + rr * (i - prematurity), 'V'});
+    else out.push_back({0.5 + rr * i, 'N'});
+  }
+  return out;
+}
+
+TEST(Heart, PacedMotionDoesNotKnowWhenTheNextBeatComes) {
+  // Paced timing: until the premature beat's own motion starts, the heart moves as if it had not
+  // come. Stretched timing knows it a whole beat ahead (it relaxes faster before it).
+  for (const char* timing : {"paced", "stretched"}) {
+    const Scenario s = Load("bowthorpe2016-us", {std::string("heart.motion.diastole=") + timing,
+                                                 "heart.motion.amplitude_sd=0", "heart.motion.shape_sd=0"});
+    const HeartSimulator regular(s, BeatsWithPvc(0.9, -1, 0.0));
+    const HeartSimulator early(s, BeatsWithPvc(0.9, 6, 0.4));
+    const double pvc_onset = early.beats()[6].r_time_s + s.heart.motion.emd_s;
+    double before = 0;  // the largest difference before the premature beat's motion onset
+    for (double t = 0.0; t < pvc_onset - 1e-6; t += 0.001)
+      before = std::max(before, std::fabs(regular.PoiMm(t) - early.PoiMm(t)));
+    if (std::string(timing) == "paced") EXPECT_LT(before, 1e-12) << "paced motion is causal";
+    else EXPECT_GT(before, 1.0) << "stretched motion knows the next beat (the test can tell them apart)";
+  }
+}
+
+TEST(Heart, PacedMotionIsContinuousWhereAPrematureBeatCutsABeatShort) {
+  const Scenario s = Load("bowthorpe2016-us", {"heart.motion.diastole=paced"});
+  const HeartSimulator h(s, BeatsWithPvc(0.9, 6, 0.4));
+  const double pvc_onset = h.beats()[6].r_time_s + s.heart.motion.emd_s;
+  const double cut = h.PoiMm(pvc_onset - 1e-7), start = h.PoiMm(pvc_onset + 1e-7);
+  EXPECT_NEAR(cut, start, 1e-4) << "the premature beat contracts from where the wall was";
+  // And the cut beat was mid-relaxation, away from the level a beat starts at: the hand-over did something.
+  EXPECT_GT(std::fabs(cut - h.PoiMm(h.beats()[5].r_time_s + s.heart.motion.emd_s)), 1.0);
+  // Everywhere else no step larger than the motion's own over 1 ms.
+  double step = 0;
+  for (double t = 0.5; t < 10.0; t += 0.001) step = std::max(step, std::fabs(h.PoiMm(t + 0.001) - h.PoiMm(t)));
+  EXPECT_LT(step, 0.25);
+}
+
+TEST(Heart, PacedEqualsStretchedAtAConstantRate) {
+  const Scenario paced = Load("bowthorpe2016-us", {"heart.motion.diastole=paced"});
+  const Scenario stretched = Load("bowthorpe2016-us", {"heart.motion.diastole=stretched"});
+  const HeartSimulator a(paced, BeatsWithPvc(0.9, -1, 0.0)), b(stretched, BeatsWithPvc(0.9, -1, 0.0));
+  for (double t = 0.0; t < 10.0; t += 0.0013) ASSERT_NEAR(a.PoiMm(t), b.PoiMm(t), 1e-9) << "t = " << t;
+}
+
+TEST(Heart, PacedPoiIsAffineInTheMovingBeatsCoefficients) {
+  // The hand-over from a cut-short beat is part of the regressor's offset.
+  const Scenario s = Load("bebek2007-ecg", {"arrhythmia.pvc_probability=0.2", "duration_s=20", "heart.motion.diastole=paced"});
+  HeartSimulator h(s);
+  for (double t = 0; t < 20; t += 0.0037) {
+    const PoiRegressor r = h.RegressorAt(t);
+    double poi = r.offset_mm;
+    if (r.motion_beat >= 0) {
+      const std::vector<double> z = h.BeatCoefficients(r.motion_beat);
+      for (std::size_t j = 0; j < z.size(); ++j) poi += r.row[j] * z[j];
+    }
+    ASSERT_NEAR(poi, h.PoiMm(t), 1e-9) << "t = " << t;
+  }
+}
+
 TEST(Heart, Bebek2007BreathingAndHeartbeatMatchThePaper) {
   // Paper 002 sec. II-B: breathing RMS 2.86 mm, heartbeat RMS 4.18 mm, total RMS 5.1 mm.
   const Scenario s = Load("bebek2007-ecg");

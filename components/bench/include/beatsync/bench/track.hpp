@@ -66,6 +66,7 @@ struct TrackRow {
   ErrorMetrics error_tracking;  // while TRACKING (prediction on)
   // The furthest the tool came past the POI (tool - POI, mm; > 0 is beyond the tissue surface).
   double max_past_tissue_mm = 0;
+  double max_past_tissue_t_s = 0;  // ... and when
   double max_past_feedback_only_mm = -1e300;  // ... while in FEEDBACK_ONLY
 };
 

@@ -70,6 +70,7 @@ struct BeatTemplateConfig {
   double score_lead_s = 0.1;         // the fits compete on forecasts this far ahead
   double score_filter_s = 0.016;     // ... on their errors low-passed over this (0: raw)
   int min_beats = 3;                 // beats learned before the estimate counts as ready
+  double outlier_gate_sd = 0.0;      // a sample this many robust sd off the forecast is left out of the fits, unless the next one confirms it (0: off)
   double rr_min_s = 0.25;            // R-R intervals outside these bounds are ignored
   double rr_max_s = 2.5;
   static void Describe(config::Schema<BeatTemplateConfig>& s);
@@ -98,6 +99,9 @@ class BeatTemplateEstimator final : public MotionEstimator {
  private:
   struct Sample {
     double t, y;
+    // 0 while the sample is a suspected outlier (outlier_gate_sd): the fits leave it out.
+    double weight = 1;
+    double innovation = 0;  // y minus the estimate at t before the sample arrived
     // TemplateAt(t), cached until the templates or the R waves change (NaN: none).
     mutable double template_value = 0;
     mutable std::uint64_t template_epoch = ~std::uint64_t{0};
@@ -160,6 +164,11 @@ class BeatTemplateEstimator final : public MotionEstimator {
   };
   RevisableState<RrState> rr_;
   std::deque<Sample> samples_;     // recent measurements (a few beats)
+  // The gate's scale: a robust running sd of the innovations (their first values' median
+  // absolute deviation, then an average of the squares clipped at the gate).
+  bool Gate(Sample& s);
+  std::vector<double> first_innovations_;
+  double innovation_var_ = 0;
   Accumulator forward_, backward_;
   int beats_learned_ = 0;
   double learned_until_ = -1e9;    // R wave up to which beats have been learned

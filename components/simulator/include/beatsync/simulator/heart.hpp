@@ -1,6 +1,7 @@
 // The simulated heart: beat times from an RR process (or a real MIT-BIH record), POI motion
 // within each beat from a multi-harmonic template with a fixed-duration systole and a diastole
-// that absorbs RR changes, breathing, and the cardiac state (paper 002 Fig. 8) as truth.
+// that absorbs RR changes (DiastoleTiming), breathing, and the cardiac state (paper 002 Fig. 8)
+// as truth.
 // Pure: time is an argument; randomness is drawn once, at construction, from the seed.
 #pragma once
 
@@ -90,8 +91,12 @@ class HeartSimulator {
   double BreathingMm(double t_s, double* phase) const;
   double EvalShape(const std::vector<std::complex<double>>& c, double phase) const;
   // The beat whose motion t lies in (-1: none yet), where in its motion (phase in [0, 1) after
-  // the time warp) and the gain on its shape there (scale and breathing's modulation).
-  int MotionAt(double t_s, double breath_phase, double* phase, double* gain) const;
+  // the time warp), the gain on its shape there (scale and breathing's modulation), and the
+  // wall position handed over by a previous beat cut short (paced timing only, else 0).
+  int MotionAt(double t_s, double breath_phase, double* phase, double* gain, double* carry_mm) const;
+  // Paced timing: the phase of beat `beat`'s motion tau after its onset, and its systole.
+  double PacedPhase(int beat, double tau) const;
+  double PacedSystoleS(int beat) const;
 
   Scenario scenario_;
   std::vector<Beat> beats_;

@@ -32,6 +32,15 @@ struct HrvConfig {
 };
 
 // Motion of the POI within a beat.
+// How a beat's motion fits its RR interval.
+enum class DiastoleTiming {
+  kStretched,  // the beat's whole motion spans its own RR: systole scales with sqrt(RR), the
+               // rest of the motion is compressed or stretched uniformly to the next beat
+  kPaced,      // systole and relaxation run at the pace set by the previous RR (known when the
+               // beat starts); the diastasis absorbs the difference; a beat cut short by an early
+               // ventricular beat hands its wall position to that beat's contraction
+};
+
 struct BeatMotionConfig {
   double peak_to_peak_mm = 10.0;      // template peak-to-peak (used when rms_mm is 0)
   double rms_mm = 0.0;                // if > 0: scale the heartbeat component to this RMS instead
@@ -40,6 +49,7 @@ struct BeatMotionConfig {
   double emd_s = 0.17;                // electromechanical delay: R wave to motion onset
   double amplitude_sd = 0.03;         // beat-to-beat amplitude variation (fraction)
   double shape_sd = 0.04;             // beat-to-beat shape variation (fraction of each harmonic)
+  DiastoleTiming diastole = DiastoleTiming::kStretched;  // how a beat's motion fits its RR
   static void Describe(config::Schema<BeatMotionConfig>& s);
 };
 
