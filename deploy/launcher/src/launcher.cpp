@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
@@ -21,9 +22,12 @@ namespace {
 
 struct Running {
   const NodeEntry* entry;
+  SpawnOptions spawn;
   std::unique_ptr<ChildProcess> process;
   std::optional<ExitStatus> status;
   bool died = false;  // ended before the launcher asked it to stop
+  bool ended_by_action = false;  // a drill's action ended it
+  int restarts = 0;
   // Its newest stderr lines, repeated after the outcome table if it did not end cleanly: a
   // crash's own message (an assertion, an uncaught exception) is otherwise lost among the
   // other nodes' output.
@@ -83,24 +87,109 @@ void RemoveStalePorts() {
            stale.removed.size(), stale.removed.front().c_str());
 }
 
+bool Alive(const std::vector<Running>& nodes, const std::string& name) {
+  for (const auto& r : nodes)
+    if (r.entry->name == name) return !r.status;
+  return false;
+}
+
 // Notes every node that ended on its own (not `stopping`, the one being asked to stop); true if
-// a required one did.
+// a required one did whose standby (if it has one) is not running either.
 bool ReapDead(std::vector<Running>& nodes, const Running* stopping = nullptr) {
   bool required_died = false;
   for (auto& r : nodes) {
     if (r.status || &r == stopping) continue;
     if (auto s = r.process->Poll()) {
       r.status = s;
-      r.died = true;
       Forward(r, std::chrono::milliseconds(0));
+      if (r.ended_by_action) {
+        Report("launch: node %s ended (%s), as the drill's action asked\n", r.entry->name.c_str(), s->Describe().c_str());
+        continue;
+      }
+      r.died = true;
       Report("launch: node %s died (%s)\n", r.entry->name.c_str(), s->Describe().c_str());
+      if (!r.entry->standby.empty() && Alive(nodes, r.entry->standby)) {
+        Report("launch: node %s's standby %s carries on\n", r.entry->name.c_str(), r.entry->standby.c_str());
+        continue;
+      }
       required_died = required_died || r.entry->required;
     }
   }
   return required_died;
 }
 
+// Does one drill action; returns its record.
+ActionRecord DoAction(std::vector<Running>& nodes, const NodeAction& a, const RealClock& clock) {
+  ActionRecord rec{a, 0, 0, {}};
+  Running* r = nullptr;
+  for (auto& n : nodes)
+    if (n.entry->name == a.node) r = &n;
+  if (!r) {
+    rec.error = "node '" + a.node + "' was not started";
+    return rec;
+  }
+  const bool running = !r->status;
+  switch (a.kind) {
+    case NodeActionKind::kKill:
+    case NodeActionKind::kTerm:
+    case NodeActionKind::kStop:
+    case NodeActionKind::kCont: {
+      if (!running) {
+        rec.error = "node '" + a.node + "' is not running";
+        return rec;
+      }
+      if (a.kind == NodeActionKind::kKill || a.kind == NodeActionKind::kTerm) r->ended_by_action = true;
+      if (a.kind == NodeActionKind::kTerm) r->process->Signal(SIGCONT);
+      rec.system_ns = clock.SystemNowNs();
+      r->process->Signal(a.kind == NodeActionKind::kKill   ? SIGKILL
+                         : a.kind == NodeActionKind::kTerm ? SIGTERM
+                         : a.kind == NodeActionKind::kStop ? SIGSTOP
+                                                            : SIGCONT);
+      rec.pid = static_cast<int>(r->process->pid());
+      return rec;
+    }
+    case NodeActionKind::kRestart: {
+      if (running) {
+        r->ended_by_action = true;
+        r->process->Signal(SIGKILL);
+        for (int i = 0; i < 200 && !r->status; ++i) {
+          r->status = r->process->Poll();
+          if (!r->status) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        if (!r->status) {
+          rec.error = "node '" + a.node + "' did not end on SIGKILL within 1 s";
+          return rec;
+        }
+        Forward(*r, std::chrono::milliseconds(0));
+      }
+      // The old process's shared-memory ports would swallow the new one's samples.
+      RemoveStalePorts();
+      rec.system_ns = clock.SystemNowNs();
+      r->process = ChildProcess::Spawn(r->spawn);
+      r->status.reset();
+      r->died = false;
+      r->ended_by_action = false;
+      ++r->restarts;
+      rec.pid = static_cast<int>(r->process->pid());
+      Report("launch: restarted %s (pid %d)\n", r->entry->name.c_str(), rec.pid);
+      return rec;
+    }
+  }
+  return rec;
+}
+
 }  // namespace
+
+const char* NodeActionName(NodeActionKind kind) {
+  switch (kind) {
+    case NodeActionKind::kKill: return "kill";
+    case NodeActionKind::kTerm: return "term";
+    case NodeActionKind::kStop: return "stop";
+    case NodeActionKind::kCont: return "cont";
+    case NodeActionKind::kRestart: return "restart";
+  }
+  return "?";
+}
 
 std::vector<std::string> LaunchResult::died() const {
   std::vector<std::string> out;
@@ -127,6 +216,17 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
   for (const auto& n : manifest.nodes)
     if (options.roles.empty() || options.roles.count(n.role)) selected.push_back(&n);
   if (selected.empty()) throw InputError("manifest '" + manifest.name + "' has no node with the requested role(s)");
+  for (std::size_t i = 0; i < options.actions.size(); ++i) {
+    bool found = false;
+    for (const NodeEntry* n : selected) found = found || n->name == options.actions[i].node;
+    if (!found)
+      throw InputError("action " + std::to_string(i + 1) + " (" + NodeActionName(options.actions[i].kind) + " at " +
+                       config::FormatDouble(options.actions[i].at_s) + " s): node '" + options.actions[i].node +
+                       "' is not a node this run of manifest '" + manifest.name + "' starts");
+  }
+  std::vector<NodeAction> pending = options.actions;
+  std::stable_sort(pending.begin(), pending.end(), [](const NodeAction& a, const NodeAction& b) { return a.at_s < b.at_s; });
+  std::size_t next_action = 0;
 
   // Shared-memory ports a killed participant left behind would swallow a new node's samples.
   RemoveStalePorts();
@@ -166,7 +266,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
       const std::int64_t until = clock.SteadyNowNs() + SecondsToNs(n->start_delay_s);
       while (!Shutdown::Requested() && clock.SteadyNowNs() < until) PumpOutput(nodes, std::chrono::milliseconds(20));
     }
-    Running r{n, ChildProcess::Spawn(spawn[i]), std::nullopt, false, {}};
+    Running r{n, spawn[i], ChildProcess::Spawn(spawn[i]), std::nullopt, false, false, 0, {}};
     Report("launch: started %s (pid %d)\n", n->name.c_str(), static_cast<int>(r.process->pid()));
     nodes.push_back(std::move(r));
   }
@@ -174,7 +274,22 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
   const std::int64_t epoch_steady = launch_steady + SecondsToNs(manifest.epoch_delay_s);
   const std::int64_t end = options.duration_s > 0 ? epoch_steady + SecondsToNs(options.duration_s) : INT64_MAX;
   while (!Shutdown::Requested() && clock.SteadyNowNs() < end) {
-    PumpOutput(nodes, std::chrono::milliseconds(50));
+    // Wake for the next action on time (the record keeps when it was done).
+    std::int64_t wait_ns = SecondsToNs(0.05);
+    if (next_action < pending.size())
+      wait_ns = std::clamp<std::int64_t>(epoch_steady + SecondsToNs(pending[next_action].at_s) - clock.SteadyNowNs(), 0, wait_ns);
+    PumpOutput(nodes, std::chrono::milliseconds(wait_ns / 1000000));
+    while (next_action < pending.size() && clock.SteadyNowNs() >= epoch_steady + SecondsToNs(pending[next_action].at_s)) {
+      ActionRecord rec = DoAction(nodes, pending[next_action], clock);
+      if (rec.error.empty())
+        Report("launch: t = %.3f s: %s %s (pid %d)\n", NsToSeconds(rec.system_ns - result.epoch_ns),
+               NodeActionName(rec.action.kind), rec.action.node.c_str(), rec.pid);
+      else
+        Report("launch: action %s %s at %.3f s not done: %s\n", NodeActionName(rec.action.kind), rec.action.node.c_str(),
+               rec.action.at_s, rec.error.c_str());
+      result.actions.push_back(std::move(rec));
+      ++next_action;
+    }
     if (ReapDead(nodes)) {
       failed = true;
       Report("launch: a required node died; stopping %s\n", manifest.name.c_str());
@@ -215,11 +330,12 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
     o.pid = static_cast<int>(r.process->pid());
     o.required = r.entry->required;
     o.died = r.died;
-    o.clean = !r.died && r.status && r.status->Success();
+    o.restarts = r.restarts;
+    o.clean = !r.died && !r.ended_by_action && r.status && r.status->Success();
     o.ended = r.status ? r.status->Describe() : "?";
     if (!o.clean) o.last_stderr.assign(r.last_stderr.begin(), r.last_stderr.end());
     if (r.status && !r.status->exited && r.status->signal == SIGKILL) killed_any = true;
-    if (!o.clean && !r.died && r.entry->required) failed = true;
+    if (!o.clean && !r.died && !r.ended_by_action && r.entry->required) failed = true;
     std::fprintf(stderr, "launch: %-28s %-8d %s%s\n", o.name.c_str(), o.pid, o.ended.c_str(),
                  r.died ? " (died while running)" : "");
     result.nodes.push_back(o);

@@ -15,6 +15,9 @@ void NodeEntry::Describe(config::Schema<NodeEntry>& s) {
   s.Field("start_delay_s", &NodeEntry::start_delay_s, "delay after the previous node, s",
           config::InRange(0.0, 60.0));
   s.Field("required", &NodeEntry::required, "its death fails the run");
+  s.Field("standby", &NodeEntry::standby,
+          "another node of the manifest that takes over its work (a hot standby): while that one runs, this "
+          "one's death does not end the run");
   s.Field("pass_name", &NodeEntry::pass_name, "append --name <name> to its arguments");
   s.Field("rt_priority", &NodeEntry::rt_priority, "SCHED_FIFO priority passed as --rt-priority (0: none)",
           config::IntInRange(0, 99));
@@ -38,6 +41,14 @@ void Manifest::Describe(config::Schema<Manifest>& s) {
     return {};
   });
   s.List("nodes", &Manifest::nodes, "the node processes, in start order");
+  s.Check("nodes", [](const Manifest& m) -> std::string {
+    std::set<std::string> names;
+    for (const auto& n : m.nodes) names.insert(n.name);
+    for (const auto& n : m.nodes)
+      if (!n.standby.empty() && (!names.count(n.standby) || n.standby == n.name))
+        return "node '" + n.name + "': standby '" + n.standby + "' is not another node of the manifest";
+    return {};
+  });
   s.Check("nodes", [](const Manifest& m) -> std::string {
     if (m.nodes.empty()) return "must list at least one node";
     std::set<std::string> names;

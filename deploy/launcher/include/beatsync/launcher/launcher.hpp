@@ -13,18 +13,46 @@
 
 namespace beatsync::launch {
 
+// What a drill does to a node at a run time (beatsync-drill).
+enum class NodeActionKind {
+  kKill,     // SIGKILL
+  kTerm,     // SIGTERM (a clean stop)
+  kStop,     // SIGSTOP (frozen until kCont)
+  kCont,     // SIGCONT
+  kRestart,  // start it again with its arguments (SIGKILL first if it still runs)
+};
+const char* NodeActionName(NodeActionKind kind);
+
+struct NodeAction {
+  double at_s = 0;  // run time (from the epoch)
+  std::string node;
+  NodeActionKind kind = NodeActionKind::kKill;
+};
+
+// An action as it was done.
+struct ActionRecord {
+  NodeAction action;
+  std::int64_t system_ns = 0;  // when the signal went (or the new process started)
+  int pid = 0;                 // the process it went to (for a restart, the new one)
+  std::string error;           // why it could not be done (empty: done)
+};
+
 struct LaunchOptions {
   std::set<std::string> roles;              // only nodes of these roles (empty: all)
   double duration_s = 0;                    // run this long after the epoch (0: until Ctrl-C)
   std::string bin_dir;                      // where the executables are (empty: next to this program)
   std::map<std::string, std::string> vars;  // ${NAME} values over the manifest's defaults
+  // Timed actions on nodes, in any order (a drill's script). A node an action ended does not
+  // end the run.
+  std::vector<NodeAction> actions;
 };
 
 struct NodeOutcome {
   std::string name;
   int pid = 0;
   bool required = true;
-  bool died = false;          // ended before it was asked to stop
+  bool died = false;          // ended on its own before it was asked to stop (an action's kill is not a death)
+  int restarts = 0;           // started again by an action
   bool clean = false;         // stopped when asked, exit code 0
   std::string ended;          // how it ended, e.g. "exit 0", "signal 9"
   std::vector<std::string> last_stderr;  // if not clean: its newest stderr lines (a crash's message)
@@ -35,6 +63,7 @@ struct LaunchResult {
   std::int64_t epoch_ns = 0;         // the run's time origin (system clock)
   std::int64_t stop_ns = 0;          // when stopping began (system clock)
   std::vector<NodeOutcome> nodes;
+  std::vector<ActionRecord> actions;  // the actions done, in the order done
   std::vector<std::string> died() const;  // names of the nodes that died while running
 };
 

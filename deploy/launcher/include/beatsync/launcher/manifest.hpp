@@ -17,6 +17,7 @@ struct NodeEntry {
   std::string role = "single-host";  // host role: single-host, imaging-cart, robot-cart
   double start_delay_s = 0.0;      // wait this long after the previous node started
   bool required = true;            // its death fails the run
+  std::string standby;             // a node that takes over its work: while that one runs, its death does not end the run
   bool pass_name = true;           // append --name <name>
   int rt_priority = 0;             // > 0: append --rt-priority N (SCHED_FIFO for the node's threads)
 
