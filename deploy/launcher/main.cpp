@@ -8,7 +8,7 @@ int main(int argc, char** argv) {
   using namespace beatsync;
   CLI::App app{"beatsync-launch: run the node processes of a deployment manifest"};
   std::string manifest_path;
-  std::vector<std::string> roles, sets, vars;
+  std::vector<std::string> roles, sets, vars, actions;
   launch::LaunchOptions options;
   app.add_option("manifest", manifest_path, "Manifest YAML (deploy/manifests/*.yaml)")->required()->check(CLI::ExistingFile);
   app.add_option("--role", roles, "Only start nodes of this host role (repeatable)")
@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--bin-dir", options.bin_dir, "Where the node executables are (default: next to beatsync-launch)");
   app.add_option("--set", sets, "Override a manifest field: path.to.key=value");
+  app.add_option("--action", actions,
+                 "A timed action on a node, AT_S:ACTION:NODE with ACTION kill, term, stop, cont or restart, e.g. "
+                 "12.5:kill:controller-primary (repeatable)");
   app.add_option("--var", vars, "Set a ${NAME} variable of the manifest's arguments: NAME=value (repeatable)");
   return RunProgram("beatsync-launch", app, [&] {
     app.parse(argc, argv);
@@ -25,6 +28,7 @@ int main(int argc, char** argv) {
     for (const auto& s : sets) config::ApplyOverride(m, s);
     options.roles.insert(roles.begin(), roles.end());
     for (const auto& v : vars) options.vars.insert(launch::ParseAssignment(v, "--var"));
+    for (const auto& a : actions) options.actions.push_back(launch::ParseNodeAction(a, "--action"));
     return launch::RunManifest(m, options).exit_code;
   });
 }

@@ -72,11 +72,14 @@ nodes:
     args: [--system, "${SYSTEM}", --method, "${METHOD}", --role, primary]
     role: robot-cart
     rt_priority: 38
+    # Each controller is the other's hot standby: one of them dying does not end the run.
+    standby: controller-backup
   - name: controller-backup
     executable: beatsync-controller
     args: [--system, "${SYSTEM}", --method, "${METHOD}", --role, backup]
     role: robot-cart
     rt_priority: 38
+    standby: controller-primary
   - name: haptic-master
     executable: beatsync-haptic-master
     args: [--system, "${SYSTEM}", --set, "rate_hz=${SURGEON_RATE_HZ}", --set, "script_file=${SURGEON_SCRIPT}"]

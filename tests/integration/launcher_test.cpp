@@ -88,6 +88,70 @@ TEST_F(Launcher, SigtermStopsEveryNode) {
   EXPECT_TRUE(AnyLine(launch.stderr_lines(), "ping-pub", "exit 0")) << launch.AllOutput();
 }
 
+TEST_F(Launcher, ANodeWithARunningStandbyDoesNotEndTheRun) {
+  const std::string manifest = testing::WriteTempFile("standby.yaml", R"(name: standby
+nodes:
+  - name: primary
+    executable: /bin/sh
+    args: ["-c", "sleep 0.5; exit 3"]
+    pass_name: false
+    standby: backup
+  - name: backup
+    executable: /bin/sh
+    args: ["-c", "trap 'exit 0' TERM; sleep 30 & wait"]
+    pass_name: false
+)");
+  NodeProcess launch("beatsync-launch", {manifest, "--duration", "2"}, Env());
+  auto st = launch.WaitExit(30s);
+  ASSERT_TRUE(st.has_value()) << launch.AllOutput();
+  EXPECT_EQ(st->code, 0) << launch.AllOutput();
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "primary died", "exit 3")) << launch.AllOutput();
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "primary's standby backup carries on")) << launch.AllOutput();
+  EXPECT_FALSE(AnyLine(launch.stderr_lines(), "a required node died")) << launch.AllOutput();
+}
+
+TEST_F(Launcher, TimedActionsKillAndRestartANode) {
+  const std::string manifest = testing::WriteTempFile("actions.yaml", R"(name: actions
+nodes:
+  - name: sleeper
+    executable: /bin/sh
+    args: ["-c", "trap 'exit 0' TERM; sleep 30 & wait"]
+    pass_name: false
+)");
+  NodeProcess launch("beatsync-launch", {manifest, "--duration", "3", "--action", "1:kill:sleeper", "--action",
+                                         "2:restart:sleeper", "--action", "2.5:stop:sleeper"},
+                     Env());
+  auto st = launch.WaitExit(30s);
+  ASSERT_TRUE(st.has_value()) << launch.AllOutput();
+  EXPECT_EQ(st->code, 0) << "a node an action ended is not a death\n" << launch.AllOutput();
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "kill sleeper")) << launch.AllOutput();
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "sleeper ended (killed by SIGKILL), as the drill's action asked")) << launch.AllOutput();
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "restarted sleeper")) << launch.AllOutput();
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "stop sleeper")) << launch.AllOutput();
+  // The stopped process is continued and stopped cleanly at the end.
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "sleeper", "exit 0")) << launch.AllOutput();
+}
+
+TEST_F(Launcher, AnActionOnAnUnknownNodeIsRefusedBeforeAnythingStarts) {
+  const std::string manifest = testing::WriteTempFile("unknown.yaml", R"(name: unknown
+nodes:
+  - name: sleeper
+    executable: /bin/sleep
+    args: ["30"]
+    pass_name: false
+)");
+  NodeProcess launch("beatsync-launch", {manifest, "--duration", "3", "--action", "1:kill:nobody"}, Env());
+  auto st = launch.WaitExit(30s);
+  ASSERT_TRUE(st.has_value()) << launch.AllOutput();
+  EXPECT_NE(st->code, 0);
+  EXPECT_TRUE(AnyLine(launch.stderr_lines(), "node 'nobody' is not a node this run")) << launch.AllOutput();
+  EXPECT_FALSE(AnyLine(launch.stderr_lines(), "started sleeper")) << launch.AllOutput();
+  NodeProcess bad("beatsync-launch", {manifest, "--duration", "3", "--action", "1:explode:sleeper"}, Env());
+  auto st2 = bad.WaitExit(30s);
+  ASSERT_TRUE(st2.has_value());
+  EXPECT_TRUE(AnyLine(bad.stderr_lines(), "action 'explode' must be one of kill, term, stop, cont, restart")) << bad.AllOutput();
+}
+
 TEST_F(Launcher, BadManifestNamesTheKey) {
   const std::string manifest = testing::WriteTempFile("bad.yaml", "name: bad\nnodes:\n  - name: a\n    exe: x\n");
   NodeProcess launch("beatsync-launch", {manifest}, Env());

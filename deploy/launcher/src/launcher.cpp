@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
@@ -189,6 +190,29 @@ const char* NodeActionName(NodeActionKind kind) {
     case NodeActionKind::kRestart: return "restart";
   }
   return "?";
+}
+
+NodeActionKind ParseNodeActionKind(const std::string& name, const std::string& where) {
+  for (NodeActionKind k : {NodeActionKind::kKill, NodeActionKind::kTerm, NodeActionKind::kStop, NodeActionKind::kCont,
+                           NodeActionKind::kRestart})
+    if (name == NodeActionName(k)) return k;
+  throw InputError(where + ": action '" + name + "' must be one of kill, term, stop, cont, restart");
+}
+
+NodeAction ParseNodeAction(const std::string& text, const std::string& where) {
+  const auto first = text.find(':');
+  const auto second = first == std::string::npos ? std::string::npos : text.find(':', first + 1);
+  if (second == std::string::npos || second + 1 >= text.size())
+    throw InputError(where + " '" + text + "': expected AT_S:ACTION:NODE, e.g. 12.5:kill:controller-primary");
+  NodeAction a;
+  const std::string at = text.substr(0, first);
+  char* end = nullptr;
+  a.at_s = std::strtod(at.c_str(), &end);
+  if (at.empty() || *end != '\0' || !std::isfinite(a.at_s) || a.at_s < 0)
+    throw InputError(where + " '" + text + "': time '" + at + "' is not a run time in seconds >= 0");
+  a.kind = ParseNodeActionKind(text.substr(first + 1, second - first - 1), where + " '" + text + "'");
+  a.node = text.substr(second + 1);
+  return a;
 }
 
 std::vector<std::string> LaunchResult::died() const {

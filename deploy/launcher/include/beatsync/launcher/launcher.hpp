@@ -22,12 +22,17 @@ enum class NodeActionKind {
   kRestart,  // start it again with its arguments (SIGKILL first if it still runs)
 };
 const char* NodeActionName(NodeActionKind kind);
+// "kill" -> kKill, ...; throws InputError naming `where` and the allowed names.
+NodeActionKind ParseNodeActionKind(const std::string& name, const std::string& where);
 
 struct NodeAction {
   double at_s = 0;  // run time (from the epoch)
   std::string node;
   NodeActionKind kind = NodeActionKind::kKill;
 };
+
+// "AT_S:ACTION:NODE" (12.5:kill:controller-primary); throws InputError naming `where`.
+NodeAction ParseNodeAction(const std::string& text, const std::string& where);
 
 // An action as it was done.
 struct ActionRecord {
