@@ -6,3 +6,6 @@ beatsync_add_executable(beatsync-launch SOURCES launcher/main.cpp DEPS beatsync_
 # beatsync-live: the system live, then the run's report (README's main job).
 beatsync_add_executable(beatsync-live SOURCES live/main.cpp DEPS beatsync_launch beatsync_bench beatsync_recorder nlohmann_json::nlohmann_json)
 target_compile_definitions(beatsync-live PRIVATE BEATSYNC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# beatsync-drill: the live system through a script of faults, judged from its recording.
+beatsync_add_executable(beatsync-drill SOURCES drill/main.cpp DEPS beatsync_launch beatsync_bench beatsync_drill nlohmann_json::nlohmann_json)
+target_compile_definitions(beatsync-drill PRIVATE BEATSYNC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -24,6 +24,7 @@
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/common/stats.hpp"
 #include "beatsync/controller/feedback_only.hpp"
+#include "beatsync/controller/ownership_return.hpp"
 #include "beatsync/controller/prediction.hpp"
 #include "beatsync/controller/tracking_law.hpp"
 #include "beatsync/idl/ImagingPubSubTypes.h"
@@ -42,6 +43,8 @@ struct ControllerConfig {
   std::string design_plant;          // plant file the law designs on (empty: the system's plant)
   double feedback_stiffness_n_per_mm = 0.2;  // haptic/feedback: force per mm of tool past the POI
   double max_prediction_age_s = 0.05;        // older predictions: the command goes out, with a warning
+  control::OwnershipReturnConfig ownership_return;  // primary: when it takes robot/command (back) from the standby
+  int standby_strength = 10;                 // primary: its ownership strength until then (below the standby's)
 
   static void Describe(config::Schema<ControllerConfig>& s) {
     s.Field("design_plant", &ControllerConfig::design_plant, "plant file the law designs on (empty: the system's)");
@@ -49,6 +52,11 @@ struct ControllerConfig {
             "haptic force per mm of tool past the POI", config::InRange(0.0, 100.0));
     s.Field("max_prediction_age_s", &ControllerConfig::max_prediction_age_s, "warn above this prediction age, s",
             config::InRange(0.0, 10.0));
+    s.Group("ownership_return", &ControllerConfig::ownership_return,
+            "primary: when it takes robot/command (back) from the standby");
+    s.Field("standby_strength", &ControllerConfig::standby_strength,
+            "primary: its ownership strength until it takes the command (below the standby's 50 in config/dds/control.xml)",
+            config::IntInRange(0, 49));
   }
 };
 
@@ -78,6 +86,18 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   dds::HealthPublisher health(*participant, node.name);
   dds::Writer<idl::RobotCommandPubSubType> writer(*participant, topics::kRobotCommand, clock,
                                                   {node.name, primary ? topics::kRobotCommandPrimaryProfile : topics::kRobotCommandBackupProfile, {}});
+  // The primary writes below the standby's strength until its commands agree with the applied
+  // ones (ownership_return.hpp), then at its profile's strength.
+  control::OwnershipReturn ownership(node.name, cfg.ownership_return);
+  const std::uint32_t profile_strength = writer.raw()->get_qos().ownership_strength().value;
+  const auto set_strength = [&](std::optional<int> strength) {
+    eprosima::fastdds::dds::DataWriterQos q = writer.raw()->get_qos();
+    q.ownership_strength().value = strength ? static_cast<std::uint32_t>(*strength) : profile_strength;
+    if (writer.raw()->set_qos(q) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      throw dds::DdsError("robot/command: cannot set the ownership strength to " + std::to_string(q.ownership_strength().value));
+    return q.ownership_strength().value;
+  };
+  if (primary) set_strength(cfg.standby_strength);
   std::unique_ptr<dds::Writer<idl::HapticFeedbackPubSubType>> feedback;
   if (primary) feedback = std::make_unique<dds::Writer<idl::HapticFeedbackPubSubType>>(*participant, topics::kHapticFeedback, clock, dds::WriterOptions{node.name, "", {}});
 
@@ -125,6 +145,13 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     const std::int64_t start = clock.SteadyNowNs();
     std::lock_guard<std::mutex> lock(mutex);
     if (!law) law.emplace(law_config, plant, design, dt, s.position_m());
+    if (primary && !ownership.owning() && ownership.OnState(s.command_source(), s.command_current_a())) {
+      const auto strength = set_strength(std::nullopt);
+      spdlog::info("taking robot/command (strength {}): {}", strength,
+                   s.command_source().empty() || s.command_source() == node.name
+                       ? std::string("no other controller commands the robot")
+                       : fmt::format("{} cycles agreeing with {}'s commands", ownership.agreeing(), s.command_source()));
+    }
     if (!prediction || !surgeon_offset_m) {  // nothing to track yet; the robot holds on its own
       if (++waited == 1) spdlog::info("robot/state arrives; waiting for motion/predicted and surgeon/command");
       return;
@@ -154,6 +181,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     command.current_a(u);
     command.reference_m(*surgeon_offset_m + poi_now);
     writer.Write(command);
+    ownership.OnOwnCommand(u);
     if (feedback) {
       // The surgeon feels the tool pressing past the POI (tool - POI > 0), and the safety mode.
       const double past_mm = 1e3 * (s.position_m() - poi_now);

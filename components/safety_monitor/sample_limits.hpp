@@ -24,7 +24,14 @@ class SampleLimits {
  public:
   // The tool-tissue check reads the newest valid motion/predicted through `limits`.
   SampleLimits(safety::Limits& limits, const RunClock& run) : limits_(limits), run_(run) {
-    limits_.SetPrediction([this](double t_s) { return horizon_->At(NsToSeconds(run_.ToSystemNs(t_s) - t0_ns_)); });
+    // Within the horizon only: beyond it PredictionHorizon::At extrapolates the last slope, and
+    // a dead predictor's last horizon, extrapolated 0.6 s, once put the predicted POI 1.6 mm
+    // behind a retracting tool (a false ESTOP in deploy/drills/kill-predictor.yaml).
+    limits_.SetPrediction([this](double t_s) -> std::optional<double> {
+      const double offset = NsToSeconds(run_.ToSystemNs(t_s) - t0_ns_);
+      if (offset > horizon_->dt_s * static_cast<double>(horizon_->values.size() - 1) + 1e-9) return std::nullopt;
+      return horizon_->At(offset);
+    });
   }
 
   // A sample of `topic` received at `now` (run seconds): the fault it shows, if any.

@@ -13,6 +13,13 @@ add_dependencies(live_integration_tests beatsync-live beatsync-launch beatsync-r
   beatsync-ecg-detector beatsync-motion-predictor beatsync-controller beatsync-haptic-master beatsync-safety-monitor
   beatsync-recorder)
 
+# Failover drills (beatsync-drill), the whole system live, alone on the machine.
+beatsync_add_test(drill_integration_tests SOURCES drill_test.cpp DEPS beatsync_common nlohmann_json::nlohmann_json
+  LABELS integration SERIAL)
+add_dependencies(drill_integration_tests beatsync-drill beatsync-robot beatsync-simulator beatsync-imaging
+  beatsync-ecg-detector beatsync-motion-predictor beatsync-controller beatsync-haptic-master beatsync-safety-monitor
+  beatsync-recorder)
+
 # Every shipped node config in config/components/ loads and validates in its program.
 set(node_configs
   "simulator|simulator|--scenario,bowthorpe2016-us"

@@ -14,20 +14,9 @@
 namespace beatsync::recorder {
 
 namespace {
-std::int64_t I(const Value& v) {
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return *i;
-  if (const auto* d = std::get_if<double>(&v)) return static_cast<std::int64_t>(*d);
-  return 0;
-}
-double D(const Value& v) {
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  return 0;
-}
-std::string S(const Value& v) {
-  if (const auto* s = std::get_if<std::string>(&v)) return *s;
-  return {};
-}
+std::int64_t I(const Value& v) { return AsInt(v); }
+double D(const Value& v) { return AsDouble(v); }
+std::string S(const Value& v) { return AsText(v); }
 
 void Require(const SqliteReader& db, const std::string& path, const std::string& table) {
   if (!db.HasTable(table)) throw InputError(path + ": no table '" + table + "' (is it a beatsync recording of a whole run?)");
@@ -90,6 +79,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     if (!s.retracting) errors_following.push_back(e_mm);
     r.error_t_s.push_back(s.t);
     r.error_mm.push_back(e_mm);
+    r.past_mm.push_back(1e3 * (s.y - poi));
     r.retracting_states += s.retracting;
   }
   if (errors.empty())

@@ -62,7 +62,10 @@ std::optional<LimitViolation> Limits::OnSample(const std::string& topic, const s
     return fault(LimitFault::kStaleSample);
   }
   Last& last = last_[topic + "\n" + writer];
-  if (last.stamp_s > -1e299 && (seq <= last.seq || stamp_s < last.stamp_s)) {
+  // A writer that started again (a restarted node) counts from 0 with newer stamps: a new run of
+  // its sequence, not samples out of order.
+  const bool restarted = seq < last.seq && stamp_s > last.stamp_s;
+  if (last.stamp_s > -1e299 && !restarted && (seq <= last.seq || stamp_s < last.stamp_s)) {
     std::snprintf(why, sizeof why, "seq %llu stamped %.6f s from '%s' after seq %llu stamped %.6f s", seq, stamp_s,
                   writer.c_str(), last.seq, last.stamp_s);
     return fault(LimitFault::kOutOfOrder);
@@ -78,7 +81,11 @@ void Limits::SetTracking(bool tracking, double now_s) {
 
 std::optional<LimitViolation> Limits::OnToolPosition(double now_s, double stamp_s, double position_m) {
   if (!poi_at_) return std::nullopt;
-  const double poi = poi_at_(stamp_s);
+  // No prediction covers the state (its horizon ended: the predictor is silent, and its
+  // stream's line has retracted): nothing to check against.
+  const std::optional<double> predicted = poi_at_(stamp_s);
+  if (!predicted) return std::nullopt;
+  const double poi = *predicted;
   char why[200];
   const double past = position_m - poi;
   if (past > config_.tissue_margin_m) {

@@ -80,6 +80,9 @@ void StreamWatch::OnFault(const std::string& topic, StreamFault fault, double t_
     Tick(t_s);  // a fault only if the gap is already longer than the ride-through time
     return;
   }
+  if ((fault == StreamFault::kLivelinessLost || fault == StreamFault::kUnmatched) && s.fault == StreamFault::kNone &&
+      t_s - s.last_sample_t <= options_.alive_evidence_s)
+    return;
   s.gap_open = false;
   s.fault = fault;
   s.fault_t = t_s;

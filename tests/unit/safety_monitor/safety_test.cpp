@@ -142,8 +142,22 @@ TEST(StreamWatch, AGapLongerThanTheRideThroughRetracts) {
   EXPECT_EQ(v.decision().mode, Mode::kRetract);
   // A writer that left is no gap to ride through.
   StreamWatch u = Tracking(0.04);
-  u.OnFault("surgeon/command", StreamFault::kLivelinessLost, 1.010);
+  u.OnFault("surgeon/command", StreamFault::kLivelinessLost, 1.030);
   EXPECT_EQ(u.decision().mode, Mode::kRetract);
+}
+
+TEST(StreamWatch, AWriterLostWhileSamplesStillArriveIsNotAFault) {
+  // The owner of robot/command died; the standby's samples go on, but the reader's count of live
+  // writers fell to 0 for a moment. The samples decide.
+  StreamWatch w = Tracking(0.04);
+  w.OnFault("surgeon/command", StreamFault::kLivelinessLost, 1.010);
+  w.OnFault("surgeon/command", StreamFault::kUnmatched, 1.011);
+  EXPECT_EQ(w.decision().mode, Mode::kTracking) << w.decision().reason;
+  // If they stop, the missed deadline and the line retract as for any gap.
+  w.OnFault("surgeon/command", StreamFault::kDeadlineMissed, 1.02);
+  w.Tick(1.05);
+  EXPECT_EQ(w.decision().mode, Mode::kRetract);
+  EXPECT_EQ(w.decision().trigger, "surgeon/command");
 }
 
 TEST(StreamWatch, WithoutARideThroughTimeAMissedDeadlineRetractsAtOnce) {
@@ -208,6 +222,26 @@ TEST(Limits, NonFiniteFutureStaleAndOutOfOrderSamplesAreFaultsOfTheirTopic) {
   // Limits at their bounds pass.
   EXPECT_FALSE(l.OnSample("robot/state", "robot", 3.0, 3.0 + 0.005, 1, {0.0}));
   EXPECT_FALSE(l.OnSample("robot/state", "robot", 3.6, 3.1, 2, {0.0}));
+}
+
+TEST(Limits, NoToolTissueCheckWhereNoPredictionCoversTheState) {
+  // A silent predictor's horizon has ended: no POI to check against (the stream's line retracts).
+  Limits l;
+  l.SetPrediction([](double t) -> std::optional<double> { return t < 10.22 ? std::optional<double>(0.0) : std::nullopt; });
+  EXPECT_TRUE(l.OnToolPosition(10.1, 10.1, 0.002)) << "covered: 2 mm past the predicted POI";
+  EXPECT_FALSE(l.OnToolPosition(10.6, 10.6, 0.002)) << "beyond the horizon: not judged";
+}
+
+TEST(Limits, AWriterThatStartedAgainCountsFromZero) {
+  // A restarted node's writer: its sequence starts again, its stamps go on. Not out of order.
+  Limits l;
+  EXPECT_FALSE(l.OnSample("robot/command", "controller-primary", 12.0, 12.0, 1199, {0.1}));
+  EXPECT_FALSE(l.OnSample("robot/command", "controller-primary", 17.18, 17.18, 0, {0.1}));
+  EXPECT_FALSE(l.OnSample("robot/command", "controller-primary", 17.19, 17.19, 1, {0.1}));
+  // ... but an old sample again (a lower sequence with an older stamp) still is.
+  auto v = l.OnSample("robot/command", "controller-primary", 17.2, 17.185, 0, {0.1});
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->fault, LimitFault::kOutOfOrder);
 }
 
 TEST(Limits, TheToolPastTheTissueSurfacePlusTheMargin) {

@@ -33,6 +33,10 @@ struct Column {
 
 using Blob = std::vector<std::uint8_t>;
 using Value = std::variant<std::int64_t, double, std::string, Blob>;
+// A query's value as a number or text (NULL and other types: 0 or empty).
+std::int64_t AsInt(const Value& v);
+double AsDouble(const Value& v);
+std::string AsText(const Value& v);
 
 struct Row {
   int table = 0;

@@ -72,8 +72,9 @@ class Limits {
                                          double stamp_s, unsigned long long seq, std::initializer_list<double> values);
 
   // The loop's own values, after OnSample accepted their sample.
-  // The predicted POI at any time (s, the monitor's clock), from motion/predicted.
-  void SetPrediction(std::function<double(double)> poi_at) { poi_at_ = std::move(poi_at); }
+  // The predicted POI at a time (s, the monitor's clock), from motion/predicted; nullopt where
+  // no prediction covers it.
+  void SetPrediction(std::function<std::optional<double>(double)> poi_at) { poi_at_ = std::move(poi_at); }
   void SetSurgeonOffset(double offset_m) { offset_m_ = offset_m; }
   // Whether tracking with prediction is on, and since when (the tracking-error bound).
   void SetTracking(bool tracking, double now_s);
@@ -96,7 +97,7 @@ class Limits {
     double current_a;
   };
   std::map<std::string, LastCommand> last_command_;  // per writer
-  std::function<double(double)> poi_at_;
+  std::function<std::optional<double>(double)> poi_at_;
   std::optional<double> offset_m_;
   bool tracking_ = false;
   double tracking_since_ = 0;

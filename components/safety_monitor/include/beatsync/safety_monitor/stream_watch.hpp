@@ -34,6 +34,10 @@ struct StreamWatchOptions {
   // horizon and the surgeon's last offset they hold, is reported in the TRACKING reason and
   // counted (ridden_through()), not retracted on.
   double ride_through_s = 0.0;
+  // A writer lost (liveliness, unmatched) while the topic had a sample this recently: another
+  // writer carries it (the standby, once the owner died; Fast DDS 2.9 may count the standby not
+  // alive then), so the samples, not the count, decide: the deadline and the line above (s).
+  double alive_evidence_s = 0.02;
 };
 
 class StreamWatch {

@@ -1,0 +1,46 @@
+// A failover drill: the scenario and manifest the live system runs, the timed actions on its
+// nodes, and the thresholds its judgement uses (deploy/drills/*.yaml, beatsync-drill).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "beatsync/common/config.hpp"
+
+namespace beatsync::drill {
+
+struct DrillStep {
+  double at_s = 0;     // run time (from the epoch), s
+  std::string action;  // kill, term, stop, cont, restart
+  std::string node;    // a node of the manifest
+  static void Describe(config::Schema<DrillStep>& s);
+};
+
+struct DrillCriteria {
+  double detection_extra_s = 0.02;   // a lost stream is detected within the monitor's line for it plus this (its DDS deadline), s
+  double mode_publish_ms = 20.0;     // the new mode reaches the recorder within this of the monitor's decision, ms
+  double tissue_margin_mm = 0.0;     // the tool never past the true POI by more than this, mm
+  std::int64_t max_lost_samples = 0; // samples lost per surviving writer
+  double recovery_s = 10.0;          // after a restart: TRACKING again within this, s
+  double takeover_periods = 3.0;     // a standby's commands reach the robot within this many control periods of the owner's end
+  double command_jump_factor = 1.0;  // a takeover's command step within this x the law's largest step in the 10 s before
+  double takeover_error_factor = 2.0;  // the tracking error in the 1 s after a takeover within this x its p99 in the 10 s before
+  double judge_window_s = 5.0;       // an action's effects are judged this long after it (or to the next action), s
+  double stall_margin_s = 0.1;       // a timing miss this close to a measured host stall is reported apart, s
+  static void Describe(config::Schema<DrillCriteria>& s);
+};
+
+struct DrillScript {
+  std::string name;
+  std::string description;
+  std::string scenario = "bowthorpe2016-us";  // config/scenarios/NAME.yaml
+  std::int64_t seed = -1;                     // -1: the scenario's
+  double duration_s = 25.0;                   // run time, s
+  std::string manifest = "single-host";       // deploy/manifests/NAME.yaml, or a path
+  std::vector<DrillStep> steps;
+  DrillCriteria criteria;
+  static void Describe(config::Schema<DrillScript>& s);
+};
+
+}  // namespace beatsync::drill

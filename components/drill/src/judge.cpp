@@ -1,0 +1,324 @@
+#include "beatsync/drill/judge.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "beatsync/common/clock.hpp"
+#include "beatsync/common/error.hpp"
+#include "beatsync/common/stats.hpp"
+#include "beatsync/idl/topics.hpp"
+#include "beatsync/recorder/sqlite_store.hpp"
+#include "beatsync/recorder/topics.hpp"
+
+namespace beatsync::drill {
+
+using recorder::AsDouble;
+using recorder::AsInt;
+using recorder::AsText;
+using recorder::Value;
+
+void ReadMonitorLines(const std::string& path, SystemFacts* facts) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  // The node's own defaults where the file is silent (beatsync-safety-monitor --print-config).
+  double line = 0.04;
+  if (root["ride_through_s"]) line = root["ride_through_s"].as<double>();
+  std::vector<std::string> watched = {"us/poi", "ecg/wave", "motion/predicted", "robot/state", "robot/command", "surgeon/command"};
+  if (root["watch"]) watched = root["watch"].as<std::vector<std::string>>();
+  facts->watched = {watched.begin(), watched.end()};
+  for (const auto& t : watched) facts->line_s[t] = line;
+  if (const YAML::Node per = root["ride_through_topics"])
+    for (const auto& e : per) {
+      if (!e["topic"] || !e["gap_s"]) throw InputError(path + ": ride_through_topics: each entry needs topic and gap_s");
+      facts->line_s[e["topic"].as<std::string>()] = e["gap_s"].as<double>();
+    }
+}
+
+int DrillVerdict::failed() const {
+  int n = 0;
+  for (const auto& c : criteria) n += !c.pass && !c.in_host_stall;
+  return n;
+}
+
+int DrillVerdict::failed_in_host_stalls() const {
+  int n = 0;
+  for (const auto& c : criteria) n += !c.pass && c.in_host_stall;
+  return n;
+}
+
+namespace {
+
+struct ModeRow {
+  double decided_s, received_s;
+  std::string mode, reason, trigger;
+};
+
+struct StateRow {
+  double t_s;
+  double command_a;
+  std::string source;
+  double received_s;
+  bool retracting;
+};
+
+std::string StepName(const DoneStep& s) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s %s at %.2f s", s.action.c_str(), s.node.c_str(), s.t_s);
+  return buf;
+}
+
+}  // namespace
+
+DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep>& steps, const DrillCriteria& cr,
+                        const SystemFacts& facts) {
+  DrillVerdict v;
+  recorder::ReportOptions ro;
+  ro.tracking_start_s = facts.tracking_start_s;
+  ro.stall_margin_s = cr.stall_margin_s;
+  v.run = recorder::AnalyseRecording(recording, ro);
+  const recorder::RunReport& run = v.run;
+  recorder::SqliteReader db(recording);
+  auto run_s = [&](std::int64_t ns) { return NsToSeconds(ns - run.epoch_ns); };
+
+  std::vector<ModeRow> modes;
+  if (!db.HasTable("safety_mode")) throw InputError(recording + ": no table 'safety_mode' (was the safety monitor in the run?)");
+  db.Query("SELECT stamp_acquired_ns, reception_ns, mode, reason, trigger FROM safety_mode ORDER BY stamp_acquired_ns",
+           [&](const std::vector<Value>& r) {
+             modes.push_back({run_s(AsInt(r[0])), run_s(AsInt(r[1])), AsText(r[2]), AsText(r[3]), AsText(r[4])});
+           });
+  std::vector<StateRow> states;
+  db.Query("SELECT stamp_acquired_ns, command_current_a, command_source, command_received_ns, retracting FROM robot_state "
+           "ORDER BY stamp_acquired_ns",
+           [&](const std::vector<Value>& r) {
+             states.push_back({run_s(AsInt(r[0])), AsDouble(r[1]), AsText(r[2]), run_s(AsInt(r[3])), AsInt(r[4]) != 0});
+           });
+  // Publication times per (watched topic, writer).
+  std::map<std::pair<std::string, std::string>, std::vector<double>> published;
+  for (const auto& topic : facts.watched) {
+    const std::string table = recorder::TableName(topic);
+    if (!db.HasTable(table)) continue;
+    db.Query("SELECT source_id, stamp_published_ns FROM \"" + table + "\" ORDER BY stamp_published_ns",
+             [&](const std::vector<Value>& r) { published[{topic, AsText(r[0])}].push_back(run_s(AsInt(r[1]))); });
+  }
+  auto in_stall = [&](double t) {
+    for (const auto& st : run.host_stalls)
+      if (t >= st.t_s - cr.stall_margin_s && t <= st.t_s + 1e-3 * st.ms + cr.stall_margin_s) return true;
+    return false;
+  };
+  auto errors_between = [&](double a, double b, bool past) {
+    std::vector<double> out;
+    for (std::size_t i = 0; i < run.error_t_s.size(); ++i)
+      if (run.error_t_s[i] >= a && run.error_t_s[i] < b) out.push_back(past ? run.past_mm[i] : std::fabs(run.error_mm[i]));
+    return out;
+  };
+  auto add = [&](Criterion c) { v.criteria.push_back(std::move(c)); };
+  // The law's own largest command step between consecutive states from one writer in [a, b).
+  auto law_step = [&](double a, double b, const std::string& source) {
+    double step = 0;
+    for (std::size_t k = 1; k < states.size(); ++k)
+      if (states[k].t_s >= a && states[k].t_s < b && states[k].source == source && states[k - 1].source == source)
+        step = std::max(step, std::fabs(states[k].command_a - states[k - 1].command_a));
+    return step;
+  };
+  // The first state after t whose command came from `source`, within [t, until).
+  auto first_command_from = [&](const std::string& source, double t, double until) -> std::optional<std::size_t> {
+    for (std::size_t k = 1; k < states.size(); ++k)
+      if (states[k].t_s > t && states[k].t_s < until && states[k].source == source && states[k].received_s > t) return k;
+    return std::nullopt;
+  };
+  // The takeover of robot/command by `to` after t: arrival, step, tracking error.
+  auto judge_handover = [&](const std::string& step, const std::string& from, const std::string& to, double t, double until,
+                            bool time_it) {
+    const double period_ms = 1e3 * facts.control_period_s;
+    const auto k = first_command_from(to, t, until);
+    if (!k) {
+      add({step, "takeover", false, std::nan(""), cr.takeover_periods * period_ms, "ms",
+           "no command from " + to + " reached the robot by t = " + config::FormatDouble(until) + " s"});
+      return;
+    }
+    const StateRow& s = states[*k];
+    if (time_it) {
+      const double ms = 1e3 * (s.received_s - t);
+      char d[200];
+      std::snprintf(d, sizeof d, "the robot received %s's first command %.1f ms after the action (%.2f control periods)",
+                    to.c_str(), ms, ms / period_ms);
+      add({step, "takeover", ms <= cr.takeover_periods * period_ms, ms, cr.takeover_periods * period_ms, "ms", d,
+           in_stall(s.received_s)});
+    }
+    const double bound = cr.command_jump_factor * law_step(t - 10.0, t, from);
+    const double jump = std::fabs(s.command_a - states[*k - 1].command_a);
+    char d[240];
+    std::snprintf(d, sizeof d, "applied command %.3f A (%s) -> %.3f A (%s); the law's largest step from %s in the 10 s before: %.3f A",
+                  states[*k - 1].command_a, states[*k - 1].source.c_str(), s.command_a, to.c_str(), from.c_str(),
+                  bound / std::max(cr.command_jump_factor, 1e-12));
+    add({step, "command_jump", jump <= bound, jump, bound, "A", d});
+    // From the owner's end (a kill), or from the handover itself (a return after a restart,
+    // whose start-up is judged by recovery).
+    const double error_from = time_it ? t : s.t_s;
+    const std::vector<double> before = errors_between(t - 10.0, t, false), after = errors_between(error_from, error_from + 1.0, false);
+    if (!before.empty() && !after.empty()) {
+      const double p99 = Percentile(before, 0.99), worst = *std::max_element(after.begin(), after.end());
+      char e[200];
+      std::snprintf(e, sizeof e, "largest |tracking error| in the 1 s after: %.3f mm; p99 in the 10 s before: %.3f mm", worst, p99);
+      add({step, "takeover_error", worst <= cr.takeover_error_factor * p99, worst, cr.takeover_error_factor * p99, "mm", e});
+    }
+  };
+
+  std::set<std::string> acted;
+  for (const auto& s : steps) acted.insert(s.node);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const DoneStep& st = steps[i];
+    const std::string name = StepName(st);
+    if (!st.error.empty()) {
+      add({name, "done", false, std::nan(""), std::nan(""), "", "the action could not be done: " + st.error});
+      continue;
+    }
+    const double ta = st.t_s;
+    double next = run.window_end_s;
+    for (std::size_t j = i + 1; j < steps.size(); ++j)
+      if (steps[j].error.empty() && steps[j].t_s > ta) {
+        next = std::min(next, steps[j].t_s);
+        break;
+      }
+    const double tw = std::min(ta + cr.judge_window_s, next);
+    std::set<std::string> writes;  // the watched topics this node wrote
+    for (const auto& [key, times] : published)
+      if (key.second == st.node && !times.empty()) writes.insert(key.first);
+    const auto standby = facts.standby.count(st.node) ? facts.standby.at(st.node) : std::string();
+
+    if (st.action == "kill" || st.action == "term" || st.action == "stop") {
+      if (writes.count(std::string(topics::kRobotCommand.name)) && !standby.empty()) {
+        judge_handover(name, st.node, standby, ta, tw, true);
+        int changes = 0;
+        std::string first;
+        for (const auto& m : modes)
+          if (m.decided_s >= ta && m.decided_s < tw && m.mode != "TRACKING") {
+            if (changes++ == 0) first = m.mode + " (" + m.reason + ")";
+          }
+        add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
+             changes == 0 ? "the monitor stayed TRACKING through the takeover" : "first: " + first});
+      } else if (!writes.empty()) {
+        const ModeRow* hit = nullptr;
+        for (const auto& m : modes)
+          if (m.decided_s > ta && m.decided_s < tw && m.mode != "TRACKING" && writes.count(m.trigger)) {
+            hit = &m;
+            break;
+          }
+        std::string list;
+        for (const auto& t : writes) list += (list.empty() ? "" : ", ") + t;
+        if (!hit) {
+          add({name, "detection", false, std::nan(""), std::nan(""), "ms",
+               "the monitor did not name " + st.node + "'s streams (" + list + ") by t = " + config::FormatDouble(tw) + " s"});
+        } else {
+          const auto& times = published[{hit->trigger, st.node}];
+          auto it = std::upper_bound(times.begin(), times.end(), hit->decided_s);
+          const double last = it == times.begin() ? ta : *(it - 1);
+          const double ms = 1e3 * (hit->decided_s - last);
+          const double limit = 1e3 * ((facts.line_s.count(hit->trigger) ? facts.line_s.at(hit->trigger) : 0.0) + cr.detection_extra_s);
+          char d[300];
+          std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after %s's last %s sample: \"%s\"", hit->mode.c_str(),
+                        hit->decided_s, ms, st.node.c_str(), hit->trigger.c_str(), hit->reason.c_str());
+          add({name, "detection", ms <= limit, ms, limit, "ms", d, in_stall(hit->decided_s)});
+          const double pub_ms = 1e3 * (hit->received_s - hit->decided_s);
+          add({name, "mode_published", pub_ms <= cr.mode_publish_ms, pub_ms, cr.mode_publish_ms, "ms",
+               "the recorder received the new mode this long after the monitor decided it", in_stall(hit->received_s)});
+        }
+      } else if (!standby.empty()) {
+        int changes = 0;
+        for (const auto& m : modes) changes += m.decided_s >= ta && m.decided_s < tw && m.mode != "TRACKING";
+        add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
+             "a standby that does not own the command: nothing changes"});
+      }
+    }
+    if (st.action == "restart" || st.action == "cont") {
+      // TRACKING again, with no step by anyone (ESTOP aside).
+      std::string at_action = "TRACKING";
+      for (const auto& m : modes)
+        if (m.decided_s <= ta) at_action = m.mode;
+      double back = std::nan("");
+      bool tracking = at_action == "TRACKING";
+      bool left = false;
+      for (const auto& m : modes) {
+        if (m.decided_s <= ta) continue;
+        if (m.decided_s > ta + cr.recovery_s) break;
+        if (m.mode != "TRACKING") {
+          tracking = false;
+          left = true;
+        } else if (!tracking) {
+          tracking = true;
+          back = m.decided_s - ta;
+        }
+      }
+      if (at_action == "TRACKING" && !left) back = 0.0;
+      const bool ok = tracking && std::isfinite(back);
+      add({name, "recovery", ok, back, cr.recovery_s, "s",
+           ok ? (back == 0.0 ? "the monitor was TRACKING throughout" : "TRACKING again with no manual step")
+              : "not TRACKING within " + config::FormatDouble(cr.recovery_s) + " s (mode at the action: " + at_action + ")"});
+      if (st.action == "restart" && writes.count(std::string(topics::kRobotCommand.name)) && !standby.empty() &&
+          first_command_from(st.node, ta, tw))
+        judge_handover(name + " (ownership back)", standby, st.node, ta, tw, false);
+    }
+    // The tool against the tissue, over the action's window.
+    const std::vector<double> past = errors_between(ta, tw, true);
+    if (!past.empty()) {
+      const double worst = *std::max_element(past.begin(), past.end());
+      add({name, "tissue", worst <= cr.tissue_margin_mm, worst, cr.tissue_margin_mm, "mm",
+           "furthest the tool came past the true POI (tool - POI) from the action to t = " + config::FormatDouble(tw) + " s"});
+    }
+  }
+  // Samples lost by the writers no action touched.
+  if (db.HasTable("topic_stats")) {
+    std::int64_t worst = 0;
+    std::string detail;
+    db.Query("SELECT topic, source_id, lost FROM topic_stats", [&](const std::vector<Value>& r) {
+      const std::string topic = AsText(r[0]), source = AsText(r[1]);
+      if (topic == topics::kRobotCommand.name || acted.count(source)) return;
+      const std::int64_t lost = AsInt(r[2]);
+      if (lost > 0) detail += (detail.empty() ? "" : "; ") + topic + " from " + source + ": " + std::to_string(lost);
+      worst = std::max(worst, lost);
+    });
+    add({"run", "loss", worst <= cr.max_lost_samples, static_cast<double>(worst), static_cast<double>(cr.max_lost_samples),
+         "samples", detail.empty() ? "no sample lost by a surviving writer" : detail});
+  }
+  v.pass = v.failed() == 0;
+  return v;
+}
+
+std::string FormatMarkdown(const DrillScript& script, const std::vector<DoneStep>& steps, const DrillVerdict& v) {
+  std::string out;
+  char line[1024];
+  auto add = [&](const char* fmt, auto... a) {
+    std::snprintf(line, sizeof line, fmt, a...);
+    out += line;
+  };
+  add("# Drill %s: %s\n\n", script.name.c_str(), v.pass ? "PASS" : "FAIL");
+  if (!script.description.empty()) add("%s\n\n", script.description.c_str());
+  add("Scenario %s, %.0f s, manifest %s; recording `%s`.\n\n", script.scenario.c_str(), script.duration_s,
+      script.manifest.c_str(), v.run.path.c_str());
+  add("%zu criteria, %d failed", v.criteria.size(), v.failed());
+  if (v.failed_in_host_stalls() > 0) add(", %d more failed inside measured host stalls (reported apart)", v.failed_in_host_stalls());
+  add(".\n\n## Steps\n\n| t s | action | node | |\n|---|---|---|---|\n");
+  for (const auto& s : steps) add("| %.3f | %s | %s | %s |\n", s.t_s, s.action.c_str(), s.node.c_str(), s.error.empty() ? "done" : s.error.c_str());
+  add("\n## Criteria\n\n| step | criterion | result | value | limit | |\n|---|---|---|---|---|---|\n");
+  for (const auto& c : v.criteria) {
+    const char* result = c.pass ? "pass" : c.in_host_stall ? "fail (in a host stall)" : "**FAIL**";
+    add("| %s | %s | %s | %.3f %s | %.3f | %s |\n", c.step.c_str(), c.name.c_str(), result, c.value, c.unit.c_str(), c.limit,
+        c.detail.c_str());
+  }
+  add("\n## Safety mode changes\n\n");
+  for (const auto& c : v.run.safety) add("- t = %.3f s %s: %s\n", c.t_s, c.mode.c_str(), c.reason.c_str());
+  add("\n## The run\n\nTracking error MAE %.3f mm, peak %.3f mm (t = %.1f .. %.1f s); the tool's furthest past the tissue "
+      "%.3f mm at t = %.2f s; %zu host stalls over 2 ms; %lld deadline misses not explained by a stall.\n",
+      v.run.tracking.mae, v.run.tracking.peak, v.run.window_start_s, v.run.window_end_s, v.run.max_past_tissue_mm,
+      v.run.max_past_tissue_t_s, v.run.host_stalls.size(), static_cast<long long>(v.run.deadline_misses_unexplained()));
+  return out;
+}
+
+}  // namespace beatsync::drill

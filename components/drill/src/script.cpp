@@ -1,0 +1,60 @@
+#include "beatsync/drill/script.hpp"
+
+namespace beatsync::drill {
+
+using config::InRange;
+
+void DrillStep::Describe(config::Schema<DrillStep>& s) {
+  s.Field("at_s", &DrillStep::at_s, "run time of the action (from the epoch), s", InRange(0.0, 86400.0));
+  s.Field("action", &DrillStep::action, "what is done to the node",
+          config::OneOf({"kill", "term", "stop", "cont", "restart"}));
+  s.Field("node", &DrillStep::node, "a node of the manifest", config::NotEmpty());
+}
+
+void DrillCriteria::Describe(config::Schema<DrillCriteria>& s) {
+  s.Field("detection_extra_s", &DrillCriteria::detection_extra_s,
+          "a lost stream is detected within the safety monitor's line for it plus this (its DDS deadline), s",
+          InRange(0.0, 10.0));
+  s.Field("mode_publish_ms", &DrillCriteria::mode_publish_ms,
+          "the new mode reaches the recorder within this of the monitor's decision, ms", InRange(0.0, 10000.0));
+  s.Field("tissue_margin_mm", &DrillCriteria::tissue_margin_mm,
+          "the tool never past the true POI by more than this, mm", InRange(-50.0, 50.0));
+  s.Field("max_lost_samples", &DrillCriteria::max_lost_samples, "samples lost per surviving writer",
+          [](const std::int64_t& n) { return n >= 0 ? std::string() : std::string("must be >= 0"); });
+  s.Field("recovery_s", &DrillCriteria::recovery_s, "after a restart, TRACKING again within this, s", InRange(0.1, 600.0));
+  s.Field("takeover_periods", &DrillCriteria::takeover_periods,
+          "a standby's commands reach the robot within this many control periods of the owner's end",
+          InRange(0.5, 1000.0));
+  s.Field("command_jump_factor", &DrillCriteria::command_jump_factor,
+          "a takeover's command step within this x the law's largest step in the 10 s before", InRange(0.0, 100.0));
+  s.Field("takeover_error_factor", &DrillCriteria::takeover_error_factor,
+          "the tracking error in the 1 s after a takeover within this x its p99 in the 10 s before", InRange(0.0, 100.0));
+  s.Field("judge_window_s", &DrillCriteria::judge_window_s,
+          "an action's effects are judged this long after it, or to the next action, s", InRange(0.1, 600.0));
+  s.Field("stall_margin_s", &DrillCriteria::stall_margin_s,
+          "a timing miss this close to a measured host stall is reported apart, s", InRange(0.0, 10.0));
+}
+
+void DrillScript::Describe(config::Schema<DrillScript>& s) {
+  s.Field("name", &DrillScript::name, "drill name", config::NotEmpty());
+  s.Field("description", &DrillScript::description, "what it drills");
+  s.Field("scenario", &DrillScript::scenario, "scenario the live system runs (config/scenarios/NAME.yaml)",
+          config::NotEmpty());
+  s.Field("seed", &DrillScript::seed, "random seed (-1: the scenario's)",
+          [](const std::int64_t& v) { return v >= -1 ? std::string() : std::string("must be >= -1"); });
+  s.Field("duration_s", &DrillScript::duration_s, "run time, s", InRange(6.0, 86400.0));
+  s.Field("manifest", &DrillScript::manifest, "deployment manifest: deploy/manifests/NAME.yaml or a path",
+          config::NotEmpty());
+  s.List("steps", &DrillScript::steps, "the timed actions, in any order");
+  s.Group("criteria", &DrillScript::criteria, "the thresholds each criterion is judged against");
+  s.Check("steps", [](const DrillScript& d) -> std::string {
+    if (d.steps.empty()) return "a drill needs at least one step";
+    for (std::size_t i = 0; i < d.steps.size(); ++i)
+      if (d.steps[i].at_s >= d.duration_s)
+        return "step " + std::to_string(i + 1) + " at " + config::FormatDouble(d.steps[i].at_s) +
+               " s is not before the end of the run (duration_s " + config::FormatDouble(d.duration_s) + ")";
+    return {};
+  });
+}
+
+}  // namespace beatsync::drill

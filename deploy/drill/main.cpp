@@ -1,0 +1,164 @@
+// beatsync-drill SCRIPT.yaml: runs the live system (the script's manifest and scenario) through
+// the script's timed actions on its nodes, then judges what the safety monitor, the standby
+// controller and the robot did, from the recording: report.md, report.json (top-level
+// "verdict": "PASS" or "FAIL", one entry per criterion) and timeline.png in the output folder.
+// Exits 1 when a criterion fails outside a measured host stall.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "beatsync/bench/simulated_site.hpp"
+#include "beatsync/common/clock.hpp"
+#include "beatsync/common/node.hpp"
+#include "beatsync/common/process.hpp"
+#include "beatsync/drill/judge.hpp"
+#include "beatsync/drill/script.hpp"
+#include "beatsync/launcher/launcher.hpp"
+#include "beatsync/simulator/scenario.hpp"
+#include "beatsync/system/system.hpp"
+
+namespace beatsync {
+namespace {
+
+struct DrillOptions {
+  std::string script;
+  std::vector<std::string> sets;  // script overrides, path=value
+  std::string output_dir;
+  std::string json_path;
+  bool plots = true;
+  std::string config_dir = DefaultConfigDir();
+};
+
+std::string ManifestPath(const std::string& name) {
+  if (name.find('/') != std::string::npos || name.ends_with(".yaml")) return name;
+  return std::string(BEATSYNC_SOURCE_DIR) + "/deploy/manifests/" + name + ".yaml";
+}
+
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+int Run(const DrillOptions& o) {
+  drill::DrillScript script = config::LoadFile<drill::DrillScript>(o.script);
+  for (const auto& s : o.sets) config::ApplyOverride(script, s);
+  const sim::Scenario sc = sim::LoadScenario(script.scenario, o.config_dir, {}, script.seed);
+  const system::SystemConfig sys = system::LoadSystem(sc.system, o.config_dir);
+  if (script.duration_s <= sys.loop.tracking_start_s + 1.0)
+    throw InputError(o.script + ": duration_s " + config::FormatDouble(script.duration_s) + " must exceed the warm-up of system '" +
+                     sys.name + "' (" + config::FormatDouble(sys.loop.tracking_start_s) + " s) by more than 1 s");
+  const launch::Manifest manifest = config::LoadFile<launch::Manifest>(ManifestPath(script.manifest));
+  std::map<std::string, std::string> standby;
+  for (const auto& n : manifest.nodes)
+    if (!n.standby.empty()) standby[n.name] = n.standby;
+  for (std::size_t i = 0; i < script.steps.size(); ++i) {
+    const auto& s = script.steps[i];
+    bool found = false;
+    for (const auto& n : manifest.nodes) found = found || n.name == s.node;
+    if (!found) throw InputError(o.script + ": steps[" + std::to_string(i) + "].node: '" + s.node + "' is not a node of manifest '" + manifest.name + "'");
+    if (s.node == "recorder" && s.action != "stop" && s.action != "cont")
+      throw InputError(o.script + ": steps[" + std::to_string(i) + "]: the recorder cannot be killed in a drill: the drill is judged from its recording");
+  }
+  const std::string dir = o.output_dir.empty() ? "runs/drill-" + script.name : o.output_dir;
+  std::filesystem::create_directories(dir);
+  const std::string recording = dir + "/recording.sqlite";
+  std::filesystem::remove(recording);
+
+  launch::LaunchOptions lo;
+  lo.duration_s = script.duration_s;
+  lo.vars = bench::SimulatedSiteVars(sc, o.config_dir, sys.method, dir);
+  lo.vars["SCENARIO"] = script.scenario;
+  lo.vars["SIM_DURATION"] = std::to_string(static_cast<int>(std::ceil(script.duration_s + 15.0)));
+  lo.vars["RECORDING"] = recording;
+  for (const auto& s : script.steps)
+    lo.actions.push_back({s.at_s, s.node, launch::ParseNodeActionKind(s.action, o.script)});
+  std::fprintf(stderr, "drill: %s: %s for %.0f s on %s, %zu steps; recording %s\n", script.name.c_str(), sc.name.c_str(),
+               script.duration_s, manifest.name.c_str(), script.steps.size(), recording.c_str());
+  const launch::LaunchResult launched = launch::RunManifest(manifest, lo);
+
+  std::vector<drill::DoneStep> done;
+  for (const auto& a : launched.actions)
+    done.push_back({a.system_ns > 0 ? NsToSeconds(a.system_ns - launched.epoch_ns) : a.action.at_s, launch::NodeActionName(a.action.kind),
+                    a.action.node, a.error});
+  for (std::size_t i = launched.actions.size(); i < script.steps.size(); ++i)
+    done.push_back({script.steps[i].at_s, script.steps[i].action, script.steps[i].node, "not reached: the run ended first"});
+  drill::SystemFacts facts;
+  facts.control_period_s = 1.0 / sys.loop.control_rate_hz;
+  facts.tracking_start_s = sys.loop.tracking_start_s;
+  facts.standby = standby;
+  drill::ReadMonitorLines(o.config_dir + "/components/safety_monitor.yaml", &facts);
+  const drill::DrillVerdict v = drill::JudgeDrill(recording, done, script.criteria, facts);
+  for (const auto& n : launched.died())
+    std::fprintf(stderr, "drill: node %s died on its own during the run\n", n.c_str());
+
+  nlohmann::json j;
+  const bool pass = v.pass && launched.died().empty();
+  j["verdict"] = pass ? "PASS" : "FAIL";
+  j["drill"] = script.name;
+  j["scenario"] = sc.name;
+  j["seed"] = sc.seed;
+  j["manifest"] = manifest.name;
+  j["duration_s"] = script.duration_s;
+  j["recording"] = recording;
+  j["steps"] = nlohmann::json::array();
+  for (const auto& s : done) j["steps"].push_back({{"t_s", s.t_s}, {"action", s.action}, {"node", s.node}, {"error", s.error}});
+  j["criteria"] = nlohmann::json::array();
+  for (const auto& c : v.criteria)
+    j["criteria"].push_back({{"step", c.step}, {"criterion", c.name}, {"pass", c.pass}, {"value", Number(c.value)},
+                             {"limit", Number(c.limit)}, {"unit", c.unit}, {"detail", c.detail}, {"in_host_stall", c.in_host_stall}});
+  j["failed"] = v.failed();
+  j["failed_in_host_stalls"] = v.failed_in_host_stalls();
+  j["nodes_died"] = launched.died();
+  j["safety_changes"] = nlohmann::json::array();
+  for (const auto& c : v.run.safety) j["safety_changes"].push_back({{"t_s", c.t_s}, {"mode", c.mode}, {"reason", c.reason}});
+  j["tracking"] = {{"mae_mm", v.run.tracking.mae}, {"peak_mm", v.run.tracking.peak}};
+  j["tool_past_tissue"] = {{"max_mm", v.run.max_past_tissue_mm}, {"t_s", v.run.max_past_tissue_t_s}};
+  j["host_stalls"] = v.run.host_stalls.size();
+  std::string md = drill::FormatMarkdown(script, done, v);
+  if (!launched.died().empty()) {
+    md += "\nNodes that died on their own (not by a step):";
+    for (const auto& n : launched.died()) md += " " + n;
+    md += ": the verdict is FAIL.\n";
+  }
+  std::ofstream(dir + "/report.md") << md;
+  std::ofstream(dir + "/report.json") << j.dump(2) << "\n";
+  if (!o.json_path.empty()) {
+    std::ofstream out(o.json_path);
+    if (!out) throw InputError("--json '" + o.json_path + "': cannot write");
+    out << j.dump(2) << "\n";
+  }
+  if (o.plots) {
+    SpawnOptions p;
+    p.executable = PlottingPython();
+    p.args = {std::string(BEATSYNC_SOURCE_DIR) + "/scripts/plot_drill.py", recording, dir + "/report.json", dir + "/timeline.png"};
+    p.capture_output = false;
+    std::fflush(stdout);
+    auto child = ChildProcess::Spawn(p);
+    const auto st = child->WaitFor(std::chrono::milliseconds(120000));
+    if (!st || !st->Success()) std::fprintf(stderr, "drill: plotting failed (%s); the report stands\n", st ? st->Describe().c_str() : "timed out");
+  }
+  std::cout << md;
+  std::fprintf(stderr, "drill: %s: %s; report.md, report.json, timeline.png in %s\n", script.name.c_str(), pass ? "PASS" : "FAIL", dir.c_str());
+  return pass ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace beatsync
+
+int main(int argc, char** argv) {
+  using namespace beatsync;
+  CLI::App app{"beatsync-drill: the live system through a script of faults, judged from its recording"};
+  DrillOptions o;
+  app.add_option("script", o.script, "Drill script (deploy/drills/*.yaml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--set", o.sets, "Override a field of the script: path.to.key=value, e.g. criteria.tissue_margin_mm=-0.5 (repeatable)");
+  app.add_option("--output-dir", o.output_dir, "Where the recording and the report go (default runs/drill-NAME)");
+  app.add_option("--json", o.json_path, "Also write report.json here");
+  app.add_flag("!--no-plots", o.plots, "Do not write timeline.png");
+  app.add_option("--config-dir", o.config_dir, "Root of config/")->capture_default_str();
+  return RunProgram("beatsync-drill", app, [&] {
+    app.parse(argc, argv);
+    Shutdown::Install();
+    return Run(o);
+  });
+}
