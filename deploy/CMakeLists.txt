@@ -7,5 +7,5 @@ beatsync_add_executable(beatsync-launch SOURCES launcher/main.cpp DEPS beatsync_
 beatsync_add_executable(beatsync-live SOURCES live/main.cpp DEPS beatsync_launch beatsync_bench beatsync_recorder nlohmann_json::nlohmann_json)
 target_compile_definitions(beatsync-live PRIVATE BEATSYNC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # beatsync-drill: the live system through a script of faults, judged from its recording.
-beatsync_add_executable(beatsync-drill SOURCES drill/main.cpp DEPS beatsync_launch beatsync_bench beatsync_drill nlohmann_json::nlohmann_json)
+beatsync_add_executable(beatsync-drill SOURCES drill/main.cpp DEPS beatsync_launch beatsync_bench beatsync_drill beatsync_dds beatsync_idl nlohmann_json::nlohmann_json)
 target_compile_definitions(beatsync-drill PRIVATE BEATSYNC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

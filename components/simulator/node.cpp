@@ -128,6 +128,15 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
   bool frame_retry = false;  // the due frame was not rendered yet
   double frame_retry_s = 0;  // when to look again
   health.Set(dds::NodeStatus::kOk, "waiting for the run epoch");
+  // Started after the run's epoch (restarted mid-run): the world has gone on. Join it now
+  // rather than replay it from t = 0 as fast as the host allows (stale samples for seconds).
+  if (const double joined = run.NowS(); joined > 0) {
+    truth_k = static_cast<long>(std::ceil(joined / truth_dt));
+    if (cfg.publish_ecg)
+      while (ecg.SampleTime(ecg.next_index()) < joined) ecg.Next(block);
+    while (scanner.AcquisitionTime(scanner.next_frame()) < joined) scanner.MeasureNext(0.0);
+    spdlog::warn("started {:.3f} s after the run's epoch: the world joins there", joined);
+  }
   while (!Shutdown::Requested()) {
     sim::SimEventTimes times;
     times.truth = static_cast<double>(truth_k) * truth_dt;

@@ -13,6 +13,8 @@
 
 #include "beatsync/bench/simulated_site.hpp"
 #include "beatsync/common/clock.hpp"
+#include "beatsync/common/dds/participant.hpp"
+#include "beatsync/idl/topics.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/process.hpp"
 #include "beatsync/drill/judge.hpp"
@@ -88,6 +90,10 @@ int Run(const DrillOptions& o) {
   facts.tracking_start_s = sys.loop.tracking_start_s;
   facts.standby = standby;
   drill::ReadMonitorLines(o.config_dir + "/components/safety_monitor.yaml", &facts);
+  const std::string profiles = o.config_dir + "/dds";
+  for (const auto& t : facts.watched)
+    if (auto d = dds::ReaderProfileDeadlineS(profiles, t)) facts.deadline_s[t] = *d;
+  if (auto d = dds::ReaderProfileDeadlineS(profiles, std::string(topics::kSafetyMode.name))) facts.safety_mode_silence_s = *d;
   const drill::DrillVerdict v = drill::JudgeDrill(recording, done, script.criteria, facts);
   for (const auto& n : launched.died())
     std::fprintf(stderr, "drill: node %s died on its own during the run\n", n.c_str());

@@ -171,6 +171,10 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     }
   };
 
+  // The monitor's own name: the writer of safety/mode.
+  std::string monitor;
+  if (!modes.empty())
+    db.Query("SELECT source_id FROM safety_mode LIMIT 1", [&](const std::vector<Value>& r) { monitor = AsText(r[0]); });
   std::set<std::string> acted;
   for (const auto& s : steps) acted.insert(s.node);
   for (std::size_t i = 0; i < steps.size(); ++i) {
@@ -193,8 +197,12 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
       if (key.second == st.node && !times.empty()) writes.insert(key.first);
     const auto standby = facts.standby.count(st.node) ? facts.standby.at(st.node) : std::string();
 
+    // Whose command the robot applied when the step came.
+    std::string owner;
+    for (const auto& s : states)
+      if (s.t_s < ta) owner = s.source;
     if (st.action == "kill" || st.action == "term" || st.action == "stop") {
-      if (writes.count(std::string(topics::kRobotCommand.name)) && !standby.empty()) {
+      if (owner == st.node && !standby.empty()) {
         judge_handover(name, st.node, standby, ta, tw, true);
         int changes = 0;
         std::string first;
@@ -204,6 +212,12 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
           }
         add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
              changes == 0 ? "the monitor stayed TRACKING through the takeover" : "first: " + first});
+      } else if (!standby.empty()) {
+        int changes = 0;
+        for (const auto& m : modes) changes += m.decided_s >= ta && m.decided_s < tw && m.mode != "TRACKING";
+        add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
+             "a standby that does not own the command (" + (owner.empty() ? std::string("no one") : owner) +
+                 " does): nothing changes"});
       } else if (!writes.empty()) {
         const ModeRow* hit = nullptr;
         for (const auto& m : modes)
@@ -221,7 +235,9 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
           auto it = std::upper_bound(times.begin(), times.end(), hit->decided_s);
           const double last = it == times.begin() ? ta : *(it - 1);
           const double ms = 1e3 * (hit->decided_s - last);
-          const double limit = 1e3 * ((facts.line_s.count(hit->trigger) ? facts.line_s.at(hit->trigger) : 0.0) + cr.detection_extra_s);
+          const double limit = 1e3 * ((facts.line_s.count(hit->trigger) ? facts.line_s.at(hit->trigger) : 0.0) +
+                                      (facts.deadline_s.count(hit->trigger) ? facts.deadline_s.at(hit->trigger) : 0.0) +
+                                      cr.detection_extra_s);
           char d[300];
           std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after %s's last %s sample: \"%s\"", hit->mode.c_str(),
                         hit->decided_s, ms, st.node.c_str(), hit->trigger.c_str(), hit->reason.c_str());
@@ -230,11 +246,28 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
           add({name, "mode_published", pub_ms <= cr.mode_publish_ms, pub_ms, cr.mode_publish_ms, "ms",
                "the recorder received the new mode this long after the monitor decided it", in_stall(hit->received_s)});
         }
-      } else if (!standby.empty()) {
-        int changes = 0;
-        for (const auto& m : modes) changes += m.decided_s >= ta && m.decided_s < tw && m.mode != "TRACKING";
-        add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
-             "a standby that does not own the command: nothing changes"});
+      } else if (st.node == monitor) {
+        // The monitor itself: the robot retracts on its own when safety/mode falls silent.
+        const StateRow* r = nullptr;
+        for (const auto& s : states)
+          if (s.t_s > ta && s.t_s < tw && s.retracting) {
+            r = &s;
+            break;
+          }
+        const double last_mode = [&] {
+          double last = ta;
+          for (const auto& m : modes)
+            if (m.decided_s <= ta) last = m.decided_s;
+          return last;
+        }();
+        // Its reader's deadline, then the robot's next tick, and the state after it that shows it.
+        const double limit = 1e3 * (facts.safety_mode_silence_s + 2.0 * facts.control_period_s);
+        if (!r)
+          add({name, "robot_retracts", false, std::nan(""), limit, "ms", "the robot did not retract by itself by t = " +
+                                                                             config::FormatDouble(tw) + " s"});
+        else
+          add({name, "robot_retracts", 1e3 * (r->t_s - last_mode) <= limit, 1e3 * (r->t_s - last_mode), limit, "ms",
+               "the robot retracted on its own this long after the monitor's last safety/mode sample", in_stall(r->t_s)});
       }
     }
     if (st.action == "restart" || st.action == "cont") {
@@ -245,22 +278,24 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
       double back = std::nan("");
       bool tracking = at_action == "TRACKING";
       bool left = false;
-      for (const auto& m : modes) {
+      for (const auto& m : modes) {  // to the first return to TRACKING (later faults are later steps')
         if (m.decided_s <= ta) continue;
-        if (m.decided_s > ta + cr.recovery_s) break;
+        if (m.decided_s > std::min(ta + cr.recovery_s, next)) break;  // the next step's effects are its own
         if (m.mode != "TRACKING") {
           tracking = false;
           left = true;
         } else if (!tracking) {
           tracking = true;
           back = m.decided_s - ta;
+          break;
         }
       }
       if (at_action == "TRACKING" && !left) back = 0.0;
       const bool ok = tracking && std::isfinite(back);
       add({name, "recovery", ok, back, cr.recovery_s, "s",
            ok ? (back == 0.0 ? "the monitor was TRACKING throughout" : "TRACKING again with no manual step")
-              : "not TRACKING within " + config::FormatDouble(cr.recovery_s) + " s (mode at the action: " + at_action + ")"});
+              : "not TRACKING within " + config::FormatDouble(std::min(cr.recovery_s, next - ta)) +
+                    " s (mode at the action: " + at_action + (next < ta + cr.recovery_s ? "; the next step came first" : "") + ")"});
       if (st.action == "restart" && writes.count(std::string(topics::kRobotCommand.name)) && !standby.empty() &&
           first_command_from(st.node, ta, tw))
         judge_handover(name + " (ownership back)", standby, st.node, ta, tw, false);

@@ -13,7 +13,7 @@ void DrillStep::Describe(config::Schema<DrillStep>& s) {
 
 void DrillCriteria::Describe(config::Schema<DrillCriteria>& s) {
   s.Field("detection_extra_s", &DrillCriteria::detection_extra_s,
-          "a lost stream is detected within the safety monitor's line for it plus this (its DDS deadline), s",
+          "a lost stream is detected within the safety monitor's line for it plus its DDS deadline plus this, s",
           InRange(0.0, 10.0));
   s.Field("mode_publish_ms", &DrillCriteria::mode_publish_ms,
           "the new mode reaches the recorder within this of the monitor's decision, ms", InRange(0.0, 10000.0));

@@ -1,5 +1,8 @@
 #include "beatsync/common/dds/participant.hpp"
 
+#include <fastrtps/attributes/SubscriberAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <algorithm>
@@ -44,6 +47,17 @@ void LoadProfiles(const std::string& dir) {
       throw DdsError("DDS profile file '" + canonical + "' does not parse (Fast DDS's log above says where)");
     loaded.insert(canonical);
   }
+}
+
+std::optional<double> ReaderProfileDeadlineS(const std::string& dir, const std::string& profile) {
+  LoadProfiles(dir);
+  eprosima::fastrtps::SubscriberAttributes atts;
+  if (eprosima::fastrtps::xmlparser::XMLProfileManager::fillSubscriberAttributes(profile, atts, false) !=
+      eprosima::fastrtps::xmlparser::XMLP_ret::XML_OK)
+    return std::nullopt;
+  const auto& d = atts.qos.m_deadline.period;
+  if (d == eprosima::fastrtps::c_TimeInfinite) return std::nullopt;
+  return static_cast<double>(d.seconds) + 1e-9 * static_cast<double>(d.nanosec);
 }
 
 std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& options) {

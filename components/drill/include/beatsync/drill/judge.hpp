@@ -30,7 +30,9 @@ struct SystemFacts {
   double tracking_start_s = 5.0;
   std::set<std::string> watched;           // the topics the safety monitor watches
   std::map<std::string, double> line_s;    // its ride-through line per watched topic, s
+  std::map<std::string, double> deadline_s;  // each watched topic's DDS deadline (its reader profile), s
   std::map<std::string, std::string> standby;  // node -> the node that takes over its work
+  double safety_mode_silence_s = 0.25;     // the robot retracts on its own when safety/mode is silent this long
 };
 
 // The safety monitor's lines from its config file (config/components/safety_monitor.yaml).

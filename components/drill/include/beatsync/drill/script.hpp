@@ -18,7 +18,7 @@ struct DrillStep {
 };
 
 struct DrillCriteria {
-  double detection_extra_s = 0.02;   // a lost stream is detected within the monitor's line for it plus this (its DDS deadline), s
+  double detection_extra_s = 0.0;    // a lost stream is detected within the monitor's line for it plus its DDS deadline plus this, s
   double mode_publish_ms = 20.0;     // the new mode reaches the recorder within this of the monitor's decision, ms
   double tissue_margin_mm = 0.0;     // the tool never past the true POI by more than this, mm
   std::int64_t max_lost_samples = 0; // samples lost per surviving writer

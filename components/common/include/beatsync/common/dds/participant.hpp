@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,9 @@ ParticipantOptions ParticipantOptionsFor(const NodeOptions& node);
 // Loads every *.xml in `dir` into the Fast DDS profile manager (once per file per process).
 // Throws DdsError naming the file that does not parse.
 void LoadProfiles(const std::string& dir);
+// The deadline of the data_reader profile `profile` in the XML profiles of `dir`, s (nullopt:
+// no such profile, or no deadline).
+std::optional<double> ReaderProfileDeadlineS(const std::string& dir, const std::string& profile);
 
 class Participant {
  public:
