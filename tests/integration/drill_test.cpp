@@ -2,7 +2,9 @@
 // standby takes over within 3 control periods, no command step above the law's own, the
 // primary takes the command back without one after its restart), and the motion predictor
 // killed (the monitor retracts within the stream's line, the tool stays off the tissue, and the
-// restarted system tracks again by itself). Each report's verdict and criteria are checked.
+// restarted system tracks again by itself), and the predictor frozen for 100 ms (ridden
+// through) and 400 ms (retracted, then tracking again). Each report's verdict and criteria are
+// checked.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -77,6 +79,21 @@ TEST(Drill, KillThePredictorTheMonitorRetractsAndTheSystemRecovers) {
   ASSERT_FALSE(recovery.is_null());
   EXPECT_TRUE(recovery["pass"].get<bool>()) << recovery.dump();
   EXPECT_GT(recovery["value"].get<double>(), 1.0) << "it retracted, so recovering takes at least the 1 s clean";
+}
+
+TEST(Drill, AShortFreezeOfThePredictorIsRiddenThroughALongOneRetracts) {
+  const DrillRun r = RunDrill("stop-predictor.yaml", "160");
+  ASSERT_FALSE(r.report.is_null()) << r.output;
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  const auto ridden = Criterion(r.report, "stop motion-predictor at 10.00", "ridden_through");
+  ASSERT_FALSE(ridden.is_null()) << "the 100 ms freeze is judged as one to ride through\n" << r.report.dump(2);
+  EXPECT_TRUE(ridden["pass"].get<bool>()) << ridden.dump();
+  const auto detection = Criterion(r.report, "stop motion-predictor at 16.00", "detection");
+  ASSERT_FALSE(detection.is_null()) << "the 400 ms freeze must be detected\n" << r.report.dump(2);
+  EXPECT_TRUE(detection["pass"].get<bool>()) << detection.dump();
+  const auto recovery = Criterion(r.report, "cont motion-predictor at 16.40", "recovery");
+  ASSERT_FALSE(recovery.is_null());
+  EXPECT_TRUE(recovery["pass"].get<bool>()) << recovery.dump();
 }
 
 TEST(Drill, AScriptNamingANodeTheManifestDoesNotHaveIsRefused) {

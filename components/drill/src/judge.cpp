@@ -185,9 +185,11 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
       continue;
     }
     const double ta = st.t_s;
+    // The window: to the next step, but a freeze's effects run on past its own continuation.
     double next = run.window_end_s;
     for (std::size_t j = i + 1; j < steps.size(); ++j)
-      if (steps[j].error.empty() && steps[j].t_s > ta) {
+      if (steps[j].error.empty() && steps[j].t_s > ta &&
+          !(st.action == "stop" && steps[j].action == "cont" && steps[j].node == st.node)) {
         next = std::min(next, steps[j].t_s);
         break;
       }
@@ -218,6 +220,25 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
              "a standby that does not own the command (" + (owner.empty() ? std::string("no one") : owner) +
                  " does): nothing changes"});
+      } else if (!writes.empty() && st.action == "stop" && [&] {
+                   // A freeze shorter than the monitor's line (less a 20 ms deadline's slack) is one the
+                   // loop rides through on what it holds.
+                   for (std::size_t j = i + 1; j < steps.size(); ++j)
+                     if (steps[j].node == st.node && steps[j].action == "cont" && steps[j].error.empty()) {
+                       double line = 1e9;
+                       for (const auto& t : writes) line = std::min(line, facts.line_s.count(t) ? facts.line_s.at(t) : 0.0);
+                       return steps[j].t_s - ta + 0.02 < line;
+                     }
+                   return false;
+                 }()) {
+        int changes = 0;
+        std::string first;
+        for (const auto& m : modes)
+          if (m.decided_s > ta && m.decided_s < tw && m.mode != "TRACKING" && writes.count(m.trigger))
+            if (changes++ == 0) first = m.mode + " (" + m.reason + ")";
+        add({name, "ridden_through", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
+             changes == 0 ? "a freeze shorter than the monitor's line: the monitor stayed TRACKING" : "first: " + first,
+             changes > 0 && in_stall(ta)});
       } else if (!writes.empty()) {
         const ModeRow* hit = nullptr;
         for (const auto& m : modes)
