@@ -5,7 +5,9 @@
 // robot applies the strongest live writer's command. Both run the same law on the same inputs,
 // and their observers propagate with the input the robot reports it held, so the standby is in
 // step when it takes over. The law starts from the first measured position it receives. The
-// primary also writes haptic/feedback for the surgeon. In FEEDBACK_ONLY (the safety monitor's
+// controller whose command the robot applied (the robot's state says whose; the primary
+// before any) also writes haptic/feedback for the surgeon, so the feedback survives a
+// takeover. In FEEDBACK_ONLY (the safety monitor's
 // answer to an irregular rhythm) the prediction is off: the law holds the surgeon's offset from
 // the nearest approach of the measured POI (us/poi, in the robot frame) over the last 2 s
 // (controller/feedback_only.hpp), so the tool stays off the tissue through the irregular beats.
@@ -98,8 +100,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     return q.ownership_strength().value;
   };
   if (primary) set_strength(cfg.standby_strength);
-  std::unique_ptr<dds::Writer<idl::HapticFeedbackPubSubType>> feedback;
-  if (primary) feedback = std::make_unique<dds::Writer<idl::HapticFeedbackPubSubType>>(*participant, topics::kHapticFeedback, clock, dds::WriterOptions{node.name, "", {}});
+  dds::Writer<idl::HapticFeedbackPubSubType> feedback(*participant, topics::kHapticFeedback, clock, dds::WriterOptions{node.name, "", {}});
 
   std::mutex mutex;
   std::optional<Prediction> prediction;
@@ -182,14 +183,14 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     command.reference_m(*surgeon_offset_m + poi_now);
     writer.Write(command);
     ownership.OnOwnCommand(u);
-    if (feedback) {
+    if (s.command_source() == node.name || (s.command_source().empty() && primary)) {
       // The surgeon feels the tool pressing past the POI (tool - POI > 0), and the safety mode.
       const double past_mm = 1e3 * (s.position_m() - poi_now);
       fb.header().stamp_acquired_ns(t_ns);
       fb.tool_poi_distance_m(s.position_m() - poi_now);
       fb.force_n(-cfg.feedback_stiffness_n_per_mm * std::max(0.0, past_mm));
       fb.mode(mode);
-      feedback->Write(fb);
+      feedback.Write(fb);
     }
     ++cycles;
     compute_us.push_back(1e-3 * static_cast<double>(clock.SteadyNowNs() - start));

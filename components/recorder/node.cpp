@@ -187,7 +187,7 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   {
     std::lock_guard<std::mutex> lock(seq_mutex);
     for (const auto& [key, c] : seqs) {
-      store.Enqueue({stats_table, {key.first, key.second, static_cast<std::int64_t>(c.received),
+      store.Enqueue({stats_table, {key.first, key.second, static_cast<std::int64_t>(c.total_received()),
                                    static_cast<std::int64_t>(c.first), static_cast<std::int64_t>(c.last),
                                    static_cast<std::int64_t>(c.lost())}});
       lost_total += c.lost();

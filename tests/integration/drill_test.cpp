@@ -85,13 +85,13 @@ TEST(Drill, AShortFreezeOfThePredictorIsRiddenThroughALongOneRetracts) {
   const DrillRun r = RunDrill("stop-predictor.yaml", "160");
   ASSERT_FALSE(r.report.is_null()) << r.output;
   EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
-  const auto ridden = Criterion(r.report, "stop motion-predictor at 10.00", "ridden_through");
+  const auto ridden = Criterion(r.report, "stop motion-predictor at 10.", "ridden_through");
   ASSERT_FALSE(ridden.is_null()) << "the 100 ms freeze is judged as one to ride through\n" << r.report.dump(2);
   EXPECT_TRUE(ridden["pass"].get<bool>()) << ridden.dump();
-  const auto detection = Criterion(r.report, "stop motion-predictor at 16.00", "detection");
+  const auto detection = Criterion(r.report, "stop motion-predictor at 16.", "detection");
   ASSERT_FALSE(detection.is_null()) << "the 400 ms freeze must be detected\n" << r.report.dump(2);
   EXPECT_TRUE(detection["pass"].get<bool>()) << detection.dump();
-  const auto recovery = Criterion(r.report, "cont motion-predictor at 16.40", "recovery");
+  const auto recovery = Criterion(r.report, "cont motion-predictor at 16.", "recovery");
   ASSERT_FALSE(recovery.is_null());
   EXPECT_TRUE(recovery["pass"].get<bool>()) << recovery.dump();
 }

@@ -213,6 +213,21 @@ TEST(RunReport, DeadlineMissesNearAHostStallAreTheStalls) {
 namespace beatsync::recorder {
 namespace {
 
+TEST(SequenceCount, AWriterThatRestartsCountsItsRunsApart) {
+  SequenceCount c;
+  for (std::uint64_t s = 0; s < 800; ++s)
+    if (s != 500) c.Add(s);  // one lost in the first run
+  for (std::uint64_t s = 0; s < 300; ++s)
+    if (s != 10 && s != 11) c.Add(s);  // the node restarted: two lost in the second
+  EXPECT_EQ(c.lost(), 3u);
+  EXPECT_EQ(c.restarts, 1);
+  EXPECT_EQ(c.total_received(), 799u + 298u);
+  SequenceCount late;  // a late sample a few back is not a restart
+  for (std::uint64_t s : {0, 1, 2, 4, 3, 5}) late.Add(s);
+  EXPECT_EQ(late.lost(), 0u);
+  EXPECT_EQ(late.restarts, 0);
+}
+
 TEST(SequenceCount, LostIsWhatIsMissingBetweenTheFirstAndTheLastSeen) {
   SequenceCount c;
   EXPECT_EQ(c.lost(), 0u);
