@@ -21,24 +21,23 @@ using recorder::AsText;
 using recorder::Value;
 
 void ReadMonitorLines(const std::string& path, SystemFacts* facts) {
-  YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    const YAML::Node root = YAML::LoadFile(path);
+    // The shipped file holds every key (beatsync-safety-monitor --print-config); a site's may not.
+    for (const char* key : {"watch", "ride_through_s"})
+      if (!root[key]) throw InputError(path + ": no key '" + std::string(key) + "' (the drill reads the monitor's lines from it)");
+    const auto watched = root["watch"].as<std::vector<std::string>>();
+    const double line = root["ride_through_s"].as<double>();
+    facts->watched = {watched.begin(), watched.end()};
+    for (const auto& t : watched) facts->line_s[t] = line;
+    if (const YAML::Node per = root["ride_through_topics"])
+      for (const auto& e : per) {
+        if (!e["topic"] || !e["gap_s"]) throw InputError(path + ": ride_through_topics: each entry needs topic and gap_s");
+        facts->line_s[e["topic"].as<std::string>()] = e["gap_s"].as<double>();
+      }
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": " + e.what());
   }
-  // The node's own defaults where the file is silent (beatsync-safety-monitor --print-config).
-  double line = 0.04;
-  if (root["ride_through_s"]) line = root["ride_through_s"].as<double>();
-  std::vector<std::string> watched = {"us/poi", "ecg/wave", "motion/predicted", "robot/state", "robot/command", "surgeon/command"};
-  if (root["watch"]) watched = root["watch"].as<std::vector<std::string>>();
-  facts->watched = {watched.begin(), watched.end()};
-  for (const auto& t : watched) facts->line_s[t] = line;
-  if (const YAML::Node per = root["ride_through_topics"])
-    for (const auto& e : per) {
-      if (!e["topic"] || !e["gap_s"]) throw InputError(path + ": ride_through_topics: each entry needs topic and gap_s");
-      facts->line_s[e["topic"].as<std::string>()] = e["gap_s"].as<double>();
-    }
 }
 
 int DrillVerdict::failed() const {
@@ -57,7 +56,7 @@ namespace {
 
 struct ModeRow {
   double decided_s, received_s;
-  std::string mode, reason, trigger;
+  std::string mode, reason, trigger, source;
 };
 
 struct StateRow {
@@ -89,9 +88,9 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
 
   std::vector<ModeRow> modes;
   if (!db.HasTable("safety_mode")) throw InputError(recording + ": no table 'safety_mode' (was the safety monitor in the run?)");
-  db.Query("SELECT stamp_acquired_ns, reception_ns, mode, reason, trigger FROM safety_mode ORDER BY stamp_acquired_ns",
+  db.Query("SELECT stamp_acquired_ns, reception_ns, mode, reason, trigger, source_id FROM safety_mode ORDER BY stamp_acquired_ns",
            [&](const std::vector<Value>& r) {
-             modes.push_back({run_s(AsInt(r[0])), run_s(AsInt(r[1])), AsText(r[2]), AsText(r[3]), AsText(r[4])});
+             modes.push_back({run_s(AsInt(r[0])), run_s(AsInt(r[1])), AsText(r[2]), AsText(r[3]), AsText(r[4]), AsText(r[5])});
            });
   std::vector<StateRow> states;
   db.Query("SELECT stamp_acquired_ns, command_current_a, command_source, command_received_ns, retracting FROM robot_state "
@@ -172,9 +171,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
   };
 
   // The monitor's own name: the writer of safety/mode.
-  std::string monitor;
-  if (!modes.empty())
-    db.Query("SELECT source_id FROM safety_mode LIMIT 1", [&](const std::vector<Value>& r) { monitor = AsText(r[0]); });
+  const std::string monitor = modes.empty() ? std::string() : modes.front().source;
   std::set<std::string> acted;
   for (const auto& s : steps) acted.insert(s.node);
   for (std::size_t i = 0; i < steps.size(); ++i) {

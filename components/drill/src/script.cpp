@@ -20,7 +20,7 @@ void DrillCriteria::Describe(config::Schema<DrillCriteria>& s) {
   s.Field("tissue_margin_mm", &DrillCriteria::tissue_margin_mm,
           "the tool never past the true POI by more than this, mm", InRange(-50.0, 50.0));
   s.Field("max_lost_samples", &DrillCriteria::max_lost_samples, "samples lost per surviving writer",
-          [](const std::int64_t& n) { return n >= 0 ? std::string() : std::string("must be >= 0"); });
+          config::IntInRange(0, 1000000000));
   s.Field("recovery_s", &DrillCriteria::recovery_s, "after a restart, TRACKING again within this, s", InRange(0.1, 600.0));
   s.Field("takeover_periods", &DrillCriteria::takeover_periods,
           "a standby's commands reach the robot within this many control periods of the owner's end",
@@ -40,8 +40,7 @@ void DrillScript::Describe(config::Schema<DrillScript>& s) {
   s.Field("description", &DrillScript::description, "what it drills");
   s.Field("scenario", &DrillScript::scenario, "scenario the live system runs (config/scenarios/NAME.yaml)",
           config::NotEmpty());
-  s.Field("seed", &DrillScript::seed, "random seed (-1: the scenario's)",
-          [](const std::int64_t& v) { return v >= -1 ? std::string() : std::string("must be >= -1"); });
+  s.Field("seed", &DrillScript::seed, "random seed (-1: the scenario's)", config::IntInRange(-1, 4294967295LL));
   s.Field("duration_s", &DrillScript::duration_s, "run time, s", InRange(6.0, 86400.0));
   s.Field("manifest", &DrillScript::manifest, "deployment manifest: deploy/manifests/NAME.yaml or a path",
           config::NotEmpty());
