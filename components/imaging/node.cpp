@@ -6,6 +6,8 @@
 
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/health.hpp"
+#include "beatsync/common/fault_injection.hpp"
+#include "beatsync/common/run_clock.hpp"
 #include "beatsync/common/dds/participant.hpp"
 #include "beatsync/common/dds/reader.hpp"
 #include "beatsync/common/dds/writer.hpp"
@@ -59,10 +61,24 @@ class ImagingNode {
         health_(*participant_, node.name),
         poi_writer_(*participant_, topics::kUsPoi, clock_, {node.name, "", {}}) {}
 
-  void Process(const cv::Mat& image, std::int64_t acquired_ns, std::uint64_t frame_seq) {
+  // A frame from us/frame or from the node's own source: tracked, or (bad layout, a corrupted
+  // frame) published as invalid with what is wrong, so that the loop sees the frame failed
+  // rather than a gap.
+  void ProcessFrame(const idl::UsFrame& f) {
+    if (const std::string bad = imaging::CheckUsFrame(f); !bad.empty()) {
+      imaging::TrackResult r;
+      r.reason = "corrupt frame: " + bad;
+      tracker_.Reset();
+      Publish(r, f.header().stamp_acquired_ns(), f.header().seq(), std::nan(""));
+      return;
+    }
     const auto t0 = clock_.SteadyNowNs();
-    const imaging::TrackResult r = tracker_.Process(image);
-    process_ms_.push_back(NsToSeconds(clock_.SteadyNowNs() - t0) * 1e3);
+    const imaging::TrackResult r = tracker_.Process(imaging::ImageOf(f));
+    Publish(r, f.header().stamp_acquired_ns(), f.header().seq(), NsToSeconds(clock_.SteadyNowNs() - t0) * 1e3);
+  }
+
+  void Publish(const imaging::TrackResult& r, std::int64_t acquired_ns, std::uint64_t frame_seq, double process_ms) {
+    if (std::isfinite(process_ms)) process_ms_.push_back(process_ms);
     idl::PoiMeasurement m;
     m.header().stamp_acquired_ns(acquired_ns);
     m.frame_seq(frame_seq);
@@ -86,13 +102,7 @@ class ImagingNode {
 
   int RunOnTopic() {
     dds::ReaderOptions<idl::UsFramePubSubType> options;
-    options.on_sample = [&](const idl::UsFrame& f, const dds::ReceiveInfo&) {
-      if (const std::string bad = imaging::CheckUsFrame(f); !bad.empty()) {
-        spdlog::error("us/frame seq {} from '{}': {}; skipped", f.header().seq(), f.header().source_id(), bad);
-        return;
-      }
-      Process(imaging::ImageOf(f), f.header().stamp_acquired_ns(), f.header().seq());
-    };
+    options.on_sample = [&](const idl::UsFrame& f, const dds::ReceiveInfo&) { ProcessFrame(f); };
     dds::Reader<idl::UsFramePubSubType> reader(*participant_, topics::kUsFrame, options);
     while (!Shutdown::Requested()) Shutdown::WaitFor(std::chrono::milliseconds(100));
     return 0;
@@ -102,6 +112,8 @@ class ImagingNode {
     spdlog::info("frames from {}", source.Describe());
     // The frames go onto us/frame too, so the recording holds what the tracker saw.
     dds::Writer<idl::UsFramePubSubType> frame_writer(*participant_, topics::kUsFrame, clock_, {name_, "", {}});
+    const RunClock run(clock_);
+    std::vector<std::uint8_t> last_good;  // a drill's frozen frames repeat it
     while (!Shutdown::Requested()) {
       auto f = source.Next(clock_.SystemNowNs());
       if (!f) {
@@ -112,8 +124,14 @@ class ImagingNode {
       idl::UsFrame out;
       out.header().stamp_acquired_ns(f->acquired_ns);
       imaging::ToUsFrame(grey, cfg_.tracker.registration.mm_per_px, &out);
+      if (const FaultPlan* faults = NodeFaults()) {
+        if (const FaultStep* fault = faults->FrameFault(run.ToSeconds(f->acquired_ns)))
+          ApplyFrameFault(*fault, last_good, frame_writer.next_seq(), &out.pixels());
+        else
+          last_good = out.pixels();
+      }
       frame_writer.Write(out);
-      Process(grey, f->acquired_ns, out.header().seq());
+      ProcessFrame(out);
     }
     return 0;
   }
@@ -161,6 +179,11 @@ int main(int argc, char** argv) {
     int rc = 0;
     const auto latency = SecondsToNs(cfg.source_latency_s);
     if (cfg.source == SourceKind::kTopic) {
+      if (const FaultPlan* faults = NodeFaults())
+        for (const auto& f : faults->faults)
+          if (f.fault == FaultKind::kFreezeFrames || f.fault == FaultKind::kCorruptFrames)
+            throw InputError("--faults " + node.faults_file + ": " + f.Describe() +
+                             " needs the frames made here (source file or v4l2); with source topic the simulator makes them");
       rc = imaging.RunOnTopic();
     } else {
       auto source = cfg.source == SourceKind::kFile ? imaging::OpenVideoFile(cfg.source_path, latency)

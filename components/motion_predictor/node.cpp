@@ -20,6 +20,7 @@
 #include "beatsync/idl/MotionPubSubTypes.h"
 #include "beatsync/idl/convert.hpp"
 #include "beatsync/idl/topics.hpp"
+#include "beatsync/motion_predictor/coast_limit.hpp"
 #include "beatsync/system/method.hpp"
 #include "beatsync/system/options.hpp"
 
@@ -30,6 +31,10 @@ struct PredictorConfig {
   int horizon_steps = 0;       // predicted control periods after now (0: the law's horizon + 2 publication periods)
   double rate_hz = 0.0;        // publication rate (0: the control rate); the controller interpolates between
   double lead_s = 0.002;       // publish this long before each control tick (at most 40% of a period)
+  // The prediction is valid only this long after the last valid us/poi arrived: longer than
+  // the safety monitor's us/poi gap line (0.15 s) and 6x the longest gap between valid frames
+  // in a 10-minute run (51 ms at 34 Hz), shorter than the drift of a forecast left alone.
+  double max_coast_s = 0.3;
 
   static void Describe(config::Schema<PredictorConfig>& s) {
     s.Field("horizon_steps", &PredictorConfig::horizon_steps, "predicted samples after now (0: the law's + 2)",
@@ -38,6 +43,9 @@ struct PredictorConfig {
             config::InRange(0.0, 20000.0));
     s.Field("lead_s", &PredictorConfig::lead_s, "publish this long before each control tick, s",
             config::InRange(0.0, 0.1));
+    s.Field("max_coast_s", &PredictorConfig::max_coast_s,
+            "the prediction is valid only this long after the last valid us/poi arrived (0: no limit), s",
+            config::InRange(0.0, 60.0));
   }
 };
 
@@ -62,6 +70,8 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
   double last_t_acq = -1e300;
   std::vector<double> age_ms;  // how old each measurement was when it arrived
   std::vector<double> compute_us;
+  motion::CoastLimit coast(cfg.max_coast_s);
+  bool coasting = false;
 
   dds::ReaderOptions<idl::PoiMeasurementPubSubType> poi_options;
   poi_options.on_sample = [&](const idl::PoiMeasurement& m, const dds::ReceiveInfo&) {
@@ -74,6 +84,7 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
     }
     last_t_acq = t_acq;
     estimator->AddMeasurement({t_acq, 1e3 * m.poi_position_m(), m.valid()});
+    coast.OnMeasurement(run.NowS(), m.valid());
     last_poi_seq = m.header().seq();
     ++measurements;
     invalid += m.valid() ? 0 : 1;
@@ -115,7 +126,13 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
       for (int j = 0; j <= horizon; ++j) poi_mm[static_cast<std::size_t>(j)] = estimator->EstimateAt(t + j * dt);
       compute_us.push_back(1e-3 * static_cast<double>(clock.SteadyNowNs() - c0));
       out.poi_seq(last_poi_seq);
-      out.valid(estimator->ready());
+      const bool over = coast.Exceeded(run.NowS());
+      if (over != coasting) {
+        coasting = over;
+        if (over) spdlog::warn("no valid us/poi for {:.3f} s (max_coast_s {:.3f}): predictions invalid", coast.coasting_s(run.NowS()), cfg.max_coast_s);
+        else spdlog::info("valid us/poi again at t = {:.3f} s: predictions valid", t);
+      }
+      out.valid(estimator->ready() && !over);
     }
     out.header().stamp_acquired_ns(run.ToSystemNs(t));
     out.t0_ns(run.ToSystemNs(t));

@@ -35,6 +35,7 @@
 #include "frame_renderer.hpp"
 #include "messages.hpp"
 #include "beatsync/simulator/scenario_options.hpp"
+#include "beatsync/common/fault_injection.hpp"
 #include "beatsync/system/system.hpp"
 #include "beatsync/simulator/sensor.hpp"
 #include "beatsync/simulator/ultrasound.hpp"
@@ -100,6 +101,10 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
   if (frames_on) frame_writer = std::make_unique<dds::Writer<idl::UsFramePubSubType>>(*participant, topics::kUsFrame, clock, dds::WriterOptions{node.name, "", {}});
   if (cfg.publish_ecg) ecg_writer = std::make_unique<dds::Writer<idl::EcgSamplesPubSubType>>(*participant, topics::kEcgSamples, clock, dds::WriterOptions{node.name, "", {}});
 
+  if (const FaultPlan* faults = NodeFaults(); faults && !frames_on)
+    for (const auto& f : faults->faults)
+      if (f.fault == FaultKind::kFreezeFrames || f.fault == FaultKind::kCorruptFrames)
+        throw InputError("--faults " + node.faults_file + ": " + f.Describe() + " needs frames (poi_source image; it is direct)");
   sim::HeartSimulator heart(sc);
   sim::EcgSynthesizer ecg(sc, heart);
   sim::SensorModel scanner(sc.sensor, sc.seed);
@@ -125,6 +130,7 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
 
   long truth_k = 0;
   std::uint64_t frames = 0, dropped = 0, late = 0;
+  std::vector<std::uint8_t> last_good;  // the last frame released unfaulted (a drill's freeze repeats it)
   bool frame_retry = false;  // the due frame was not rendered yet
   double frame_retry_s = 0;  // when to look again
   health.Set(dds::NodeStatus::kOk, "waiting for the run epoch");
@@ -189,6 +195,12 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
     } else {
       bool waiting = false;
       if (auto job = renderer->TakeDue(run.NowS(), &waiting)) {
+        if (const FaultPlan* faults = NodeFaults()) {  // a drill's frozen or corrupted frames
+          if (const FaultStep* fault = faults->FrameFault(job->t_acq_s))
+            ApplyFrameFault(*fault, last_good, frame_writer->next_seq(), &job->frame.pixels());
+          else
+            last_good = job->frame.pixels();
+        }
         frame_writer->Write(job->frame);
         ++frames;
         frame_retry = false;
@@ -225,6 +237,15 @@ int main(int argc, char** argv) {
     cv::setNumThreads(0);
     const auto cfg = LoadNodeConfig<SimulatorConfig>(node);
     if (PrintConfigIfAsked(node, cfg)) return 0;
-    return Run(node, cfg, scenario.Load(node.config_dir));
+    sim::Scenario sc = scenario.Load(node.config_dir);
+    if (const FaultStep* episode = NodeFaults() ? NodeFaults()->Arrhythmia() : nullptr) {
+      // A drill's arrhythmia: the record's beats spliced into the heart's own rhythm.
+      sc.arrhythmia.record = episode->record;
+      sc.arrhythmia.record_from_s = episode->record_from_s;
+      sc.arrhythmia.record_at_s = episode->at_s;
+      sc.arrhythmia.record_for_s = episode->duration_s;
+      sim::LoadRecordedBeats("", &sc);
+    }
+    return Run(node, cfg, sc);
   });
 }

@@ -12,3 +12,5 @@ tracker:
   stride: 3
   robust_fit: true
   subpixel: true
+  min_frame_change: 0.05  # a frame this close to the one before (mean absolute, grey levels) is a repeat: invalid (0: off)
+  min_neighbour_correlation: 0.3  # a frame whose neighbouring pixels correlate less is not an image (random bytes): invalid (-1: off)

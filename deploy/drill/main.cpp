@@ -4,8 +4,10 @@
 // "verdict": "PASS" or "FAIL", one entry per criterion) and timeline.png in the output folder.
 // Exits 1 when a criterion fails outside a measured host stall.
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +16,7 @@
 #include "beatsync/bench/simulated_site.hpp"
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/participant.hpp"
+#include "beatsync/common/fault_injection.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/process.hpp"
@@ -45,7 +48,7 @@ nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 int Run(const DrillOptions& o) {
   drill::DrillScript script = config::LoadFile<drill::DrillScript>(o.script);
   for (const auto& s : o.sets) config::ApplyOverride(script, s);
-  const sim::Scenario sc = sim::LoadScenario(script.scenario, o.config_dir, {}, script.seed);
+  const sim::Scenario sc = sim::LoadScenario(script.scenario, o.config_dir, script.scenario_sets, script.seed);
   const system::SystemConfig sys = system::LoadSystem(sc.system, o.config_dir);
   if (script.duration_s <= sys.loop.tracking_start_s + 1.0)
     throw InputError(o.script + ": duration_s " + config::FormatDouble(script.duration_s) + " must exceed the warm-up of system '" +
@@ -73,23 +76,85 @@ int Run(const DrillOptions& o) {
   lo.vars["SCENARIO"] = script.scenario;
   lo.vars["SIM_DURATION"] = std::to_string(static_cast<int>(std::ceil(script.duration_s + 15.0)));
   lo.vars["RECORDING"] = recording;
-  for (const auto& s : script.steps)
-    lo.actions.push_back({s.at_s, s.node, launch::ParseNodeActionKind(s.action, o.script)});
+  // Signals and restarts are the launcher's; a fault is the node's own, from a plan file
+  // (--faults) that only this run's node gets.
+  std::map<std::string, FaultPlan> plans;
+  for (std::size_t i = 0; i < script.steps.size(); ++i) {
+    const auto& s = script.steps[i];
+    if (!s.IsFault()) {
+      lo.actions.push_back({s.at_s, s.node, launch::ParseNodeActionKind(s.action, o.script)});
+      continue;
+    }
+    // The fault's own schema reads the step (its names and rules are the node's).
+    const std::string where = o.script + ": steps[" + std::to_string(i) + "]";
+    YAML::Node y;
+    y["at_s"] = s.at_s;
+    y["fault"] = s.action;
+    y["topic"] = s.topic;
+    y["duration_s"] = s.duration_s;
+    y["step_ms"] = s.step_ms;
+    y["corruption"] = s.corruption;
+    y["record"] = s.record.empty() || std::filesystem::path(s.record).is_absolute()
+                      ? s.record
+                      : (std::filesystem::absolute(o.script).parent_path() / s.record).lexically_normal().string();
+    y["record_from_s"] = s.record_from_s;
+    YAML::Emitter text;
+    text << y;
+    const FaultStep f = config::LoadString<FaultStep>(text.c_str(), where);
+    if (f.fault == FaultKind::kSilence) {
+      bool known = false;
+      topics::ForEachTopic([&](const auto& t) { known = known || t.name == f.topic; });
+      if (!known) throw InputError(where + ".topic: '" + f.topic + "' is not a topic of the system (beatsync/idl/topics.hpp)");
+    }
+    if ((f.fault == FaultKind::kFreezeFrames || f.fault == FaultKind::kCorruptFrames) && s.node != "simulator" && s.node != "imaging")
+      throw InputError(where + ": " + s.action + " is done by the node that makes the frames (simulator, or imaging with its own "
+                       "frame source), not '" + s.node + "'");
+    if (f.fault == FaultKind::kArrhythmia && s.node != "simulator")
+      throw InputError(where + ": an arrhythmia is the simulated heart's (node simulator), not '" + s.node + "'");
+    if (f.fault == FaultKind::kArrhythmia)  // the record read now, not by the simulator once the run is under way
+      sim::ReadRecordedBeats(f.record, f.record_from_s, f.duration_s > 0 ? f.duration_s : std::max(1.0, script.duration_s - f.at_s));
+    plans[s.node].faults.push_back(f);
+  }
+  for (const auto& set : script.scenario_sets) {
+    auto& args = lo.extra_args["simulator"];
+    args.push_back("--scenario-set");
+    args.push_back(set);
+  }
+  std::filesystem::create_directories(dir + "/faults");
+  for (const auto& [node, plan] : plans) {
+    config::Validate(plan, o.script + ": the faults of node '" + node + "'");
+    const std::string path = std::filesystem::absolute(dir + "/faults/" + node + ".yaml").string();
+    std::ofstream(path) << "# beatsync-drill " << script.name << ": the faults node " << node << " does to itself\n"
+                        << config::ToYaml(plan);
+    lo.extra_args[node].push_back("--faults");
+    lo.extra_args[node].push_back(path);
+  }
   std::fprintf(stderr, "drill: %s: %s for %.0f s on %s, %zu steps; recording %s\n", script.name.c_str(), sc.name.c_str(),
                script.duration_s, manifest.name.c_str(), script.steps.size(), recording.c_str());
   const launch::LaunchResult launched = launch::RunManifest(manifest, lo);
 
+  // The steps as done, in time order: the launcher's as it did them; the faults at their
+  // planned run time (the node's own clock did them).
   std::vector<drill::DoneStep> done;
   for (const auto& a : launched.actions)
     done.push_back({a.system_ns > 0 ? NsToSeconds(a.system_ns - launched.epoch_ns) : a.action.at_s, launch::NodeActionName(a.action.kind),
-                    a.action.node, a.error});
-  for (std::size_t i = launched.actions.size(); i < script.steps.size(); ++i)
-    done.push_back({script.steps[i].at_s, script.steps[i].action, script.steps[i].node, "not reached: the run ended first"});
+                    a.action.node, a.error, "", 0.0, 0.0});
+  std::size_t signals = 0;
+  for (const auto& s : script.steps) {
+    if (!s.IsFault()) {
+      if (++signals > launched.actions.size())
+        done.push_back({s.at_s, s.action, s.node, "not reached: the run ended first", "", 0.0, 0.0});
+      continue;
+    }
+    done.push_back({s.at_s, s.action, s.node, "", s.topic, s.duration_s, s.step_ms});
+  }
+  std::stable_sort(done.begin(), done.end(), [](const drill::DoneStep& a, const drill::DoneStep& b) { return a.t_s < b.t_s; });
   drill::SystemFacts facts;
   facts.control_period_s = 1.0 / sys.loop.control_rate_hz;
   facts.tracking_start_s = sys.loop.tracking_start_s;
   facts.standby = standby;
   drill::ReadMonitorLines(o.config_dir + "/components/safety_monitor.yaml", &facts);
+  drill::ReadPredictorCoast(o.config_dir + "/components/motion_predictor.yaml", &facts);
   const std::string profiles = o.config_dir + "/dds";
   for (const auto& t : facts.watched)
     if (auto d = dds::ReaderProfileDeadlineS(profiles, t)) facts.deadline_s[t] = *d;

@@ -3,8 +3,9 @@
 // primary takes the command back without one after its restart), and the motion predictor
 // killed (the monitor retracts within the stream's line, the tool stays off the tissue, and the
 // restarted system tracks again by itself), and the predictor frozen for 100 ms (ridden
-// through) and 400 ms (retracted, then tracking again). Each report's verdict and criteria are
-// checked.
+// through) and 400 ms (retracted, then tracking again); frozen and corrupted frames, clock steps,
+// an arrhythmia episode and a silenced topic, each done by the node itself (--faults). Each
+// report's verdict and criteria are checked.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -98,6 +99,68 @@ TEST(Drill, AShortFreezeOfThePredictorIsRiddenThroughALongOneRetracts) {
   EXPECT_TRUE(recovery["pass"].get<bool>()) << recovery.dump();
 }
 
+// Each criterion of the steps whose names start with `step`, by name, must be there; and the
+// verdict's: passed, or failed inside a measured host stall (reported apart).
+void ExpectJudged(const nlohmann::json& report, const std::string& step, std::initializer_list<const char*> names) {
+  for (const char* n : names) {
+    const auto c = Criterion(report, step, n);
+    ASSERT_FALSE(c.is_null()) << step << ": no criterion " << n << "\n" << report.dump(2);
+    EXPECT_TRUE(c["pass"].get<bool>() || c["in_host_stall"].get<bool>()) << c.dump();
+  }
+}
+
+TEST(Drill, FrozenAndCorruptedFramesAreInvalidThePredictorCoastsThenTheMonitorRetracts) {
+  const DrillRun r = RunDrill("frames.yaml", "161");
+  ASSERT_FALSE(r.report.is_null()) << r.output;
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  // A 150 ms freeze: every frozen frame invalid, coasted through on the forecast.
+  ExpectJudged(r.report, "freeze_frames by simulator at 10.", {"frames_invalid", "predictor_coast", "tissue"});
+  EXPECT_EQ(Criterion(r.report, "freeze_frames by simulator at 10.", "detection"), nullptr) << "nothing to detect";
+  EXPECT_NE(Criterion(r.report, "freeze_frames by simulator at 10.", "frames_invalid")["detail"].get<std::string>().find("frozen"),
+            std::string::npos);
+  // The long ones: invalid frames, the predictor stops after max_coast_s, the monitor retracts, tracking returns.
+  for (const char* step : {"freeze_frames by simulator at 13.", "corrupt_frames by simulator at 18.", "corrupt_frames by simulator at 23."})
+    ExpectJudged(r.report, step, {"frames_invalid", "predictor_coast", "detection", "mode_published", "recovery", "tissue"});
+  const auto coast = Criterion(r.report, "freeze_frames by simulator at 13.", "predictor_coast");
+  EXPECT_GE(coast["value"].get<double>(), 300.0) << "not before max_coast_s (0.3 s): " << coast.dump();
+  EXPECT_NE(Criterion(r.report, "corrupt_frames by simulator at 23.", "frames_invalid")["detail"].get<std::string>().find("corrupt frame"),
+            std::string::npos)
+      << "a truncated frame is published invalid, not dropped";
+  ExpectJudged(r.report, "run", {"loss"});
+}
+
+TEST(Drill, AClockStepIsCaughtWhereItsStampsMatterAndRiddenThroughWhereTheyDoNot) {
+  const DrillRun r = RunDrill("clock-step.yaml", "162");
+  ASSERT_FALSE(r.report.is_null()) << r.output;
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  ExpectJudged(r.report, "clock_step +50.0 ms of motion-predictor", {"detection", "mode_published", "tissue"});
+  EXPECT_NE(Criterion(r.report, "clock_step +50.0 ms of motion-predictor", "detection")["detail"].get<std::string>().find("future"),
+            std::string::npos);
+  ExpectJudged(r.report, "clock_step -50.0 ms of motion-predictor", {"recovery"});
+  EXPECT_GT(Criterion(r.report, "clock_step -50.0 ms of motion-predictor", "recovery")["value"].get<double>(), 1.0)
+      << "it had retracted: recovering takes the 1 s clean at least";
+  ExpectJudged(r.report, "clock_step +50.0 ms of controller-primary", {"ridden_through", "tissue"});
+}
+
+TEST(Drill, AnArrhythmiaEpisodeDropsThePredictionAndTrackingReturnsAfterIt) {
+  const DrillRun r = RunDrill("arrhythmia.yaml", "163");
+  ASSERT_FALSE(r.report.is_null()) << r.output;
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  ExpectJudged(r.report, "arrhythmia by simulator", {"rhythm_detected", "mode_published", "recovery", "tissue"});
+  EXPECT_NE(Criterion(r.report, "arrhythmia by simulator", "rhythm_detected")["detail"].get<std::string>().find("FEEDBACK_ONLY"),
+            std::string::npos);
+}
+
+TEST(Drill, ASilencedTopicIsRiddenThroughWhenShortAndRetractedWhenLong) {
+  const DrillRun r = RunDrill("silence-poi.yaml", "164");
+  ASSERT_FALSE(r.report.is_null()) << r.output;
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  ExpectJudged(r.report, "silence us/poi of imaging at 10.", {"ridden_through", "tissue"});
+  ExpectJudged(r.report, "silence us/poi of imaging at 14.", {"detection", "mode_published", "recovery", "tissue"});
+  // us/poi's line (150 ms) plus its 100 ms deadline.
+  EXPECT_DOUBLE_EQ(Criterion(r.report, "silence us/poi of imaging at 14.", "detection")["limit"].get<double>(), 250.0);
+}
+
 TEST(Drill, AScriptNamingANodeTheManifestDoesNotHaveIsRefused) {
   const std::string script = testing::WriteTempFile("bad-drill.yaml", R"(name: bad
 duration_s: 20
@@ -119,6 +182,22 @@ steps:
   ASSERT_TRUE(st2.has_value());
   EXPECT_NE(drill2.AllOutput().find("action"), std::string::npos) << drill2.AllOutput();
   EXPECT_NE(drill2.AllOutput().find("explode"), std::string::npos) << drill2.AllOutput();
+  // Faults: each refused with the step and what is wrong, before anything starts.
+  const std::pair<const char*, const char*> bad_faults[] = {
+      {"  - {at_s: 10, action: silence, node: imaging, duration_s: 0.5}\n", "steps[0]: topic: is required for a silence"},
+      {"  - {at_s: 10, action: silence, node: imaging, topic: us/pio, duration_s: 0.5}\n", "'us/pio' is not a topic of the system"},
+      {"  - {at_s: 10, action: freeze_frames, node: controller-primary, duration_s: 1}\n", "not 'controller-primary'"},
+      {"  - {at_s: 10, action: clock_step, node: robot}\n", "step_ms: must not be 0"},
+      {"  - {at_s: 10, action: arrhythmia, node: simulator, record: no/such/record}\n", "no/such/record"},
+  };
+  for (const auto& [step, message] : bad_faults) {
+    const std::string file = testing::WriteTempFile("bad-fault.yaml", std::string("name: bad\nduration_s: 20\nsteps:\n") + step);
+    NodeProcess d("beatsync-drill", {file, "--no-plots", "--output-dir", file + ".out"}, {{"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
+    auto s = d.WaitExit(60s);
+    ASSERT_TRUE(s.has_value()) << step;
+    EXPECT_EQ(s->code, 2) << step << d.AllOutput();
+    EXPECT_NE(d.AllOutput().find(message), std::string::npos) << step << "\n" << d.AllOutput();
+  }
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <ctime>
 
+#include "beatsync/common/fault_injection.hpp"
+
 namespace beatsync {
 
 namespace {
@@ -13,7 +15,10 @@ std::int64_t ReadClock(clockid_t id) {
 }
 }  // namespace
 
-std::int64_t RealClock::SystemNowNs() const { return ReadClock(CLOCK_REALTIME); }
+std::int64_t RealClock::SystemNowNs() const {
+  const std::int64_t raw = ReadClock(CLOCK_REALTIME);
+  return raw + NodeFaultClockStepNs(raw);  // a drill's clock step (0 in a normal run)
+}
 
 std::int64_t RealClock::SteadyNowNs() const { return ReadClock(CLOCK_MONOTONIC); }
 

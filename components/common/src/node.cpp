@@ -1,5 +1,7 @@
 #include "beatsync/common/node.hpp"
 
+#include "beatsync/common/fault_injection.hpp"
+
 #include <execinfo.h>
 #include <pthread.h>
 #include <sched.h>
@@ -102,6 +104,9 @@ void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& defa
   } catch (const std::exception&) {
     throw CLI::ValidationError("BEATSYNC_RT_PRIORITY", "'" + rt_env + "' is not an integer");
   }
+  app.add_option("--faults", options.faults_file,
+                 "A drill's fault plan for this node (YAML; beatsync-drill writes it). Never in a normal run")
+      ->check(CLI::ExistingFile);
   app.add_flag("--print-config", options.print_config, "Print the resolved parameters (YAML, with descriptions) and exit");
   app.add_option("--rt-priority", options.rt_priority, "SCHED_FIFO priority 1-99 for every thread (0: normal)")
       ->check(CLI::Range(0, 99))
@@ -112,6 +117,17 @@ void StartNode(const NodeOptions& options) {
   InitLogging(options.name, options.log_level);
   Shutdown::Install();
   InstallFatalSignalReport(options.name);
+  if (!options.faults_file.empty()) {
+    const FaultPlan plan = LoadFaultPlan(options.faults_file);
+    const char* epoch = std::getenv("BEATSYNC_RUN_EPOCH_NS");
+    char* end = nullptr;
+    const long long epoch_ns = epoch ? std::strtoll(epoch, &end, 10) : 0;
+    if (epoch == nullptr || end == epoch || *end != '\0' || epoch_ns <= 0)
+      throw InputError("--faults " + options.faults_file + ": the plan's times are run times, and BEATSYNC_RUN_EPOCH_NS (" +
+                       (epoch ? "'" + std::string(epoch) + "'" : std::string("unset")) + ") is not a positive integer");
+    InstallNodeFaults(plan, epoch_ns);
+    for (const auto& f : plan.faults) spdlog::warn("fault injection ({}): {}", options.faults_file, f.Describe());
+  }
   if (options.rt_priority <= 0) return;
   // Locked memory: no page fault in the loop. Then FIFO scheduling, inherited by every thread
   // created from here on (Fast DDS's included), so a DDS thread holding a shared-memory port is

@@ -35,6 +35,19 @@ void ReadMonitorLines(const std::string& path, SystemFacts* facts) {
         if (!e["topic"] || !e["gap_s"]) throw InputError(path + ": ride_through_topics: each entry needs topic and gap_s");
         facts->line_s[e["topic"].as<std::string>()] = e["gap_s"].as<double>();
       }
+    if (!root["limits"] || !root["limits"]["max_future_s"])
+      throw InputError(path + ": no key 'limits.max_future_s' (the drill reads the monitor's clock tolerance from it)");
+    facts->max_future_s = root["limits"]["max_future_s"].as<double>();
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+void ReadPredictorCoast(const std::string& path, SystemFacts* facts) {
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    if (!root["max_coast_s"]) throw InputError(path + ": no key 'max_coast_s' (the drill reads the predictor's coast limit from it)");
+    facts->max_coast_s = root["max_coast_s"].as<double>();
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": " + e.what());
   }
@@ -67,9 +80,22 @@ struct StateRow {
   bool retracting;
 };
 
+std::string Sec(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", s);
+  return buf;
+}
+
 std::string StepName(const DoneStep& s) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s %s at %.2f s", s.action.c_str(), s.node.c_str(), s.t_s);
+  char buf[200];
+  if (s.action == "silence")
+    std::snprintf(buf, sizeof buf, "silence %s of %s at %.2f s for %.3f s", s.topic.c_str(), s.node.c_str(), s.t_s, s.duration_s);
+  else if (s.action == "clock_step")
+    std::snprintf(buf, sizeof buf, "clock_step %+.1f ms of %s at %.2f s", s.step_ms, s.node.c_str(), s.t_s);
+  else if (s.duration_s > 0)
+    std::snprintf(buf, sizeof buf, "%s by %s at %.2f s for %.2f s", s.action.c_str(), s.node.c_str(), s.t_s, s.duration_s);
+  else
+    std::snprintf(buf, sizeof buf, "%s %s at %.2f s", s.action.c_str(), s.node.c_str(), s.t_s);
   return buf;
 }
 
@@ -106,6 +132,21 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     db.Query("SELECT source_id, stamp_published_ns FROM \"" + table + "\" ORDER BY stamp_published_ns",
              [&](const std::vector<Value>& r) { published[{topic, AsText(r[0])}].push_back(run_s(AsInt(r[1]))); });
   }
+  struct PoiRow {
+    double acquired_s, received_s;
+    bool valid;
+    std::string reason;
+  };
+  std::vector<PoiRow> poi_rows;
+  if (db.HasTable("us_poi"))
+    db.Query("SELECT stamp_acquired_ns, reception_ns, valid, reason FROM us_poi ORDER BY stamp_acquired_ns",
+             [&](const std::vector<Value>& r) {
+               poi_rows.push_back({run_s(AsInt(r[0])), run_s(AsInt(r[1])), AsInt(r[2]) != 0, AsText(r[3])});
+             });
+  std::vector<std::pair<double, bool>> predictions;  // published s, valid
+  if (db.HasTable("motion_predicted"))
+    db.Query("SELECT stamp_published_ns, valid FROM motion_predicted ORDER BY stamp_published_ns",
+             [&](const std::vector<Value>& r) { predictions.emplace_back(run_s(AsInt(r[0])), AsInt(r[1]) != 0); });
   auto in_stall = [&](double t) {
     for (const auto& st : run.host_stalls)
       if (t >= st.t_s - cr.stall_margin_s && t <= st.t_s + 1e-3 * st.ms + cr.stall_margin_s) return true;
@@ -139,7 +180,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     const auto k = first_command_from(to, t, until);
     if (!k) {
       add({step, "takeover", false, std::nan(""), cr.takeover_periods * period_ms, "ms",
-           "no command from " + to + " reached the robot by t = " + config::FormatDouble(until) + " s"});
+           "no command from " + to + " reached the robot by t = " + Sec(until) + " s"});
       return;
     }
     const StateRow& s = states[*k];
@@ -170,10 +211,56 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     }
   };
 
+  // TRACKING again after `from`, with no step by anyone (ESTOP aside), within `limit_s` (and
+  // before `next`, whose effects are its own): the first return to TRACKING counts.
+  auto judge_recovery = [&](const std::string& step, double from, double limit_s, double next) {
+    std::string at_from = "TRACKING";
+    for (const auto& m : modes)
+      if (m.decided_s <= from) at_from = m.mode;
+    double back = std::nan("");
+    bool tracking = at_from == "TRACKING";
+    bool left = false;
+    for (const auto& m : modes) {
+      if (m.decided_s <= from) continue;
+      if (m.decided_s > std::min(from + limit_s, next)) break;
+      if (m.mode != "TRACKING") {
+        tracking = false;
+        left = true;
+      } else if (!tracking) {
+        tracking = true;
+        back = m.decided_s - from;
+        break;
+      }
+    }
+    if (at_from == "TRACKING" && !left) back = 0.0;
+    const bool ok = tracking && std::isfinite(back);
+    add({step, "recovery", ok, back, limit_s, "s",
+         ok ? (back == 0.0 ? "the monitor was TRACKING throughout" : "TRACKING again with no manual step")
+            : "not TRACKING within " + Sec(std::min(limit_s, next - from)) + " s (mode then: " + at_from +
+                  (next < from + limit_s ? "; the next step came first" : "") + ")"});
+  };
+  // The monitor's first non-TRACKING decision in (a, b) that names one of `topics` (any, if empty).
+  auto first_leave = [&](double a, double b, const std::set<std::string>& topics) -> const ModeRow* {
+    for (const auto& m : modes)
+      if (m.decided_s > a && m.decided_s < b && m.mode != "TRACKING" && (topics.empty() || topics.count(m.trigger))) return &m;
+    return nullptr;
+  };
+  auto judge_published = [&](const std::string& step, const ModeRow& m) {
+    const double pub_ms = 1e3 * (m.received_s - m.decided_s);
+    add({step, "mode_published", pub_ms <= cr.mode_publish_ms, pub_ms, cr.mode_publish_ms, "ms",
+         "the recorder received the new mode this long after the monitor decided it", in_stall(m.received_s)});
+  };
+  auto deadline_of = [&](const std::string& topic) { return facts.deadline_s.count(topic) ? facts.deadline_s.at(topic) : 0.0; };
+  auto line_of = [&](const std::string& topic) { return facts.line_s.count(topic) ? facts.line_s.at(topic) : 0.0; };
+
   // The monitor's own name: the writer of safety/mode.
   const std::string monitor = modes.empty() ? std::string() : modes.front().source;
   std::set<std::string> acted;
-  for (const auto& s : steps) acted.insert(s.node);
+  // The nodes a signal or a restart touched (a node doing a fault to itself runs on: its
+  // other writers lose nothing, and a silenced writer's sequence does not advance).
+  for (const auto& s : steps)
+    if (s.action == "kill" || s.action == "term" || s.action == "stop" || s.action == "cont" || s.action == "restart")
+      acted.insert(s.node);
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const DoneStep& st = steps[i];
     const std::string name = StepName(st);
@@ -200,6 +287,154 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     std::string owner;
     for (const auto& s : states)
       if (s.t_s < ta) owner = s.source;
+    if (st.action == "silence" || st.action == "clock_step" || st.action == "freeze_frames" || st.action == "corrupt_frames" ||
+        st.action == "arrhythmia") {
+      const double end = st.duration_s > 0 ? ta + st.duration_s : run.window_end_s;
+      double tf = std::min(end + cr.judge_window_s, next);
+      if (st.action == "silence") {
+        const std::string& topic = st.topic;
+        if (st.duration_s + 0.02 < line_of(topic)) {
+          const ModeRow* m = first_leave(ta, std::min(end + 0.5, next), {topic});
+          add({name, "ridden_through", m == nullptr, m ? 1.0 : 0.0, 0, "non-TRACKING samples",
+               m ? "first: " + m->mode + " (" + m->reason + ")"
+                 : "a silence shorter than the monitor's line for " + topic + ": the monitor stayed TRACKING",
+               m != nullptr && in_stall(ta)});
+        } else if (const ModeRow* m = first_leave(ta, tf, {topic})) {
+          const auto& times = published[{topic, st.node}];
+          auto it = std::upper_bound(times.begin(), times.end(), m->decided_s);
+          const double last = it == times.begin() ? ta : std::min(ta, *(it - 1));
+          const double ms = 1e3 * (m->decided_s - last);
+          const double limit = 1e3 * (line_of(topic) + deadline_of(topic) + cr.detection_extra_s);
+          char d[300];
+          std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after %s's last %s sample: \"%s\"", m->mode.c_str(), m->decided_s, ms,
+                        st.node.c_str(), topic.c_str(), m->reason.c_str());
+          add({name, "detection", ms <= limit, ms, limit, "ms", d, in_stall(m->decided_s)});
+          judge_published(name, *m);
+        } else {
+          add({name, "detection", false, std::nan(""), std::nan(""), "ms",
+               "the monitor did not name " + topic + " by t = " + Sec(tf) + " s"});
+        }
+        if (end < next) judge_recovery(name + " (after the silence)", end, cr.recovery_s, next);
+      } else if (st.action == "clock_step") {
+        double before = 0;
+        for (std::size_t j = 0; j < i; ++j)
+          if (steps[j].action == "clock_step" && steps[j].node == st.node && steps[j].error.empty()) before += steps[j].step_ms;
+        const double after = before + st.step_ms;
+        tf = std::min(ta + cr.judge_window_s, next);
+        if (std::fabs(after) < std::fabs(before)) {
+          // A step back towards the true time: the stamps run on from it.
+          judge_recovery(name, ta, cr.recovery_s, next);
+        } else if (const ModeRow* none = first_leave(ta, tf, writes); none == nullptr) {
+          // Not named: then the node's clock must not matter to the loop (a controller stamps its
+          // command with the robot state's own stamp): the tracking error stays as it was.
+          // The error's p99 over the 10 s before, while tracking (from 1 s after the last return to TRACKING).
+          double since = ta - 10.0;
+          for (const auto& m : modes)
+            if (m.decided_s < ta && m.mode != "TRACKING") since = std::max(since, m.decided_s + 1.0);
+          const std::vector<double> before = errors_between(since, ta, false), after = errors_between(ta, tf, false);
+          if (ta - since >= 1.0 && !before.empty() && !after.empty()) {
+            const double p99 = Percentile(before, 0.99), worst = *std::max_element(after.begin(), after.end());
+            char e[300];
+            std::snprintf(e, sizeof e, "the monitor did not name %s's streams; largest |tracking error| to t = %.1f s: %.3f mm, p99 "
+                          "while tracking in the %.1f s before: %.3f mm", st.node.c_str(), tf, worst, ta - since, p99);
+            add({name, "ridden_through", worst <= cr.takeover_error_factor * p99, worst, cr.takeover_error_factor * p99, "mm", e});
+          } else {
+            add({name, "ridden_through", false, std::nan(""), std::nan(""), "mm",
+                 "no second of tracking before the step to compare the tracking error with"});
+          }
+        } else if (const ModeRow* m = first_leave(ta, tf, writes)) {
+          const double ms = 1e3 * (m->decided_s - ta);
+          const double limit = 1e3 * (deadline_of(m->trigger) + cr.detection_extra_s);
+          char d[300];
+          std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after the step: \"%s\"", m->mode.c_str(), m->decided_s, ms, m->reason.c_str());
+          add({name, "detection", ms <= limit, ms, limit, "ms", d, in_stall(m->decided_s)});
+          judge_published(name, *m);
+        } else {
+          std::string list;
+          for (const auto& t : writes) list += (list.empty() ? "" : ", ") + t;
+          add({name, "detection", false, std::nan(""), std::nan(""), "ms",
+               "the monitor did not name " + st.node + "'s streams (" + list + ") by t = " + Sec(tf) + " s"});
+        }
+      } else if (st.action == "freeze_frames" || st.action == "corrupt_frames") {
+        // Imaging marks every frame of the fault invalid: the first one too (within one frame).
+        int n = 0, valid = 0;
+        std::string first_reason;
+        double last_valid_arrival = -1e300;
+        for (const auto& p : poi_rows) {
+          if (p.acquired_s < ta && p.valid) last_valid_arrival = std::max(last_valid_arrival, p.received_s);
+          if (p.acquired_s < ta || p.acquired_s >= end) continue;
+          ++n;
+          valid += p.valid;
+          if (!p.valid && first_reason.empty()) first_reason = p.reason;
+        }
+        add({name, "frames_invalid", n > 0 && valid == 0, static_cast<double>(valid), 0, "valid frames",
+             n == 0 ? "no us/poi for a frame acquired in the fault"
+                    : std::to_string(n) + " frames acquired in the fault, " + std::to_string(valid) + " of them valid; the first invalid: \"" +
+                          first_reason + "\""});
+        const double period = facts.control_period_s;
+        if (st.duration_s + period < facts.max_coast_s) {
+          int invalid = 0;
+          for (const auto& [t, ok] : predictions) invalid += t > ta && t < std::min(end + 0.5, next) && !ok;
+          add({name, "predictor_coast", invalid == 0, static_cast<double>(invalid), 0, "invalid predictions",
+               "a fault shorter than the predictor's max_coast_s (" + Sec(facts.max_coast_s) + " s): it coasts through"});
+        } else {
+          std::optional<double> first_invalid;
+          for (const auto& [t, ok] : predictions)
+            if (t > ta && t < tf && !ok) {
+              first_invalid = t;
+              break;
+            }
+          const double limit = 1e3 * (facts.max_coast_s + cr.coast_slack_periods * period);
+          if (!first_invalid) {
+            add({name, "predictor_coast", false, std::nan(""), limit, "ms",
+                 "the predictions stayed valid to t = " + Sec(tf) + " s"});
+          } else {
+            const double ms = 1e3 * (*first_invalid - last_valid_arrival);
+            add({name, "predictor_coast", ms <= limit, ms, limit, "ms",
+                 "the first invalid prediction this long after the last valid us/poi arrived (max_coast_s " +
+                     Sec(facts.max_coast_s) + " s)", in_stall(*first_invalid)});
+            const std::string predicted(topics::kMotionPredicted.name);
+            if (const ModeRow* m = first_leave(*first_invalid - 1e-3, tf, {})) {
+              const double dms = 1e3 * (m->decided_s - *first_invalid);
+              const double dlimit = 1e3 * (deadline_of(predicted) + cr.detection_extra_s);
+              char d[300];
+              std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after the first invalid prediction: \"%s\"", m->mode.c_str(),
+                            m->decided_s, dms, m->reason.c_str());
+              add({name, "detection", dms <= dlimit && m->mode == "RETRACT", dms, dlimit, "ms", d, in_stall(m->decided_s)});
+              judge_published(name, *m);
+            } else {
+              add({name, "detection", false, std::nan(""), std::nan(""), "ms",
+                   "the monitor stayed TRACKING on invalid predictions to t = " + Sec(tf) + " s"});
+            }
+          }
+        }
+        if (end < next) judge_recovery(name + " (after the fault)", end, cr.recovery_s, next);
+      } else {  // arrhythmia
+        tf = std::min(end + cr.rhythm_recovery_s, next);
+        const ModeRow* m = nullptr;
+        for (const auto& r : modes)
+          if (r.decided_s > ta && r.decided_s < std::min(end, tf) && r.mode == "FEEDBACK_ONLY") {
+            m = &r;
+            break;
+          }
+        if (!m) {
+          add({name, "rhythm_detected", false, std::nan(""), cr.rhythm_detect_s, "s",
+               "the monitor never went to FEEDBACK_ONLY during the episode"});
+        } else {
+          add({name, "rhythm_detected", m->decided_s - ta <= cr.rhythm_detect_s, m->decided_s - ta, cr.rhythm_detect_s, "s",
+               "FEEDBACK_ONLY at t = " + Sec(m->decided_s) + " s: \"" + m->reason + "\""});
+          judge_published(name, *m);
+        }
+        if (st.duration_s > 0 && end < next) judge_recovery(name + " (after the episode)", end, cr.rhythm_recovery_s, next);
+      }
+      const std::vector<double> past = errors_between(ta, tf, true);
+      if (!past.empty()) {
+        const double worst = *std::max_element(past.begin(), past.end());
+        add({name, "tissue", worst <= cr.tissue_margin_mm, worst, cr.tissue_margin_mm, "mm",
+             "furthest the tool came past the true POI (tool - POI) from the fault to t = " + Sec(tf) + " s"});
+      }
+      continue;
+    }
     if (st.action == "kill" || st.action == "term" || st.action == "stop") {
       if (owner == st.node && !standby.empty()) {
         judge_handover(name, st.node, standby, ta, tw, true);
@@ -247,7 +482,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         for (const auto& t : writes) list += (list.empty() ? "" : ", ") + t;
         if (!hit) {
           add({name, "detection", false, std::nan(""), std::nan(""), "ms",
-               "the monitor did not name " + st.node + "'s streams (" + list + ") by t = " + config::FormatDouble(tw) + " s"});
+               "the monitor did not name " + st.node + "'s streams (" + list + ") by t = " + Sec(tw) + " s"});
         } else {
           const auto& times = published[{hit->trigger, st.node}];
           auto it = std::upper_bound(times.begin(), times.end(), hit->decided_s);
@@ -282,38 +517,14 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         const double limit = 1e3 * (facts.safety_mode_silence_s + 2.0 * facts.control_period_s);
         if (!r)
           add({name, "robot_retracts", false, std::nan(""), limit, "ms", "the robot did not retract by itself by t = " +
-                                                                             config::FormatDouble(tw) + " s"});
+                                                                             Sec(tw) + " s"});
         else
           add({name, "robot_retracts", 1e3 * (r->t_s - last_mode) <= limit, 1e3 * (r->t_s - last_mode), limit, "ms",
                "the robot retracted on its own this long after the monitor's last safety/mode sample", in_stall(r->t_s)});
       }
     }
     if (st.action == "restart" || st.action == "cont") {
-      // TRACKING again, with no step by anyone (ESTOP aside).
-      std::string at_action = "TRACKING";
-      for (const auto& m : modes)
-        if (m.decided_s <= ta) at_action = m.mode;
-      double back = std::nan("");
-      bool tracking = at_action == "TRACKING";
-      bool left = false;
-      for (const auto& m : modes) {  // to the first return to TRACKING (later faults are later steps')
-        if (m.decided_s <= ta) continue;
-        if (m.decided_s > std::min(ta + cr.recovery_s, next)) break;  // the next step's effects are its own
-        if (m.mode != "TRACKING") {
-          tracking = false;
-          left = true;
-        } else if (!tracking) {
-          tracking = true;
-          back = m.decided_s - ta;
-          break;
-        }
-      }
-      if (at_action == "TRACKING" && !left) back = 0.0;
-      const bool ok = tracking && std::isfinite(back);
-      add({name, "recovery", ok, back, cr.recovery_s, "s",
-           ok ? (back == 0.0 ? "the monitor was TRACKING throughout" : "TRACKING again with no manual step")
-              : "not TRACKING within " + config::FormatDouble(std::min(cr.recovery_s, next - ta)) +
-                    " s (mode at the action: " + at_action + (next < ta + cr.recovery_s ? "; the next step came first" : "") + ")"});
+      judge_recovery(name, ta, cr.recovery_s, next);
       if (st.action == "restart" && writes.count(std::string(topics::kRobotCommand.name)) && !standby.empty() &&
           first_command_from(st.node, ta, tw))
         judge_handover(name + " (ownership back)", standby, st.node, ta, tw, false);
@@ -323,7 +534,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     if (!past.empty()) {
       const double worst = *std::max_element(past.begin(), past.end());
       add({name, "tissue", worst <= cr.tissue_margin_mm, worst, cr.tissue_margin_mm, "mm",
-           "furthest the tool came past the true POI (tool - POI) from the action to t = " + config::FormatDouble(tw) + " s"});
+           "furthest the tool came past the true POI (tool - POI) from the action to t = " + Sec(tw) + " s"});
     }
   }
   // Samples lost by the writers no action touched.

@@ -7,8 +7,22 @@ using config::InRange;
 void DrillStep::Describe(config::Schema<DrillStep>& s) {
   s.Field("at_s", &DrillStep::at_s, "run time of the action (from the epoch), s", InRange(0.0, 86400.0));
   s.Field("action", &DrillStep::action, "what is done to the node",
-          config::OneOf({"kill", "term", "stop", "cont", "restart"}));
+          config::OneOf({"kill", "term", "stop", "cont", "restart", "silence", "clock_step", "freeze_frames", "corrupt_frames",
+                         "arrhythmia"}));
   s.Field("node", &DrillStep::node, "a node of the manifest", config::NotEmpty());
+  s.Field("topic", &DrillStep::topic, "silence: the node's topic whose writes are dropped");
+  s.Field("duration_s", &DrillStep::duration_s,
+          "silence, freeze_frames, corrupt_frames, arrhythmia (0: to the end): how long, s", InRange(0.0, 86400.0));
+  s.Field("step_ms", &DrillStep::step_ms, "clock_step: the node's system clock steps by this, ms", InRange(-1e7, 1e7));
+  s.Field("corruption", &DrillStep::corruption, "corrupt_frames: noise or truncate", config::OneOf({"noise", "truncate"}));
+  s.Field("record", &DrillStep::record, "arrhythmia: WFDB record, path without extension (relative: from the script's folder)");
+  s.Field("record_from_s", &DrillStep::record_from_s, "arrhythmia: where in the record the episode starts, s",
+          InRange(0.0, 1e6));
+}
+
+bool DrillStep::IsFault() const {
+  return action == "silence" || action == "clock_step" || action == "freeze_frames" || action == "corrupt_frames" ||
+         action == "arrhythmia";
 }
 
 void DrillCriteria::Describe(config::Schema<DrillCriteria>& s) {
@@ -33,6 +47,12 @@ void DrillCriteria::Describe(config::Schema<DrillCriteria>& s) {
           "an action's effects are judged this long after it, or to the next action, s", InRange(0.1, 600.0));
   s.Field("stall_margin_s", &DrillCriteria::stall_margin_s,
           "a timing miss this close to a measured host stall is reported apart, s", InRange(0.0, 10.0));
+  s.Field("rhythm_detect_s", &DrillCriteria::rhythm_detect_s,
+          "an arrhythmia episode puts the monitor in FEEDBACK_ONLY within this of its start, s", InRange(0.0, 600.0));
+  s.Field("rhythm_recovery_s", &DrillCriteria::rhythm_recovery_s,
+          "TRACKING is back within this of an arrhythmia episode's end, s", InRange(0.1, 3600.0));
+  s.Field("coast_slack_periods", &DrillCriteria::coast_slack_periods,
+          "the predictions turn invalid within the predictor's max_coast_s plus this many control periods", InRange(0.0, 1000.0));
 }
 
 void DrillScript::Describe(config::Schema<DrillScript>& s) {
@@ -40,6 +60,7 @@ void DrillScript::Describe(config::Schema<DrillScript>& s) {
   s.Field("description", &DrillScript::description, "what it drills");
   s.Field("scenario", &DrillScript::scenario, "scenario the live system runs (config/scenarios/NAME.yaml)",
           config::NotEmpty());
+  s.Field("scenario_sets", &DrillScript::scenario_sets, "scenario overrides, path=value (the simulator's --scenario-set)");
   s.Field("seed", &DrillScript::seed, "random seed (-1: the scenario's)", config::IntInRange(-1, 4294967295LL));
   s.Field("duration_s", &DrillScript::duration_s, "run time, s", InRange(6.0, 86400.0));
   s.Field("manifest", &DrillScript::manifest, "deployment manifest: deploy/manifests/NAME.yaml or a path",

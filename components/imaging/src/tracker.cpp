@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace beatsync::imaging {
@@ -47,7 +48,33 @@ void TrackerConfig::Describe(config::Schema<TrackerConfig>& s) {
   s.Field("subpixel", &TrackerConfig::subpixel, "sub-pixel edges from the grey profile");
   s.Field("contact_px", &TrackerConfig::contact_px, "tip-to-edge distance that counts as contact, px", config::InRange(0.0, 50.0));
   s.Field("max_jump_mm", &TrackerConfig::max_jump_mm, "largest POI jump between frames, mm", config::InRange(0.1, 100.0));
+  s.Field("min_frame_change", &TrackerConfig::min_frame_change,
+          "a frame differing from the one before by less (mean absolute, grey levels) is a repeat: invalid (0: off)",
+          config::InRange(0.0, 255.0));
+  s.Field("min_neighbour_correlation", &TrackerConfig::min_neighbour_correlation,
+          "a frame whose neighbouring pixels correlate less is not an image (random bytes): invalid (-1: off)",
+          config::InRange(-1.0, 1.0));
   s.Group("registration", &TrackerConfig::registration, "image-to-robot registration");
+}
+
+double NeighbourCorrelation(const cv::Mat& grey, int row_stride) {
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, n = 0;
+  for (int r = 0; r < grey.rows; r += std::max(1, row_stride)) {
+    const std::uint8_t* p = grey.ptr<std::uint8_t>(r);
+    for (int c = 0; c + 1 < grey.cols; ++c) {
+      const double a = p[c], b = p[c + 1];
+      sa += a;
+      sb += b;
+      saa += a * a;
+      sbb += b * b;
+      sab += a * b;
+      n += 1;
+    }
+  }
+  if (n < 2) return 0.0;
+  const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
+  if (va <= 0 || vb <= 0) return 0.0;
+  return (sab - sa * sb / n) / std::sqrt(va * vb);
 }
 
 PoiTracker::PoiTracker(const TrackerConfig& config) : config_(config) {}
@@ -335,11 +362,27 @@ TrackResult PoiTracker::Process(const cv::Mat& frame) {
     return invalid("wrong size " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) + " (tracking " +
                    std::to_string(size_.width) + "x" + std::to_string(size_.height) + ")");
   if (frame.cols < 32 || frame.rows < 32) return invalid("frame too small");
+  if (config_.min_frame_change > 0) {
+    // A repeat carries no new position: measuring it again at a new time would hold the POI still.
+    const bool repeat = previous_.size() == frame.size() &&
+                        cv::norm(frame, previous_, cv::NORM_L1) < config_.min_frame_change * static_cast<double>(frame.total());
+    frame.copyTo(previous_);
+    if (repeat) return invalid("frame frozen: the same image as the frame before");
+  }
   const cv::Scalar mean = cv::mean(frame);
   if (mean[0] < 3.0) return invalid("frame is black");
   cv::threshold(frame, binary_, config_.threshold, 255, cv::THRESH_BINARY);
   const double bright = cv::countNonZero(binary_) / static_cast<double>(frame.total());
   if (bright > 0.6) return invalid("frame is saturated (" + std::to_string(static_cast<int>(100 * bright)) + " % over the threshold)");
+  if (config_.min_neighbour_correlation > -1.0) {
+    const double rho = NeighbourCorrelation(frame);
+    if (rho < config_.min_neighbour_correlation) {
+      char why[120];
+      std::snprintf(why, sizeof why, "frame is not an image: neighbouring pixels correlate %.2f (below %.2f)", rho,
+                    config_.min_neighbour_correlation);
+      return invalid(why);
+    }
+  }
   if (size_.area() == 0) size_ = frame.size();
   std::string why;
   if (!tracking_) {

@@ -63,8 +63,12 @@ std::vector<AnnotatedBeat> DrawRrProcess(const Scenario& sc, std::mt19937_64& rn
 
 HeartSimulator::HeartSimulator(const Scenario& scenario) : scenario_(scenario) {
   std::mt19937_64 rng(static_cast<std::uint64_t>(scenario.seed) * 0x9E3779B97F4A7C15ULL + 1);
-  std::vector<AnnotatedBeat> times =
-      scenario.recorded_beats.empty() ? DrawRrProcess(scenario, rng) : scenario.recorded_beats;
+  const ArrhythmiaConfig& a = scenario.arrhythmia;
+  const bool episode = a.record_at_s > 0 || a.record_for_s > 0;
+  std::vector<AnnotatedBeat> times;
+  if (scenario.recorded_beats.empty()) times = DrawRrProcess(scenario, rng);
+  else if (!episode) times = scenario.recorded_beats;
+  else times = SpliceEpisode(DrawRrProcess(scenario, rng), scenario.recorded_beats, a.record_at_s, a.record_for_s);
   beats_.reserve(times.size());
   for (std::size_t i = 0; i < times.size(); ++i) {
     Beat b;

@@ -1,5 +1,6 @@
 #include "beatsync/simulator/scenario.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "beatsync/common/error.hpp"
@@ -104,6 +105,47 @@ void ArrhythmiaConfig::Describe(Schema<ArrhythmiaConfig>& s) {
           "process (empty: the RR process)");
   s.Field("record_from_s", &ArrhythmiaConfig::record_from_s, "where in the record the scenario starts, s",
           InRange(0.0, 1e6));
+  s.Field("record_at_s", &ArrhythmiaConfig::record_at_s,
+          "the record's beats begin at this run time, within the RR process (0: they replace it from the start), s",
+          InRange(0.0, 86400.0));
+  s.Field("record_for_s", &ArrhythmiaConfig::record_for_s,
+          "the record's beats last this long, then the RR process resumes (0: to the end), s", InRange(0.0, 86400.0));
+}
+
+std::vector<AnnotatedBeat> SpliceEpisode(const std::vector<AnnotatedBeat>& rr, const std::vector<AnnotatedBeat>& episode,
+                                         double at_s, double for_s) {
+  std::vector<AnnotatedBeat> out;
+  std::size_t i = 0;
+  for (; i < rr.size() && rr[i].time_s < at_s; ++i) out.push_back(rr[i]);
+  if (episode.empty()) return rr;
+  // The episode's first beat where the process's next one would have come.
+  const double first = i < rr.size() ? rr[i].time_s : (out.empty() ? at_s : out.back().time_s + 1.0);
+  const double shift = first - episode.front().time_s;
+  double last = first;
+  for (const auto& b : episode) {
+    if (for_s > 0 && b.time_s - episode.front().time_s >= for_s) break;
+    out.push_back({b.time_s + shift, b.type});
+    last = b.time_s + shift;
+  }
+  if (for_s <= 0) return out;
+  // The process again, its next beat one of its own intervals after the episode's last.
+  std::size_t j = i;
+  while (j < rr.size() && rr[j].time_s <= last) ++j;
+  if (j >= rr.size()) return out;
+  const double interval = j > 0 ? rr[j].time_s - rr[j - 1].time_s : 1.0;
+  const double resume_shift = last + interval - rr[j].time_s;
+  for (; j < rr.size(); ++j) out.push_back({rr[j].time_s + resume_shift, rr[j].type});
+  return out;
+}
+
+void LoadRecordedBeats(const std::string& base_dir, Scenario* s) {
+  s->recorded_beats.clear();
+  if (s->arrhythmia.record.empty()) return;
+  std::filesystem::path record = s->arrhythmia.record;
+  if (record.is_relative()) record = std::filesystem::path(base_dir) / record;
+  const double span = s->arrhythmia.record_for_s > 0 ? s->arrhythmia.record_for_s
+                                                     : std::max(1.0, s->duration_s - s->arrhythmia.record_at_s);
+  s->recorded_beats = ReadRecordedBeats(record.lexically_normal().string(), s->arrhythmia.record_from_s, span);
 }
 
 std::vector<AnnotatedBeat> ReadRecordedBeats(const std::string& base, double from_s, double duration_s) {
@@ -168,11 +210,7 @@ Scenario LoadScenario(const std::string& name_or_file, const std::string& config
   Scenario s = config::LoadFile<Scenario>(path);
   for (const auto& o : overrides) config::ApplyOverride(s, o);
   if (seed >= 0) config::ApplyOverride(s, "seed=" + std::to_string(seed));
-  if (!s.arrhythmia.record.empty()) {
-    std::filesystem::path record = s.arrhythmia.record;
-    if (record.is_relative()) record = std::filesystem::path(path).parent_path() / record;
-    s.recorded_beats = ReadRecordedBeats(record.lexically_normal().string(), s.arrhythmia.record_from_s, s.duration_s);
-  }
+  LoadRecordedBeats(std::filesystem::path(path).parent_path().string(), &s);
   return s;
 }
 

@@ -248,6 +248,12 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
                        config::FormatDouble(options.actions[i].at_s) + " s): node '" + options.actions[i].node +
                        "' is not a node this run of manifest '" + manifest.name + "' starts");
   }
+  for (const auto& [name, args] : options.extra_args) {
+    bool found = false;
+    for (const NodeEntry* n : selected) found = found || n->name == name;
+    if (!found)
+      throw InputError("extra arguments for node '" + name + "': not a node this run of manifest '" + manifest.name + "' starts");
+  }
   std::vector<NodeAction> pending = options.actions;
   std::stable_sort(pending.begin(), pending.end(), [](const NodeAction& a, const NodeAction& b) { return a.at_s < b.at_s; });
   std::size_t next_action = 0;
@@ -279,6 +285,8 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
       opts.args.push_back("--rt-priority");
       opts.args.push_back(std::to_string(n->rt_priority));
     }
+    if (auto it = options.extra_args.find(n->name); it != options.extra_args.end())
+      opts.args.insert(opts.args.end(), it->second.begin(), it->second.end());
     spawn.push_back(std::move(opts));
   }
 

@@ -82,6 +82,59 @@ TEST(Tracker, BadFramesAreInvalidWithAReasonAndTheTrackerRecovers) {
   EXPECT_NEAR(r.poi_mm, 30.0, 0.2);
 }
 
+TEST(Tracker, ARepeatedFrameIsFrozenAndTheNextFreshOneTracks) {
+  Scene s;
+  const cv::Mat f = s.imager.Render(26.0, 30.0, nullptr);
+  ASSERT_TRUE(s.tracker.Process(f).valid);
+  TrackResult r = s.tracker.Process(f.clone());
+  EXPECT_FALSE(r.valid) << "the same pixels again: a frozen scanner, not a new measurement";
+  EXPECT_NE(r.reason.find("frozen"), std::string::npos) << r.reason;
+  r = s.tracker.Process(f.clone());
+  EXPECT_FALSE(r.valid) << "every repeat, not only the first";
+  r = s.Track(26.2, 30.2);
+  ASSERT_TRUE(r.valid) << r.reason;
+  EXPECT_NEAR(r.poi_mm, 30.2, 0.2);
+  // Consecutive live frames of a still scene differ by their noise: never a repeat.
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(s.Track(26.2, 30.2).valid);
+  // Off: a repeat is tracked like any frame.
+  TrackerConfig off;
+  off.min_frame_change = 0.0;
+  PoiTracker t(off);
+  ASSERT_TRUE(t.Process(f).valid);
+  EXPECT_TRUE(t.Process(f.clone()).valid);
+}
+
+TEST(Tracker, NeighbourCorrelationTellsAnImageFromNoise) {
+  Scene s;
+  for (double poi : {25.0, 30.0, 38.0}) {
+    const double rho = NeighbourCorrelation(s.imager.Render(poi - 4.0, poi, nullptr));
+    EXPECT_GT(rho, 0.6) << "a rendered B-mode frame (PSF blur) at POI " << poi;
+  }
+  cv::Mat noise(480, 640, CV_8UC1);
+  cv::RNG rng(1);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  EXPECT_NEAR(NeighbourCorrelation(noise), 0.0, 0.02) << "independent pixels";
+  EXPECT_EQ(NeighbourCorrelation(cv::Mat(480, 640, CV_8UC1, cv::Scalar(7))), 0.0) << "no variance: no correlation";
+}
+
+TEST(Tracker, NoiseInsteadOfAnImageIsNeverAPoi) {
+  // A corrupted frame (random bytes), at several grey ranges, while tracking and after.
+  for (const int top : {255, 220, 180, 140}) {
+    Scene s;
+    ASSERT_TRUE(s.Track(26.0, 30.0).valid);
+    ASSERT_TRUE(s.Track(26.0, 30.0).valid);
+    cv::RNG rng(static_cast<std::uint64_t>(top));
+    for (int i = 0; i < 5; ++i) {
+      cv::Mat noise(480, 640, CV_8UC1);
+      rng.fill(noise, cv::RNG::UNIFORM, 0, top + 1);
+      const TrackResult r = s.tracker.Process(noise);
+      EXPECT_FALSE(r.valid) << "noise up to " << top << ", frame " << i << ": POI " << r.poi_mm << " mm";
+    }
+    const TrackResult back = s.Track(26.0, 30.0);
+    EXPECT_TRUE(back.valid) << back.reason;
+  }
+}
+
 TEST(Tracker, AProbeJumpIsCaughtAndReacquired) {
   Scene s;
   ASSERT_TRUE(s.Track(26.0, 30.0).valid);

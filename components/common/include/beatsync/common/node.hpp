@@ -28,11 +28,13 @@ struct NodeOptions {
   std::string log_level = "info";  // --log-level
   int rt_priority = 0;             // --rt-priority: SCHED_FIFO priority (0: normal scheduling)
   bool print_config = false;       // --print-config: print the resolved parameters as YAML and exit
+  std::string faults_file;         // --faults: a drill's fault plan for this node (beatsync/common/fault_injection.hpp)
 
   std::string DdsProfilesDir() const { return config_dir + "/dds"; }
 };
 
-// Adds --name, --config, --set, --config-dir, --dds-profile, --domain, --log-level, --rt-priority.
+// Adds --name, --config, --set, --config-dir, --dds-profile, --domain, --log-level, --rt-priority,
+// --faults.
 // Defaults come from BEATSYNC_CONFIG_DIR, BEATSYNC_DDS_PROFILE ("single_host") and
 // BEATSYNC_DOMAIN (0), so a launcher or test can move a whole system with the environment.
 void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& default_name);
@@ -44,7 +46,8 @@ int DefaultDomain();
 // participant or any thread: logging, SIGINT/SIGTERM handling, a fatal signal's report (the
 // signal and the stack on stderr, then the default action), and with --rt-priority N > 0
 // real-time scheduling (SCHED_FIFO at N, memory locked) that every thread it starts inherits.
-// Without the privilege for that it warns and runs with normal scheduling.
+// Without the privilege for that it warns and runs with normal scheduling. With --faults it
+// installs the drill's fault plan (it needs BEATSYNC_RUN_EPOCH_NS) and says what it will do.
 void StartNode(const NodeOptions& options);
 
 // Puts the calling thread back on normal scheduling (for bulk work in a real-time node).

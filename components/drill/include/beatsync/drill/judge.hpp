@@ -19,9 +19,12 @@ namespace beatsync::drill {
 // An action as it was done (the launcher's record, in run time).
 struct DoneStep {
   double t_s = 0;
-  std::string action;  // kill, term, stop, cont, restart
+  std::string action;  // kill, term, stop, cont, restart; or a fault the node did (DrillStep::IsFault)
   std::string node;
   std::string error;   // why it could not be done (empty: done)
+  std::string topic;       // silence: its topic
+  double duration_s = 0;   // a fault's duration (arrhythmia 0: to the end), s
+  double step_ms = 0;      // clock_step: the step, ms
 };
 
 // What the judge knows of the system beyond the recording.
@@ -33,10 +36,14 @@ struct SystemFacts {
   std::map<std::string, double> deadline_s;  // each watched topic's DDS deadline (its reader profile), s
   std::map<std::string, std::string> standby;  // node -> the node that takes over its work
   double safety_mode_silence_s = 0.25;     // the robot retracts on its own when safety/mode is silent this long
+  double max_future_s = 0.005;             // the monitor's tolerance for a stamp after its now, s
+  double max_coast_s = 0.3;                // the predictor's predictions are valid this long after the last valid us/poi, s
 };
 
 // The safety monitor's lines from its config file (config/components/safety_monitor.yaml).
 void ReadMonitorLines(const std::string& monitor_config_path, SystemFacts* facts);
+// The predictor's coast limit from its config file (config/components/motion_predictor.yaml).
+void ReadPredictorCoast(const std::string& predictor_config_path, SystemFacts* facts);
 
 struct Criterion {
   std::string step;  // "kill controller-primary at 12.00 s", or "run"

@@ -10,10 +10,20 @@
 
 namespace beatsync::drill {
 
+// A timed action: a signal or a restart (the launcher does it), or a fault the node does to
+// itself, started with --faults (beatsync/common/fault_injection.hpp): silence, clock_step,
+// freeze_frames, corrupt_frames, arrhythmia.
 struct DrillStep {
   double at_s = 0;     // run time (from the epoch), s
-  std::string action;  // kill, term, stop, cont, restart
+  std::string action;  // kill, term, stop, cont, restart; silence, clock_step, freeze_frames, corrupt_frames, arrhythmia
   std::string node;    // a node of the manifest
+  std::string topic;          // silence: the node's topic whose writes are dropped
+  double duration_s = 0;      // silence, freeze_frames, corrupt_frames, arrhythmia (0: to the end): how long, s
+  double step_ms = 0;         // clock_step: the node's system clock steps by this, ms
+  std::string corruption = "noise";  // corrupt_frames: noise or truncate
+  std::string record;         // arrhythmia: WFDB record, path without extension (relative: from the script's folder)
+  double record_from_s = 0;   // arrhythmia: where in the record the episode starts, s
+  bool IsFault() const;       // a fault the node does itself (not the launcher's)
   static void Describe(config::Schema<DrillStep>& s);
 };
 
@@ -28,6 +38,9 @@ struct DrillCriteria {
   double takeover_error_factor = 2.0;  // the tracking error in the 1 s after a takeover within this x its p99 in the 10 s before
   double judge_window_s = 5.0;       // an action's effects are judged this long after it (or to the next action), s
   double stall_margin_s = 0.1;       // a timing miss this close to a measured host stall is reported apart, s
+  double rhythm_detect_s = 5.0;      // an arrhythmia episode puts the monitor in FEEDBACK_ONLY within this of its start, s
+  double rhythm_recovery_s = 30.0;   // ... and TRACKING is back within this of its end (the recovery beats), s
+  double coast_slack_periods = 5.0;  // the predictor's predictions turn invalid within max_coast_s plus this many control periods
   static void Describe(config::Schema<DrillCriteria>& s);
 };
 
@@ -36,6 +49,7 @@ struct DrillScript {
   std::string description;
   std::string scenario = "bowthorpe2016-us";  // config/scenarios/NAME.yaml
   std::int64_t seed = -1;                     // -1: the scenario's
+  std::vector<std::string> scenario_sets;     // scenario overrides, path=value (the simulator's --scenario-set)
   double duration_s = 25.0;                   // run time, s
   std::string manifest = "single-host";       // deploy/manifests/NAME.yaml, or a path
   std::vector<DrillStep> steps;

@@ -41,6 +41,14 @@ struct TrackerConfig {
   bool subpixel = true;                 // edges from the grey profile (else the first pixel over the threshold)
   double contact_px = 3.0;              // tip within this of the tissue edge: contact
   double max_jump_mm = 4.0;             // a larger POI jump between frames: tracking lost
+  // A frame whose mean absolute difference from the one before is below this (grey levels) is
+  // a repeat, not a new image: a frozen scanner or a grabber faster than the scanner. Live
+  // B-mode always changes (speckle and electronic noise: about 3.4 here). 0: off.
+  double min_frame_change = 0.05;
+  // A frame whose horizontally neighbouring pixels correlate less than this is not a B-mode
+  // image (the probe's point-spread function blurs every echo over several pixels): a corrupted
+  // frame of random bytes, on which line fits would find a tool and a tissue anyway. -1: off.
+  double min_neighbour_correlation = 0.3;
   Registration registration;       // image-to-robot registration
   static void Describe(config::Schema<TrackerConfig>& s);
 };
@@ -57,6 +65,9 @@ struct TrackResult {
   // The fitted lines (a point and a unit direction), for overlays.
   cv::Point2d shaft_point, shaft_dir, edge_point, edge_dir;
 };
+
+// The correlation of horizontally neighbouring pixels over every `row_stride`-th row.
+double NeighbourCorrelation(const cv::Mat& grey, int row_stride = 4);
 
 class PoiTracker {
  public:
@@ -88,6 +99,7 @@ class PoiTracker {
   std::vector<cv::Point2d> tip_ends_;  // this frame's bright-to-dark transitions along the shaft line
   std::optional<double> last_poi_mm_;
   cv::Mat binary_, edges_;
+  cv::Mat previous_;  // the frame before (the repeat check)
 };
 
 }  // namespace beatsync::imaging

@@ -111,6 +111,10 @@ struct ArrhythmiaConfig {
   // a, J, S, j and e supraventricular, the rest normal. Empty: the RR process.
   std::string record;
   double record_from_s = 0.0;         // where in the record the scenario starts, s
+  // An episode within the RR process: the record's beats begin at this run time (0: they
+  // replace the RR process from the start) ...
+  double record_at_s = 0.0;
+  double record_for_s = 0.0;          // ... and last this long, then the RR process resumes (0: to the end), s
   static void Describe(config::Schema<ArrhythmiaConfig>& s);
 };
 
@@ -118,6 +122,17 @@ struct ArrhythmiaConfig {
 // from from_s, labels mapped as above. Throws InputError naming the file on a missing or short
 // record.
 std::vector<AnnotatedBeat> ReadRecordedBeats(const std::string& record_base, double from_s, double duration_s);
+
+// An episode spliced into the RR process (ArrhythmiaConfig::record_at_s, record_for_s): the
+// process's beats before at_s; the episode's (times from its start), its first beat where the
+// process's next beat would have come; after for_s of the episode (0: never) the process again,
+// its next beat one of its own intervals after the episode's last.
+std::vector<AnnotatedBeat> SpliceEpisode(const std::vector<AnnotatedBeat>& rr_process, const std::vector<AnnotatedBeat>& episode,
+                                         double at_s, double for_s);
+
+// Reads arrhythmia.record into recorded_beats (a relative record from `base_dir`): what
+// LoadScenario does, for a scenario changed after loading. Throws InputError naming the file.
+void LoadRecordedBeats(const std::string& base_dir, Scenario* scenario);
 
 enum class PaperTable { kNone, kBowthorpe2016, kBowthorpeMultirate, kBebek2007 };
 

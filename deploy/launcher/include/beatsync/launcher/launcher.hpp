@@ -50,6 +50,9 @@ struct LaunchOptions {
   // Timed actions on nodes, in any order (a drill's script). A node an action ended does not
   // end the run.
   std::vector<NodeAction> actions;
+  // Arguments appended to a node's command line (a drill's --faults FILE), by node name; a
+  // restart starts it with them too. An unknown node name is an InputError.
+  std::map<std::string, std::vector<std::string>> extra_args;
 };
 
 struct NodeOutcome {

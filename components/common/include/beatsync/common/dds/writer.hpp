@@ -10,6 +10,7 @@
 #include <string>
 
 #include "beatsync/common/clock.hpp"
+#include "beatsync/common/fault_injection.hpp"
 #include "beatsync/common/dds/participant.hpp"
 #include "beatsync/common/dds/topic.hpp"
 #include "beatsync/common/dds/stream_event.hpp"
@@ -76,8 +77,10 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  // Stamps and writes; returns false if Fast DDS refused the sample.
+  // Stamps and writes; returns false if Fast DDS refused the sample. A drill's silence of the
+  // topic (a node started with --faults) drops the write: nothing is stamped or sent.
   bool Write(Sample& sample) {
+    if (NodeFaults() != nullptr && NodeFaultSilenced(topic_name_)) return true;
     sample.header().seq(next_seq_++);
     sample.header().source_id(options_.source_id);
     sample.header().stamp_published_ns(clock_.SystemNowNs());
