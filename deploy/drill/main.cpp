@@ -4,7 +4,6 @@
 // "verdict": "PASS" or "FAIL", one entry per criterion) and timeline.png in the output folder.
 // Exits 1 when a criterion fails outside a measured host stall.
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <algorithm>
@@ -85,22 +84,24 @@ int Run(const DrillOptions& o) {
       lo.actions.push_back({s.at_s, s.node, launch::ParseNodeActionKind(s.action, o.script)});
       continue;
     }
-    // The fault's own schema reads the step (its names and rules are the node's).
+    // The fault's own rules check the step (they are the node's).
     const std::string where = o.script + ": steps[" + std::to_string(i) + "]";
-    YAML::Node y;
-    y["at_s"] = s.at_s;
-    y["fault"] = s.action;
-    y["topic"] = s.topic;
-    y["duration_s"] = s.duration_s;
-    y["step_ms"] = s.step_ms;
-    y["corruption"] = s.corruption;
-    y["record"] = s.record.empty() || std::filesystem::path(s.record).is_absolute()
-                      ? s.record
-                      : (std::filesystem::absolute(o.script).parent_path() / s.record).lexically_normal().string();
-    y["record_from_s"] = s.record_from_s;
-    YAML::Emitter text;
-    text << y;
-    const FaultStep f = config::LoadString<FaultStep>(text.c_str(), where);
+    FaultStep f;
+    f.fault = s.action == "silence"          ? FaultKind::kSilence
+              : s.action == "clock_step"     ? FaultKind::kClockStep
+              : s.action == "freeze_frames"  ? FaultKind::kFreezeFrames
+              : s.action == "corrupt_frames" ? FaultKind::kCorruptFrames
+                                             : FaultKind::kArrhythmia;
+    f.at_s = s.at_s;
+    f.topic = s.topic;
+    f.duration_s = s.duration_s;
+    f.step_ms = s.step_ms;
+    f.corruption = s.corruption == "truncate" ? FrameCorruption::kTruncate : FrameCorruption::kNoise;
+    f.record = s.record.empty() || std::filesystem::path(s.record).is_absolute()
+                   ? s.record
+                   : (std::filesystem::absolute(o.script).parent_path() / s.record).lexically_normal().string();
+    f.record_from_s = s.record_from_s;
+    config::Validate(f, where);
     if (f.fault == FaultKind::kSilence) {
       bool known = false;
       topics::ForEachTopic([&](const auto& t) { known = known || t.name == f.topic; });
