@@ -72,10 +72,16 @@ def main():
     for step in report.get("steps", []):
         for axis in ax:
             axis.axvline(step["t_s"], color="tab:purple", lw=1.0, ls="--")
-        ax[1].text(step["t_s"], ax[1].get_ylim()[1], " %s %s" % (step["action"], step["node"]), fontsize=8,
-                   color="tab:purple", va="top")
+            if step.get("duration_s", 0) > 0:  # a fault's span
+                axis.axvspan(step["t_s"], step["t_s"] + step["duration_s"], color="tab:purple", alpha=0.12)
+        label = " %s %s" % (step["action"], step["node"])
+        if step.get("topic"):
+            label += " " + step["topic"]
+        if step.get("step_ms"):
+            label += " %+g ms" % step["step_ms"]
+        ax[1].text(step["t_s"], ax[1].get_ylim()[1], label, fontsize=8, color="tab:purple", va="top")
     for c in report.get("criteria", []):
-        if c["criterion"] == "detection" and c["value"] is not None:
+        if c["criterion"] in ("detection", "rhythm_detected") and c["value"] is not None:
             for ch in changes:
                 if ch["mode"] != "TRACKING" and ch["reason"] and ch["reason"] in c["detail"]:
                     ax[0].plot([ch["t_s"]], [0.2], marker="v", color="k")

@@ -174,7 +174,9 @@ int Run(const DrillOptions& o) {
   j["duration_s"] = script.duration_s;
   j["recording"] = recording;
   j["steps"] = nlohmann::json::array();
-  for (const auto& s : done) j["steps"].push_back({{"t_s", s.t_s}, {"action", s.action}, {"node", s.node}, {"error", s.error}});
+  for (const auto& s : done)
+    j["steps"].push_back({{"t_s", s.t_s}, {"action", s.action}, {"node", s.node}, {"error", s.error}, {"topic", s.topic},
+                          {"duration_s", s.duration_s}, {"step_ms", s.step_ms}});
   j["criteria"] = nlohmann::json::array();
   for (const auto& c : v.criteria)
     j["criteria"].push_back({{"step", c.step}, {"criterion", c.name}, {"pass", c.pass}, {"value", Number(c.value)},

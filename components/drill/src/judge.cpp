@@ -294,12 +294,14 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
       if (st.action == "silence") {
         const std::string& topic = st.topic;
         if (st.duration_s + 0.02 < line_of(topic)) {
-          const ModeRow* m = first_leave(ta, std::min(end + 0.5, next), {topic});
+          const ModeRow* m = first_leave(ta, std::min(end + 0.5, next), {});
           add({name, "ridden_through", m == nullptr, m ? 1.0 : 0.0, 0, "non-TRACKING samples",
                m ? "first: " + m->mode + " (" + m->reason + ")"
                  : "a silence shorter than the monitor's line for " + topic + ": the monitor stayed TRACKING",
                m != nullptr && in_stall(ta)});
-        } else if (const ModeRow* m = first_leave(ta, tf, {topic})) {
+        } else if (const ModeRow* m = first_leave(ta, tf, {})) {
+          // Any stream may be named first: a silent robot/state also silences the commands the
+          // controllers write on it. The time runs from the silenced topic's last sample.
           const auto& times = published[{topic, st.node}];
           auto it = std::upper_bound(times.begin(), times.end(), m->decided_s);
           const double last = it == times.begin() ? ta : std::min(ta, *(it - 1));
@@ -576,8 +578,24 @@ std::string FormatMarkdown(const DrillScript& script, const std::vector<DoneStep
     add("| %s | %s | %s | %.3f %s | %.3f | %s |\n", c.step.c_str(), c.name.c_str(), result, c.value, c.unit.c_str(), c.limit,
         c.detail.c_str());
   }
+  // A change of mode, or of what the reason says (its text before " at t = "): the monitor
+  // publishes at 10 Hz and on every sample that breaks a limit, which would flood the list.
   add("\n## Safety mode changes\n\n");
-  for (const auto& c : v.run.safety) add("- t = %.3f s %s: %s\n", c.t_s, c.mode.c_str(), c.reason.c_str());
+  std::string last_mode, last_gist;
+  int repeats = 0;
+  for (const auto& c : v.run.safety) {
+    const std::string gist = c.reason.substr(0, c.reason.find(" at t = "));
+    if (c.mode == last_mode && gist == last_gist) {
+      ++repeats;
+      continue;
+    }
+    if (repeats > 0) add("  (and %d more like it)\n", repeats);
+    repeats = 0;
+    last_mode = c.mode;
+    last_gist = gist;
+    add("- t = %.3f s %s: %s\n", c.t_s, c.mode.c_str(), c.reason.c_str());
+  }
+  if (repeats > 0) add("  (and %d more like it)\n", repeats);
   add("\n## The run\n\nTracking error MAE %.3f mm, peak %.3f mm (t = %.1f .. %.1f s); the tool's furthest past the tissue "
       "%.3f mm at t = %.2f s; %zu host stalls over 2 ms; %lld deadline misses not explained by a stall.\n",
       v.run.tracking.mae, v.run.tracking.peak, v.run.window_start_s, v.run.window_end_s, v.run.max_past_tissue_mm,
