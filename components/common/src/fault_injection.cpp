@@ -1,5 +1,6 @@
 #include "beatsync/common/fault_injection.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <ctime>
@@ -161,9 +162,10 @@ void ApplyFrameFault(const FaultStep& fault, const std::vector<std::uint8_t>& la
     if (last_good.size() == pixels->size()) *pixels = last_good;
   } else if (fault.fault == FaultKind::kCorruptFrames) {
     if (fault.corruption == FrameCorruption::kNoise) {
+      // The frame's own grey levels in random places: no black or saturated frame to give it
+      // away, only the lost structure.
       std::mt19937_64 rng(seed);
-      std::uniform_int_distribution<int> grey(0, 255);
-      for (auto& p : *pixels) p = static_cast<std::uint8_t>(grey(rng));
+      std::shuffle(pixels->begin(), pixels->end(), rng);
     } else {
       pixels->resize(pixels->size() / 2);
     }

@@ -37,6 +37,28 @@ struct Running {
 
 constexpr std::size_t kLastStderrLines = 20;
 
+// Participant ids for restarted nodes (BEATSYNC_PARTICIPANT_ID_BASE): blocks of 4 from 40 to
+// 115, above the ones a run's first starts take (0 up), each given out again only after every
+// other block (a dead process's shared-memory ports stay mapped by the writers that served it).
+class ParticipantIdBlocks {
+ public:
+  ParticipantIdBlocks() {
+    for (int b = 40; b + 3 <= 115; b += 4) free_.push_back(b);
+  }
+  // The block for node's new process; the one its previous process had goes to the back.
+  int Take(const std::string& node) {
+    if (auto it = held_.find(node); it != held_.end()) free_.push_back(it->second);
+    const int b = free_.front();
+    free_.pop_front();
+    held_[node] = b;
+    return b;
+  }
+
+ private:
+  std::deque<int> free_;
+  std::map<std::string, int> held_;
+};
+
 void Forward(Running& r, std::chrono::milliseconds timeout) {
   for (auto& [is_err, line] : r.process->ReadLines(timeout)) {
     std::FILE* out = is_err ? stderr : stdout;
@@ -120,7 +142,7 @@ bool ReapDead(std::vector<Running>& nodes, const Running* stopping = nullptr) {
 }
 
 // Does one drill action; returns its record.
-ActionRecord DoAction(std::vector<Running>& nodes, const NodeAction& a, const RealClock& clock) {
+ActionRecord DoAction(std::vector<Running>& nodes, const NodeAction& a, const RealClock& clock, ParticipantIdBlocks& ids) {
   ActionRecord rec{a, 0, 0, {}};
   Running* r = nullptr;
   for (auto& n : nodes)
@@ -166,7 +188,9 @@ ActionRecord DoAction(std::vector<Running>& nodes, const NodeAction& a, const Re
       // The old process's shared-memory ports would swallow the new one's samples.
       RemoveStalePorts();
       rec.system_ns = clock.SystemNowNs();
-      r->process = ChildProcess::Spawn(r->spawn);
+      SpawnOptions spawn = r->spawn;
+      spawn.env.emplace_back("BEATSYNC_PARTICIPANT_ID_BASE", std::to_string(ids.Take(a.node)));
+      r->process = ChildProcess::Spawn(spawn);
       r->status.reset();
       r->died = false;
       r->ended_by_action = false;
@@ -257,6 +281,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
   std::vector<NodeAction> pending = options.actions;
   std::stable_sort(pending.begin(), pending.end(), [](const NodeAction& a, const NodeAction& b) { return a.at_s < b.at_s; });
   std::size_t next_action = 0;
+  ParticipantIdBlocks participant_ids;
 
   // Shared-memory ports a killed participant left behind would swallow a new node's samples.
   RemoveStalePorts();
@@ -312,7 +337,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
       wait_ns = std::clamp<std::int64_t>(epoch_steady + SecondsToNs(pending[next_action].at_s) - clock.SteadyNowNs(), 0, wait_ns);
     PumpOutput(nodes, std::chrono::milliseconds(wait_ns / 1000000));
     while (next_action < pending.size() && clock.SteadyNowNs() >= epoch_steady + SecondsToNs(pending[next_action].at_s)) {
-      ActionRecord rec = DoAction(nodes, pending[next_action], clock);
+      ActionRecord rec = DoAction(nodes, pending[next_action], clock, participant_ids);
       if (rec.error.empty())
         Report("launch: t = %.3f s: %s %s (pid %d)\n", NsToSeconds(rec.system_ns - result.epoch_ns),
                NodeActionName(rec.action.kind), rec.action.node.c_str(), rec.pid);

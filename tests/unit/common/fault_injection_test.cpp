@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "beatsync/common/clock.hpp"
 #include "test_support.hpp"
 
@@ -63,12 +65,18 @@ TEST(FaultPlan, FrameFaultsChangeThePixels) {
   EXPECT_EQ(px, good) << "a freeze repeats the last good frame";
   FaultStep noise;
   noise.fault = FaultKind::kCorruptFrames;
-  px = fresh;
+  std::vector<std::uint8_t> ramp(64 * 48);
+  for (std::size_t i = 0; i < ramp.size(); ++i) ramp[i] = static_cast<std::uint8_t>(i % 256);
+  px = ramp;
   ApplyFrameFault(noise, good, 1, &px);
-  ASSERT_EQ(px.size(), fresh.size());
+  ASSERT_EQ(px.size(), ramp.size());
   int changed = 0;
-  for (std::size_t i = 0; i < px.size(); ++i) changed += px[i] != fresh[i];
-  EXPECT_GT(changed, static_cast<int>(px.size()) * 9 / 10);
+  for (std::size_t i = 0; i < px.size(); ++i) changed += px[i] != ramp[i];
+  EXPECT_GT(changed, static_cast<int>(px.size()) * 9 / 10) << "the pixels moved";
+  std::vector<std::uint8_t> a = px, b = ramp;
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  EXPECT_EQ(a, b) << "the frame's own grey levels: no black or saturated frame";
   FaultStep truncate = noise;
   truncate.corruption = FrameCorruption::kTruncate;
   px = fresh;

@@ -133,6 +133,15 @@ TEST(Tracker, NoiseInsteadOfAnImageIsNeverAPoi) {
     const TrackResult back = s.Track(26.0, 30.0);
     EXPECT_TRUE(back.valid) << back.reason;
   }
+  // A real frame's pixels scrambled: its grey levels pass the black and saturation checks.
+  Scene s;
+  ASSERT_TRUE(s.Track(26.0, 30.0).valid);
+  cv::Mat f = s.imager.Render(26.0, 30.0, nullptr).clone();
+  cv::RNG rng(3);
+  for (int i = static_cast<int>(f.total()) - 1; i > 0; --i) std::swap(f.data[i], f.data[rng.uniform(0, i + 1)]);
+  const TrackResult r = s.tracker.Process(f);
+  EXPECT_FALSE(r.valid) << "POI " << r.poi_mm;
+  EXPECT_NE(r.reason.find("not an image"), std::string::npos) << r.reason;
 }
 
 TEST(Tracker, AProbeJumpIsCaughtAndReacquired) {

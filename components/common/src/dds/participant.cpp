@@ -6,6 +6,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 
@@ -70,6 +72,20 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("no participant profile '" + options.profile + "' in " + options.profiles_dir);
   if (!options.name.empty()) qos.name(options.name);
+  // A restarted node (beatsync-launch): participant ids from BEATSYNC_PARTICIPANT_ID_BASE on,
+  // not the first free one, which is the dead process's. Its shared-memory port (numbered from
+  // the id) is still mapped by the writers that served the dead one, and a writer whose port
+  // to a SIGKILLed reader filled up delivered nothing to the new reader on that port (a
+  // restarted safety monitor got no ecg/wave, 2 restarts in 5, until the ECG detector itself
+  // restarted).
+  if (const char* base = std::getenv("BEATSYNC_PARTICIPANT_ID_BASE"); base != nullptr && *base != '\0') {
+    char* end = nullptr;
+    const long id = std::strtol(base, &end, 10);
+    if (end == base || *end != '\0' || id < 0 || id > 115)
+      throw DdsError(std::string("BEATSYNC_PARTICIPANT_ID_BASE: '") + base + "' is not a participant id in 0..115");
+    static std::atomic<int> created{0};  // a node's second participant (a bulk one) takes the next id
+    qos.wire_protocol().participant_id = static_cast<std::int32_t>(id) + created.fetch_add(1);
+  }
   p->participant_ = factory->create_participant(options.domain, qos);
   if (p->participant_ == nullptr)
     throw DdsError("Fast DDS could not create a participant with profile '" + options.profile +

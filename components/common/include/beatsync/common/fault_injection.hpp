@@ -8,7 +8,7 @@
 //   freeze_frames   the frames acquired for duration_s repeat the last good frame's pixels
 //                   (fresh stamps: a frozen scanner image), by the node that writes us/frame
 //   corrupt_frames  the frames acquired for duration_s are corrupted (corruption: noise, the
-//                   pixels replaced by uniform noise; truncate, the pixel data cut to half)
+//                   frame's own pixels in random places; truncate, the pixel data cut to half)
 //   arrhythmia      the simulated heart beats the record's annotated beats from record_from_s
 //                   on, starting at at_s, for duration_s (0: to the end) (the simulator)
 //
@@ -71,8 +71,7 @@ std::int64_t NodeFaultClockStepNs(std::int64_t raw_system_ns);
 bool NodeFaultSilenced(const std::string& topic);
 
 // What the frame fault does to 8-bit grey pixels (in place): freeze copies `last_good` over
-// them (when it has the same size), noise fills them from `seed`; truncate is the writer's
-// (it halves the data it sends).
+// them (when it has the same size), noise shuffles them (from `seed`), truncate halves them.
 void ApplyFrameFault(const FaultStep& fault, const std::vector<std::uint8_t>& last_good, std::uint64_t seed,
                      std::vector<std::uint8_t>* pixels);
 
