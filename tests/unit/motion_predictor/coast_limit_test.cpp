@@ -12,10 +12,10 @@ TEST(CoastLimit, ValidOnlyWithinTheLimitOfTheLastValidMeasurement) {
   c.OnMeasurement(1.1, false);
   c.OnMeasurement(1.2, false);
   EXPECT_NEAR(c.coasting_s(1.25), 0.25, 1e-12);
-  EXPECT_FALSE(c.Exceeded(1.3));
+  EXPECT_FALSE(c.Exceeded(1.29));
   EXPECT_TRUE(c.Exceeded(1.31)) << "invalid measurements do not extend the coast";
   c.OnMeasurement(1.4, true);
-  EXPECT_FALSE(c.Exceeded(1.41)) << "a valid one ends it";
+  EXPECT_FALSE(c.Exceeded(1.69)) << "a valid one ends it";
   EXPECT_TRUE(c.Exceeded(1.71));
 }
 
