@@ -43,7 +43,8 @@ struct TrackerConfig {
   double max_jump_mm = 4.0;             // a larger POI jump between frames: tracking lost
   // A frame whose mean absolute difference from the one before is below this (grey levels) is
   // a repeat, not a new image: a frozen scanner or a grabber faster than the scanner. Live
-  // B-mode always changes (speckle and electronic noise: about 3.4 here). 0: off.
+  // B-mode always changes (speckle and electronic noise: 4.9-14.9 between consecutive frames of
+  // a 30 s live run here). 0: off.
   double min_frame_change = 0.05;
   // A frame whose horizontally neighbouring pixels correlate less than this is not a B-mode
   // image (the probe's point-spread function blurs every echo over several pixels): a corrupted
