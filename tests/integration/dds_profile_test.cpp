@@ -37,6 +37,12 @@ namespace rtps = eprosima::fastdds::rtps;
 constexpr int kDomainTransports = 140;
 constexpr int kDomainDiscovery = 141;
 constexpr int kDomainQos = 142;
+// Tests that send samples have a domain each: ctest runs this file's tests side by side, and a
+// shared domain lets one test's writer reach the other's reader (a count off by the other's).
+constexpr int kDomainAllTopics = 143;
+constexpr int kDomainMissing = 144;
+constexpr int kDomainFlow = 145;
+constexpr int kDomainThrows = 146;
 
 ParticipantOptions SingleHost(int domain, const std::string& name) {
   ParticipantOptions o;
@@ -150,7 +156,7 @@ void ExpectBothProfiles(Participant& p, const Clock& clock, const std::string& t
 
 TEST(DdsProfile, EveryTopicHasReaderAndWriterProfiles) {
   RealClock clock;
-  auto p = Participant::Create(SingleHost(kDomainQos, "all-topics"));
+  auto p = Participant::Create(SingleHost(kDomainAllTopics, "all-topics"));
   ExpectBothProfiles<idl::UsFramePubSubType>(*p, clock, "us/frame");
   ExpectBothProfiles<idl::PoiMeasurementPubSubType>(*p, clock, "us/poi");
   ExpectBothProfiles<idl::EcgSamplesPubSubType>(*p, clock, "ecg/samples");
@@ -167,7 +173,7 @@ TEST(DdsProfile, EveryTopicHasReaderAndWriterProfiles) {
 }
 
 TEST(DdsProfile, MissingProfilesAreClearErrors) {
-  ParticipantOptions bad = SingleHost(kDomainQos, "bad");
+  ParticipantOptions bad = SingleHost(kDomainMissing, "bad");
   bad.profile = "no_such_profile";
   try {
     Participant::Create(bad);
@@ -176,14 +182,14 @@ TEST(DdsProfile, MissingProfilesAreClearErrors) {
     EXPECT_NE(std::string(e.what()).find("no_such_profile"), std::string::npos) << e.what();
   }
   RealClock clock;
-  auto p = Participant::Create(SingleHost(kDomainQos, "bad-topic"));
+  auto p = Participant::Create(SingleHost(kDomainMissing, "bad-topic"));
   try {
     Writer<idl::PingPubSubType> w(*p, "not/a/topic", clock, {"t", "", {}});
     FAIL();
   } catch (const DdsError& e) {
     EXPECT_NE(std::string(e.what()).find("not/a/topic"), std::string::npos) << e.what();
   }
-  ParticipantOptions nodir = SingleHost(kDomainQos, "nodir");
+  ParticipantOptions nodir = SingleHost(kDomainMissing, "nodir");
   nodir.profiles_dir = "/nonexistent/dds";
   EXPECT_THROW(Participant::Create(nodir), DdsError);
 }
@@ -205,7 +211,7 @@ void WritePings(Writer<idl::PingPubSubType>& writer, RealClock& clock, int count
 
 TEST(DdsProfile, SampleAndEventsFlowInProcess) {
   RealClock clock;
-  auto p = Participant::Create(SingleHost(kDomainQos, "flow"));
+  auto p = Participant::Create(SingleHost(kDomainFlow, "flow"));
   std::atomic<int> got{0};
   std::atomic<std::uint64_t> last_seq{0};
   StreamEventQueue events;
@@ -237,7 +243,7 @@ TEST(DdsProfile, SampleAndEventsFlowInProcess) {
 TEST(DdsProfile, AHandlerThatThrowsStopsTheNodeWithExitCodeOne) {
   RealClock clock;
   ASSERT_FALSE(Shutdown::Requested());
-  auto p = Participant::Create(SingleHost(kDomainQos, "throws"));
+  auto p = Participant::Create(SingleHost(kDomainThrows, "throws"));
   std::atomic<int> calls{0};
   ReaderOptions<idl::PingPubSubType> ro;
   ro.on_sample = [&](const idl::Ping&, const ReceiveInfo&) {

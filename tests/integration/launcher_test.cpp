@@ -11,10 +11,10 @@ namespace {
 using namespace std::chrono_literals;
 using testing::NodeProcess;
 
-constexpr int kDomain = 151;
-
-std::vector<std::pair<std::string, std::string>> Env() {
-  return {{"BEATSYNC_DOMAIN", std::to_string(kDomain)}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}};
+// One domain per test (165 up): ctest runs these tests side by side, and two ping manifests in
+// one domain would count each other's samples.
+std::vector<std::pair<std::string, std::string>> Env(int domain) {
+  return {{"BEATSYNC_DOMAIN", std::to_string(domain)}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}};
 }
 
 class Launcher : public ::testing::Test {
@@ -29,7 +29,7 @@ bool AnyLine(const std::vector<std::string>& lines, const std::string& a, const 
 }
 
 TEST_F(Launcher, RunsThePingManifestForADuration) {
-  NodeProcess launch("beatsync-launch", {testing::SourceDir() + "/deploy/manifests/ping.yaml", "--duration", "3"}, Env());
+  NodeProcess launch("beatsync-launch", {testing::SourceDir() + "/deploy/manifests/ping.yaml", "--duration", "3"}, Env(165));
   auto st = launch.WaitExit(30s);
   ASSERT_TRUE(st.has_value()) << launch.AllOutput();
   EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << launch.AllOutput();
@@ -50,7 +50,7 @@ nodes:
     args: ["-c", "echo about to fail; echo why it fails >&2; exit 7"]
     pass_name: false
 )");
-  NodeProcess launch("beatsync-launch", {manifest, "--duration", "20"}, Env());
+  NodeProcess launch("beatsync-launch", {manifest, "--duration", "20"}, Env(166));
   auto st = launch.WaitExit(30s);
   ASSERT_TRUE(st.has_value()) << launch.AllOutput();
   EXPECT_EQ(st->code, 1) << launch.AllOutput();
@@ -66,7 +66,7 @@ nodes:
 // A node that crashes says so on stderr with its stack, function names included, and still
 // ends by the signal (the launcher's and the tests' verdicts rest on that).
 TEST_F(Launcher, ACrashingNodeReportsTheSignalAndItsStack) {
-  NodeProcess ping("beatsync-ping", {"sub"}, Env());
+  NodeProcess ping("beatsync-ping", {"sub"}, Env(167));
   std::this_thread::sleep_for(1s);
   ASSERT_TRUE(ping.process().Signal(SIGSEGV));
   auto st = ping.WaitExit(10s);
@@ -78,7 +78,7 @@ TEST_F(Launcher, ACrashingNodeReportsTheSignalAndItsStack) {
 }
 
 TEST_F(Launcher, SigtermStopsEveryNode) {
-  NodeProcess launch("beatsync-launch", {testing::SourceDir() + "/deploy/manifests/ping.yaml"}, Env());
+  NodeProcess launch("beatsync-launch", {testing::SourceDir() + "/deploy/manifests/ping.yaml"}, Env(168));
   std::this_thread::sleep_for(2s);  // let the pair start and match
   ASSERT_TRUE(launch.process().Signal(SIGTERM));
   auto st = launch.WaitExit(20s);
@@ -101,7 +101,7 @@ nodes:
     args: ["-c", "trap 'exit 0' TERM; sleep 30 & wait"]
     pass_name: false
 )");
-  NodeProcess launch("beatsync-launch", {manifest, "--duration", "2"}, Env());
+  NodeProcess launch("beatsync-launch", {manifest, "--duration", "2"}, Env(169));
   auto st = launch.WaitExit(30s);
   ASSERT_TRUE(st.has_value()) << launch.AllOutput();
   EXPECT_EQ(st->code, 0) << launch.AllOutput();
@@ -120,7 +120,7 @@ nodes:
 )");
   NodeProcess launch("beatsync-launch", {manifest, "--duration", "3", "--action", "1:kill:sleeper", "--action",
                                          "2:restart:sleeper", "--action", "2.5:stop:sleeper"},
-                     Env());
+                     Env(170));
   auto st = launch.WaitExit(30s);
   ASSERT_TRUE(st.has_value()) << launch.AllOutput();
   EXPECT_EQ(st->code, 0) << "a node an action ended is not a death\n" << launch.AllOutput();
@@ -140,13 +140,13 @@ nodes:
     args: ["30"]
     pass_name: false
 )");
-  NodeProcess launch("beatsync-launch", {manifest, "--duration", "3", "--action", "1:kill:nobody"}, Env());
+  NodeProcess launch("beatsync-launch", {manifest, "--duration", "3", "--action", "1:kill:nobody"}, Env(171));
   auto st = launch.WaitExit(30s);
   ASSERT_TRUE(st.has_value()) << launch.AllOutput();
   EXPECT_NE(st->code, 0);
   EXPECT_TRUE(AnyLine(launch.stderr_lines(), "node 'nobody' is not a node this run")) << launch.AllOutput();
   EXPECT_FALSE(AnyLine(launch.stderr_lines(), "started sleeper")) << launch.AllOutput();
-  NodeProcess bad("beatsync-launch", {manifest, "--duration", "3", "--action", "1:explode:sleeper"}, Env());
+  NodeProcess bad("beatsync-launch", {manifest, "--duration", "3", "--action", "1:explode:sleeper"}, Env(171));
   auto st2 = bad.WaitExit(30s);
   ASSERT_TRUE(st2.has_value());
   EXPECT_TRUE(AnyLine(bad.stderr_lines(), "action 'explode' must be one of kill, term, stop, cont, restart")) << bad.AllOutput();
@@ -154,7 +154,7 @@ nodes:
 
 TEST_F(Launcher, BadManifestNamesTheKey) {
   const std::string manifest = testing::WriteTempFile("bad.yaml", "name: bad\nnodes:\n  - name: a\n    exe: x\n");
-  NodeProcess launch("beatsync-launch", {manifest}, Env());
+  NodeProcess launch("beatsync-launch", {manifest}, Env(172));
   auto st = launch.WaitExit(10s);
   ASSERT_TRUE(st.has_value());
   EXPECT_EQ(st->code, 2);

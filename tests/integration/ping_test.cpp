@@ -12,15 +12,18 @@ namespace {
 using namespace std::chrono_literals;
 using testing::NodeProcess;
 
-constexpr int kDomain = 150;
+// One domain per test: ctest runs these tests side by side.
+constexpr int kDomainPair = 150;
+constexpr int kDomainBadConfig = 173;
+constexpr int kDomainMissingProfile = 174;
 constexpr std::int64_t kDeadlineNs = 20 * kNsPerMs;  // config/dds/streams.xml, profile "ping"
 constexpr std::int64_t kLeaseNs = 100 * kNsPerMs;
 
 class PingPair : public ::testing::Test {
  protected:
   void TearDown() override { testing::CleanSharedMemory(); }
-  std::vector<std::pair<std::string, std::string>> Env() const {
-    return {{"BEATSYNC_DOMAIN", std::to_string(kDomain)}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}};
+  std::vector<std::pair<std::string, std::string>> Env(int domain) const {
+    return {{"BEATSYNC_DOMAIN", std::to_string(domain)}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}};
   }
 };
 
@@ -29,8 +32,8 @@ TEST_F(PingPair, DeadlineOnStopAndLivelinessOnKill) {
   // At a real-time priority, as the manifests run every node: the bounds below are about DDS's
   // deadline and lease, not about the other tests ctest runs beside this one on two cores.
   NodeProcess sub("beatsync-ping",
-                  {"sub", "--events", "--name", "ping.sub", "--set", "report_period_s=0.1", "--rt-priority", "30"}, Env());
-  NodeProcess pub("beatsync-ping", {"pub", "--name", "ping.pub", "--rt-priority", "30"}, Env());
+                  {"sub", "--events", "--name", "ping.sub", "--set", "report_period_s=0.1", "--rt-priority", "30"}, Env(kDomainPair));
+  NodeProcess pub("beatsync-ping", {"pub", "--name", "ping.pub", "--rt-priority", "30"}, Env(kDomainPair));
 
   // (a) samples arrive.
   auto progress = sub.WaitForJson([](const nlohmann::json& j) { return j.value("received", 0) >= 50; }, 15s);
@@ -80,7 +83,7 @@ TEST_F(PingPair, DeadlineOnStopAndLivelinessOnKill) {
 }
 
 TEST_F(PingPair, BadConfigIsOneClearLineAndExitCode2) {
-  NodeProcess pub("beatsync-ping", {"pub", "--set", "rate_hz=-5"}, Env());
+  NodeProcess pub("beatsync-ping", {"pub", "--set", "rate_hz=-5"}, Env(kDomainBadConfig));
   auto st = pub.WaitExit(10s);
   ASSERT_TRUE(st.has_value());
   EXPECT_TRUE(st->exited);
@@ -92,7 +95,7 @@ TEST_F(PingPair, BadConfigIsOneClearLineAndExitCode2) {
 }
 
 TEST_F(PingPair, MissingDdsProfileIsAClearError) {
-  NodeProcess pub("beatsync-ping", {"pub", "--dds-profile", "nowhere"}, Env());
+  NodeProcess pub("beatsync-ping", {"pub", "--dds-profile", "nowhere"}, Env(kDomainMissingProfile));
   auto st = pub.WaitExit(10s);
   ASSERT_TRUE(st.has_value());
   EXPECT_EQ(st->code, 2);
