@@ -15,10 +15,11 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
       </qos>
     </data_reader>
+    <!-- Reliable, unlike imaging's reader: the recording must hold every frame (streams.xml). -->
     <data_reader profile_name="recorder/us/frame">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
       <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>

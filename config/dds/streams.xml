@@ -45,15 +45,20 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration></liveliness>
       </qos>
     </data_reader>
-    <!-- us/frame: ultrasound frames, 20-60 Hz (deadline: 2 periods at 20 Hz) -->
+    <!-- us/frame: ultrasound frames, 20-60 Hz (deadline: 2 periods at 20 Hz).
+         The writer is reliable with the last 8 frames kept, so that the recorder's reliable
+         reader can have a lost fragment sent again (a 640x480 frame travels as five 64 kB
+         fragments); imaging's reader stays best effort and never waits for a repair. -->
     <data_writer profile_name="us/frame">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period></liveliness>
       </qos>
+      <!-- A repair is asked for on the next heartbeat: 50 ms, well inside the 8 frames kept. -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="us/frame">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
