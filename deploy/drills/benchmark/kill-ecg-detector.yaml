@@ -1,0 +1,23 @@
+# The ECG detector killed at the times the long drill kills it (100, 250, 400, 550 and 700 s;
+# the same seed's heart, so the same beats), each time restarted 2 s later. At 700 s the kill
+# came 0.71 s after a QRS; before the template predictor handed over to its ECG-free fallback on
+# an overdue R wave (r_overdue_rr), its forecast of the beat nobody saw swung by 4 mm, and the
+# tool came 0.38 mm past the tissue. A benchmark (scripts/drill_benchmark.sh), not in ctest.
+name: kill-ecg-detector
+description: SIGKILL of ecg-detector at the long drill's five times, each restarted 2 s later
+scenario: bowthorpe2016-us
+duration_s: 712
+criteria:
+  judge_window_s: 10
+  recovery_s: 25
+steps:
+  - {at_s: 100, action: kill, node: ecg-detector}
+  - {at_s: 102, action: restart, node: ecg-detector}
+  - {at_s: 250, action: kill, node: ecg-detector}
+  - {at_s: 252, action: restart, node: ecg-detector}
+  - {at_s: 400, action: kill, node: ecg-detector}
+  - {at_s: 402, action: restart, node: ecg-detector}
+  - {at_s: 550, action: kill, node: ecg-detector}
+  - {at_s: 552, action: restart, node: ecg-detector}
+  - {at_s: 700, action: kill, node: ecg-detector}
+  - {at_s: 702, action: restart, node: ecg-detector}
