@@ -2,7 +2,8 @@
 # the same seed's heart, so the same beats), each time restarted 2 s later. At 700 s the kill
 # came 0.71 s after a QRS; before the template predictor handed over to its ECG-free fallback on
 # an overdue R wave (r_overdue_rr), its forecast of the beat nobody saw swung by 4 mm, and the
-# tool came 0.38 mm past the tissue. A benchmark (scripts/drill_benchmark.sh), not in ctest.
+# tool came 0.38 mm past the tissue. A benchmark, not in ctest; long.yaml has the same kills among
+# the others: build/bin/beatsync-drill deploy/drills/benchmark/kill-ecg-detector.yaml
 name: kill-ecg-detector
 description: SIGKILL of ecg-detector at the long drill's five times, each restarted 2 s later
 scenario: bowthorpe2016-us
