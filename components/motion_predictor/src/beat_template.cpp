@@ -58,12 +58,6 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
           config::InRange(0.0, 100.0));
   s.Field("rr_min_s", &BeatTemplateConfig::rr_min_s, "shortest accepted R-R interval, s", config::InRange(0.1, 1.0));
   s.Field("rr_max_s", &BeatTemplateConfig::rr_max_s, "longest accepted R-R interval, s", config::InRange(0.5, 5.0));
-  s.Field("r_overdue_rr", &BeatTemplateConfig::r_overdue_rr,
-          "the ECG phase is lost (the fallback answers) after no R wave for this many of the longest recent RR "
-          "intervals, plus r_detect_latency_s",
-          config::InRange(1.0, 10.0));
-  s.Field("r_detect_latency_s", &BeatTemplateConfig::r_detect_latency_s,
-          "a detected R wave arrives up to this long after it, s", config::InRange(0.0, 2.0));
   s.Check("blend_end", [](const BeatTemplateConfig& c) {
     return c.blend_end > c.blend_start ? std::string() : std::string("must be greater than blend_start");
   });
@@ -191,20 +185,9 @@ double BeatTemplateEstimator::Evaluate(double t) const {
   return best ? EvaluateFit(best->fit, best->residual_time_s, t) : last_value_;
 }
 
-double BeatTemplateEstimator::ROverdueAt() const {
-  if (r_waves_.empty() || rr_->predicted <= 0) return std::numeric_limits<double>::infinity();
-  // The longest recent interval, not the predicted one: after a bigeminal PVC the pause runs
-  // 1.4 normal beats against a prediction of 0.8, and it is not a lost ECG.
-  double longest = rr_->predicted;
-  for (double rr : rr_->recent) longest = std::max(longest, rr);
-  return r_waves_.back() + config_.r_overdue_rr * longest + config_.r_detect_latency_s;
-}
-
 void BeatTemplateEstimator::Advance(double t_now, double dt) {
-  // The R wave that opens the next beat is overdue: the phase is unknown, hand over to the
-  // fallback (a killed detector: the template's forecast of the beats it did not see swung by
-  // 4 mm within 0.3 s of the first of them).
-  ecg_lost_ = t_now > ROverdueAt();
+  // Without an R wave for two predicted beats the phase is unknown: hand over to the fallback.
+  ecg_lost_ = r_waves_.empty() || rr_->predicted <= 0 || t_now - r_waves_.back() > 2.0 * rr_->predicted + 0.3;
   if (fallback_) fallback_->Advance(t_now, dt);
 }
 

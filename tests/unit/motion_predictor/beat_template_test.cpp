@@ -297,65 +297,6 @@ TEST(BeatTemplate, HandsOverToTheFallbackWhenTheEcgStops) {
   EXPECT_TRUE(e.ready()) << "the fallback answers instead";
 }
 
-// Feeds beats b (frames at 34 Hz, 111 ms late; QRS detected 80 ms after each R wave, up to
-// `detected` of them) and returns, per 10 ms tick from `from` to `until`, whether the template
-// (not the fallback) answered.
-std::vector<std::pair<double, bool>> TemplateAnswers(BeatTemplateEstimator& e, const Beats& b, std::size_t detected,
-                                                     double from, double until) {
-  const double dt = 0.01, frame = 1.0 / 34, delay = 0.111;
-  double next_frame = 0;
-  std::size_t next_r = 0;
-  std::vector<std::pair<double, bool>> out;
-  for (long k = 0; k * dt < until; ++k) {
-    const double t = k * dt;
-    while (next_frame + delay <= t) {
-      e.AddMeasurement({next_frame, b.Motion(next_frame), true});
-      next_frame += frame;
-    }
-    while (next_r < detected && b.r[next_r] + 0.08 <= t) {
-      e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.08, 0, 1});
-      ++next_r;
-    }
-    e.Advance(t, dt);
-    if (t >= from) out.emplace_back(t, e.TemplateReady());
-  }
-  return out;
-}
-
-TEST(BeatTemplate, AnOverdueRWaveHandsOverAtOnePointOneOfTheLongestRecentRrPlusTheLatency) {
-  // R waves every 0.9 s, the last detected at 0.3 + 11 * 0.9 = 10.2 s: the next one is overdue
-  // after 10.2 + 1.1 * 0.9 + 0.15 = 11.34 s (r_overdue_rr 1.1, r_detect_latency_s 0.15).
-  Beats b;
-  for (int k = 0; k < 40; ++k) b.r.push_back(0.3 + k * 0.9);
-  BeatTemplateEstimator e(BeatTemplateConfig{});
-  for (const auto& [t, answers] : TemplateAnswers(e, b, 12, 9.0, 12.0)) {
-    if (t < 11.33) {
-      EXPECT_TRUE(answers) << "t = " << t << " s: the R wave is not overdue yet";
-    } else if (t > 11.35) {
-      EXPECT_FALSE(answers) << "t = " << t << " s: the R wave is overdue";
-    }
-  }
-}
-
-TEST(BeatTemplate, ABigeminalPauseIsNotALostEcg) {
-  // Short-long pairs (0.6 s, 1.2 s): the prediction after a short interval is 0.5 * 0.6 + 0.5 *
-  // 0.9 = 0.75 s, and the pause that follows is 1.6 of it. The longest recent interval (1.2 s)
-  // keeps the template answering through every pause.
-  Beats b;
-  double r = 0.3;
-  for (int k = 0; k < 30; ++k) {
-    b.r.push_back(r);
-    r += (k % 2 == 0) ? 0.6 : 1.2;
-  }
-  BeatTemplateEstimator e(BeatTemplateConfig{});
-  int answered = 0, ticks = 0;
-  for (const auto& [t, answers] : TemplateAnswers(e, b, b.r.size(), 12.0, 20.0)) {
-    ++ticks;
-    answered += answers ? 1 : 0;
-  }
-  EXPECT_EQ(answered, ticks);
-}
-
 TEST(BeatTemplate, ARevisedRWaveIsReplaced) {
   // Every fourth R wave is first reported on its P wave 0.2 s early, then revised (both
   // before the next tick): the estimate must be the one made with the right R waves alone.

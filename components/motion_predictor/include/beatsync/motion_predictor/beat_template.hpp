@@ -73,18 +73,13 @@ struct BeatTemplateConfig {
   double outlier_gate_sd = 0.0;      // a sample this many robust sd off the forecast is left out of the fits, unless the next one confirms it (0: off)
   double rr_min_s = 0.25;            // R-R intervals outside these bounds are ignored
   double rr_max_s = 2.5;
-  // The ECG's phase is lost (the fallback answers) once no R wave has been detected for
-  // r_overdue_rr times the longest of the last 4 RR intervals plus r_detect_latency_s: past
-  // that the template would forecast a beat nobody saw, at a phase that drifts.
-  double r_overdue_rr = 1.1;
-  double r_detect_latency_s = 0.15;  // a detected R wave arrives up to this long after it
   static void Describe(config::Schema<BeatTemplateConfig>& s);
 };
 
 class BeatTemplateEstimator final : public MotionEstimator {
  public:
   // `fallback` (may be null) answers until the templates are ready: at start-up, and when
-  // the ECG stops (the R wave overdue: r_overdue_rr).
+  // the ECG stops (no R wave for two predicted beats).
   BeatTemplateEstimator(const BeatTemplateConfig& config, std::unique_ptr<MotionEstimator> fallback = nullptr);
   std::string name() const override { return "ECG-template"; }
   void AddMeasurement(const PoiSample& sample) override;
@@ -167,8 +162,6 @@ class BeatTemplateEstimator final : public MotionEstimator {
     std::deque<double> recent;
     double predicted = 0;
   };
-  // When the next R wave is overdue (r_overdue_rr), s; +inf before there is an RR.
-  double ROverdueAt() const;
   RevisableState<RrState> rr_;
   std::deque<Sample> samples_;     // recent measurements (a few beats)
   // The gate's scale: a robust running sd of the innovations (their first values' median
