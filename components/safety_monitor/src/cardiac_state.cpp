@@ -58,6 +58,12 @@ void CardiacStateConfig::Describe(config::Schema<CardiacStateConfig>& s) {
           "a QRS correlating less with the dominant beat's shape is abnormal (-1: off)", config::InRange(-1.0, 1.0));
   s.Field("missing_qrs_rr", &CardiacStateConfig::missing_qrs_rr,
           "no QRS for this many median RR: a missing beat (0: off)", config::InRange(0.0, 10.0));
+  s.Field("overdue_latency_beats", &CardiacStateConfig::overdue_latency_beats,
+          "a beat without a QRS by the late limit plus the longest latency of this many recent QRS (and "
+          "overdue_margin_s) is late now (0: judged at its QRS only)",
+          config::IntInRange(0, 1000));
+  s.Field("overdue_margin_s", &CardiacStateConfig::overdue_margin_s, "... plus this margin, s",
+          config::InRange(0.0, 2.0));
   s.Field("t_required", &CardiacStateConfig::t_required, "a QRS before the last beat's T wave is out of sequence");
   s.Field("p_required", &CardiacStateConfig::p_required, "a QRS without a P wave since the T wave is out of sequence");
   s.Field("settle_beats", &CardiacStateConfig::settle_beats,
@@ -116,6 +122,10 @@ void CardiacStateMachine::OnQrs(const EcgWaveEvent& w) {
   Beat& b = *beat_;
   ++b.beats;
   const double now = w.detected_s;
+  if (config_.overdue_latency_beats > 0) {
+    b.qrs_latency.push_back(std::max(0.0, w.detected_s - w.wave_time_s));
+    while (static_cast<int>(b.qrs_latency.size()) > config_.overdue_latency_beats) b.qrs_latency.pop_front();
+  }
   aortic_opens_ = aortic_closes_ = mitral_opens_ = -1;
   if (b.last_r < 0) {  // the first beat: nothing to compare
     b.last_r = w.wave_time_s;
@@ -202,9 +212,41 @@ void CardiacStateMachine::OnValve(ValveEvent valve, double t_s) {
   }
 }
 
+double CardiacStateMachine::LateLimitS() const {
+  const Beat& b = *beat_;
+  const double median = Median(b.rr);
+  // The shortest RR that OnQrs would call late, or a sudden change from the last RR.
+  double limit = (1 + config_.late_fraction) * median;
+  if (b.rr_s > 0) {
+    limit = std::max(limit, (1 + 0.5 * config_.late_fraction) * b.rr_s);
+    limit = std::min(limit, b.rr_s + config_.rr_change_fraction * median);
+  }
+  return limit;
+}
+
+double CardiacStateMachine::OverdueAfterS() const {
+  double latency = 0;
+  for (double l : beat_->qrs_latency) latency = std::max(latency, l);
+  return LateLimitS() + latency + config_.overdue_margin_s;
+}
+
 void CardiacStateMachine::Tick(double now_s) {
   Beat& b = *beat_;
-  if (config_.missing_qrs_rr <= 0 || b.last_r < 0 || b.rr.empty() || b.missing_flagged_for == b.last_r) return;
+  if (b.last_r < 0 || b.rr.empty()) return;
+  const bool judged = static_cast<int>(b.rr.size()) >= std::min(3, config_.rr_history);
+  if (config_.overdue_latency_beats > 0 && judged && !b.qrs_latency.empty() && b.overdue_flagged_for != b.last_r) {
+    // Its QRS would have come by now had the beat been on time: it is late, whatever comes.
+    const double after = OverdueAfterS();
+    if (now_s - b.last_r > after) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "late beat: no QRS %.3f s after the one at t = %.3f s (late from %.3f s, its QRS due by %.3f s; median RR %.3f s)",
+                    now_s - b.last_r, b.last_r, LateLimitS(), after, Median(b.rr));
+      b.overdue_flagged_for = b.last_r;
+      EnterF(now_s, Irregularity::kLateBeat, why);
+    }
+  }
+  if (config_.missing_qrs_rr <= 0 || b.missing_flagged_for == b.last_r) return;
   const double median = Median(b.rr);
   if (now_s - b.last_r > config_.missing_qrs_rr * median) {
     char why[160];

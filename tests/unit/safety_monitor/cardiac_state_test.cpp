@@ -113,8 +113,42 @@ TEST(CardiacState, AnAbnormalQrsAtTheRightTimeIsIrregularToo) {
   EXPECT_EQ(m.cause(), Irregularity::kAbnormalQrs);
 }
 
-TEST(CardiacState, AMissingQrsIsFAtTwoMedianRr) {
+TEST(CardiacState, ALateBeatIsFOnceItsQrsIsOverdueNotWhenItComes) {
+  // RR 0.8 s: a beat is late above 1.35 x 0.8 = 1.08 s (late_fraction 0.35), and a sudden change
+  // above 0.8 + 0.35 x 0.8 = 1.08 s. Every QRS so far was decided 0.09 s after its R wave: a late
+  // one would be known by 1.08 + 0.09 + 0.03 = 1.20 s (overdue_margin_s 0.03).
   CardiacStateMachine m;
+  const double last = Regular(m, 1.0, 0.8, 10);
+  m.Tick(last + 1.19);
+  EXPECT_FALSE(m.irregular());
+  m.Tick(last + 1.21);
+  ASSERT_TRUE(m.irregular());
+  EXPECT_EQ(m.cause(), Irregularity::kLateBeat);
+  EXPECT_NEAR(m.irregular_since_s(), last + 1.21, 1e-12);
+  EXPECT_NE(m.reason().find("no QRS"), std::string::npos) << m.reason();
+  // The QRS that comes later is late too: the same episode, not a second entry.
+  Beat(m, last + 1.3, last);
+  EXPECT_TRUE(m.irregular());
+  EXPECT_EQ(m.entries_into_f(), 1);
+}
+
+TEST(CardiacState, ABeatOnTimeButSlowerIsNotFlaggedBeforeItsQrs) {
+  // RR 1.0 s then a 1.3 s beat: within the late limit (1.35 s) and the sudden-change one
+  // (1.35 s). Its QRS, decided 90 ms after it, comes before 1.35 + 0.09 + 0.03 s.
+  CardiacStateMachine m;
+  double last = Regular(m, 1.0, 1.0, 10);
+  for (double t = last + 0.01; t < last + 1.39; t += 0.01) m.Tick(t);
+  EXPECT_FALSE(m.irregular());
+  Beat(m, last + 1.3, last);
+  last += 1.3;
+  for (double t = last + 0.01; t < last + 1.0; t += 0.01) m.Tick(t);
+  EXPECT_FALSE(m.irregular()) << m.reason();
+}
+
+TEST(CardiacState, AMissingQrsIsFAtTwoMedianRr) {
+  CardiacStateConfig c;
+  c.overdue_latency_beats = 0;  // the missing-QRS rule alone (the overdue one would come first)
+  CardiacStateMachine m(c);
   const double last = Regular(m, 1.0, 0.8, 10);
   m.Tick(last + 1.59);
   EXPECT_FALSE(m.irregular());
@@ -159,12 +193,22 @@ TEST(CardiacState, RrOutOfBoundsAndASuddenChange) {
   {
     CardiacStateMachine m;
     const double last = Regular(m, 1.0, 0.8, 10);
-    Beat(m, last + 3.0, last);  // 20 bpm: the missing QRS is seen first, at 1.6 s
+    Beat(m, last + 3.0, last);  // 20 bpm: the overdue QRS is seen first, at 1.08 + 0.09 + 0.03 s
+    ASSERT_TRUE(m.irregular());
+    EXPECT_EQ(m.cause(), Irregularity::kLateBeat);
+  }
+  {
+    CardiacStateConfig c;
+    c.overdue_latency_beats = 0;
+    CardiacStateMachine m(c);
+    const double last = Regular(m, 1.0, 0.8, 10);
+    Beat(m, last + 3.0, last);  // without it, the missing QRS is seen first, at 1.6 s
     ASSERT_TRUE(m.irregular());
     EXPECT_EQ(m.cause(), Irregularity::kMissingQrs);
   }
   CardiacStateConfig no_missing;
   no_missing.missing_qrs_rr = 0;
+  no_missing.overdue_latency_beats = 0;  // the QRS's own tests alone
   CardiacStateMachine m(no_missing);
   double last = Regular(m, 1.0, 0.8, 10);
   Beat(m, last + 3.0, last);

@@ -73,6 +73,12 @@ struct CardiacStateConfig {
                                            // template match finds the same beats with fewer false entries)
   double min_template_match = 0.75;        // a QRS correlating less with the dominant beat is abnormal (-1: off)
   double missing_qrs_rr = 2.0;             // no QRS for this many median RR: a missing beat (0: off)
+  // A beat whose QRS has not come by the late (or sudden-change) limit plus the detector's
+  // latency is late now, not when its QRS comes. The latency is the longest of the last
+  // overdue_latency_beats QRS (decision time - R wave), plus overdue_margin_s (0 beats: judged
+  // at its QRS only).
+  int overdue_latency_beats = 64;
+  double overdue_margin_s = 0.03;
   bool t_required = false;                 // a QRS before the last beat's T wave is out of sequence
   bool p_required = false;                 // a QRS without a P wave since the last T is out of sequence
   int recovery_beats = 16;                  // regular beats in a row, at the rate before the episode, that end F
@@ -88,7 +94,7 @@ class CardiacStateMachine {
   void OnWave(const EcgWaveEvent& wave);
   // A valve event at t_s from a sensor: from then on, the phases it bounds follow the sensor.
   void OnValve(ValveEvent valve, double t_s);
-  // Time passes: a missing QRS becomes F.
+  // Time passes: an overdue or missing QRS becomes F.
   void Tick(double now_s);
 
   // The state at time t (>= the last time given).
@@ -105,6 +111,10 @@ class CardiacStateMachine {
   double median_rr_s() const;
   double heart_rate_bpm() const { return beat_->rr_s > 0 ? 60.0 / beat_->rr_s : 0.0; }
   const CardiacStateConfig& config() const { return config_; }
+  // The shortest RR the machine calls late (or a sudden change) after the last beat, s.
+  double LateLimitS() const;
+  // How long after the last R wave its beat is late if no QRS has come (overdue_latency_beats), s.
+  double OverdueAfterS() const;
 
  private:
   struct Beat {
@@ -124,6 +134,8 @@ class CardiacStateMachine {
     std::int64_t entries = 0;
     std::int64_t beats = 0;
     double missing_flagged_for = -1;  // the R wave after which a missing QRS was flagged
+    double overdue_flagged_for = -1;  // ... after which an overdue (late) QRS was flagged
+    std::deque<double> qrs_latency;   // recent QRS' decision time - R wave, s
   };
   void OnQrs(const EcgWaveEvent& wave);
   void EnterF(double now_s, Irregularity cause, const std::string& reason);
