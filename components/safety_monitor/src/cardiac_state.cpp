@@ -134,7 +134,7 @@ void CardiacStateMachine::OnQrs(const EcgWaveEvent& w) {
   }
   const double rr = w.wave_time_s - b.last_r;
   const double median = Median(b.rr);
-  const bool judged = static_cast<int>(b.rr.size()) >= std::min(3, config_.rr_history);
+  const bool judged = Judged();
   // The first test the beat fails names the irregularity.
   Irregularity cause = Irregularity::kNone;
   char why[200] = "";
@@ -148,8 +148,7 @@ void CardiacStateMachine::OnQrs(const EcgWaveEvent& w) {
     cause = Irregularity::kPrematureBeat;
     std::snprintf(why, sizeof why, "premature beat at t = %.3f s: RR %.3f s against a median %.3f s", w.wave_time_s, rr,
                   median);
-  } else if (judged && rr > (1 + config_.late_fraction) * median &&
-             (b.rr_s <= 0 || rr > (1 + 0.5 * config_.late_fraction) * b.rr_s)) {
+  } else if (judged && rr > LateRrS(median)) {
     cause = Irregularity::kLateBeat;
     std::snprintf(why, sizeof why, "late beat at t = %.3f s: RR %.3f s against a median %.3f s", w.wave_time_s, rr, median);
   } else if (judged && b.rr_s > 0 && std::fabs(rr - b.rr_s) > config_.rr_change_fraction * median) {
@@ -212,42 +211,40 @@ void CardiacStateMachine::OnValve(ValveEvent valve, double t_s) {
   }
 }
 
-double CardiacStateMachine::LateLimitS() const {
-  const Beat& b = *beat_;
-  const double median = Median(b.rr);
-  // The shortest RR that OnQrs would call late, or a sudden change from the last RR.
-  double limit = (1 + config_.late_fraction) * median;
-  if (b.rr_s > 0) {
-    limit = std::max(limit, (1 + 0.5 * config_.late_fraction) * b.rr_s);
-    limit = std::min(limit, b.rr_s + config_.rr_change_fraction * median);
-  }
-  return limit;
+bool CardiacStateMachine::Judged() const {
+  return static_cast<int>(beat_->rr.size()) >= std::min(3, config_.rr_history);
 }
 
-double CardiacStateMachine::OverdueAfterS() const {
-  double latency = 0;
-  for (double l : beat_->qrs_latency) latency = std::max(latency, l);
-  return LateLimitS() + latency + config_.overdue_margin_s;
+double CardiacStateMachine::LateRrS(double median) const {
+  const double last = beat_->rr_s;
+  return std::max((1 + config_.late_fraction) * median, last > 0 ? (1 + 0.5 * config_.late_fraction) * last : 0.0);
+}
+
+double CardiacStateMachine::LateOrSuddenRrS(double median) const {
+  const double last = beat_->rr_s;
+  return last > 0 ? std::min(LateRrS(median), last + config_.rr_change_fraction * median) : LateRrS(median);
 }
 
 void CardiacStateMachine::Tick(double now_s) {
   Beat& b = *beat_;
   if (b.last_r < 0 || b.rr.empty()) return;
-  const bool judged = static_cast<int>(b.rr.size()) >= std::min(3, config_.rr_history);
-  if (config_.overdue_latency_beats > 0 && judged && !b.qrs_latency.empty() && b.overdue_flagged_for != b.last_r) {
-    // Its QRS would have come by now had the beat been on time: it is late, whatever comes.
-    const double after = OverdueAfterS();
-    if (now_s - b.last_r > after) {
+  const double median = Median(b.rr);
+  if (config_.overdue_latency_beats > 0 && Judged() && b.overdue_flagged_for != b.last_r) {
+    // Had the beat been on time its QRS would have come by now: it is late, whatever comes.
+    const double limit = LateOrSuddenRrS(median);
+    // Every QRS taken since the first is in qrs_latency (OnQrs), so it is not empty here.
+    const double latency = *std::max_element(b.qrs_latency.begin(), b.qrs_latency.end());
+    const double due = limit + latency + config_.overdue_margin_s;
+    if (now_s - b.last_r > due) {
       char why[200];
       std::snprintf(why, sizeof why,
                     "late beat: no QRS %.3f s after the one at t = %.3f s (late from %.3f s, its QRS due by %.3f s; median RR %.3f s)",
-                    now_s - b.last_r, b.last_r, LateLimitS(), after, Median(b.rr));
+                    now_s - b.last_r, b.last_r, limit, due, median);
       b.overdue_flagged_for = b.last_r;
       EnterF(now_s, Irregularity::kLateBeat, why);
     }
   }
   if (config_.missing_qrs_rr <= 0 || b.missing_flagged_for == b.last_r) return;
-  const double median = Median(b.rr);
   if (now_s - b.last_r > config_.missing_qrs_rr * median) {
     char why[160];
     std::snprintf(why, sizeof why, "missing QRS: none for %.3f s since t = %.3f s (median RR %.3f s)", now_s - b.last_r,

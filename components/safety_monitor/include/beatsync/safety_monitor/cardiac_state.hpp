@@ -111,10 +111,6 @@ class CardiacStateMachine {
   double median_rr_s() const;
   double heart_rate_bpm() const { return beat_->rr_s > 0 ? 60.0 / beat_->rr_s : 0.0; }
   const CardiacStateConfig& config() const { return config_; }
-  // The shortest RR the machine calls late (or a sudden change) after the last beat, s.
-  double LateLimitS() const;
-  // How long after the last R wave its beat is late if no QRS has come (overdue_latency_beats), s.
-  double OverdueAfterS() const;
 
  private:
   struct Beat {
@@ -138,6 +134,12 @@ class CardiacStateMachine {
     std::deque<double> qrs_latency;   // recent QRS' decision time - R wave, s
   };
   void OnQrs(const EcgWaveEvent& wave);
+  // Enough RR intervals to judge a beat's timing against.
+  bool Judged() const;
+  // An RR above this is a late beat (against the median and the last RR), s.
+  double LateRrS(double median) const;
+  // The shortest RR after the last beat that is late or a sudden change, s.
+  double LateOrSuddenRrS(double median) const;
   void EnterF(double now_s, Irregularity cause, const std::string& reason);
   static double Median(const std::deque<double>& v) { return UpperMedian({v.begin(), v.end()}); }
 
