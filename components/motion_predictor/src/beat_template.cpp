@@ -58,13 +58,19 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
           config::InRange(0.0, 100.0));
   s.Field("rr_min_s", &BeatTemplateConfig::rr_min_s, "shortest accepted R-R interval, s", config::InRange(0.1, 1.0));
   s.Field("rr_max_s", &BeatTemplateConfig::rr_max_s, "longest accepted R-R interval, s", config::InRange(0.5, 5.0));
+  s.Field("overdue_latency_beats", &BeatTemplateConfig::overdue_latency_beats,
+          "an undetected R wave is placed no earlier than now minus the longest detection latency of this many recent "
+          "QRS (0: at the predicted RR however late)",
+          config::InRange(0, 10000));
   s.Check("blend_end", [](const BeatTemplateConfig& c) {
     return c.blend_end > c.blend_start ? std::string() : std::string("must be greater than blend_start");
   });
 }
 
 BeatTemplateEstimator::BeatTemplateEstimator(const BeatTemplateConfig& config, std::unique_ptr<MotionEstimator> fallback)
-    : config_(config), fallback_(std::move(fallback)) {
+    : config_(config),
+      fallback_(std::move(fallback)),
+      qrs_latency_(static_cast<std::size_t>(std::max(0, config.overdue_latency_beats))) {
   candidates_.push_back({0, config.flat_window_s, config.residual_time_s, -1, {}, {}, 0.0, 0.0, 0.0, false});
   candidates_.push_back({1, config.trend_window_s, config.residual_time_s, -1, {}, {}, 0.0, 0.0, 0.0, false});
   if (config.residual_hold_s > 0) {
@@ -88,6 +94,7 @@ BeatTemplateEstimator::BeatTemplateEstimator(const BeatTemplateConfig& config, s
 void BeatTemplateEstimator::AddWave(const EcgWaveEvent& wave) {
   if (fallback_) fallback_->AddWave(wave);
   if (wave.kind != EcgWaveKind::kQrs) return;
+  qrs_latency_.Add(wave);
   const bool ending_learned = r_waves_.size() >= 2 && learned_until_ >= r_waves_[r_waves_.size() - 2];
   // The last R wave was another wave (a P wave): the beats end at this one instead. (Once a beat
   // ending there has been learned, it is too late: revisions come within 0.2 s plus the
@@ -186,6 +193,12 @@ double BeatTemplateEstimator::Evaluate(double t) const {
 }
 
 void BeatTemplateEstimator::Advance(double t_now, double dt) {
+  now_ = t_now;
+  // While the open beat's R wave is overdue its end moves with now: cached template values change.
+  const bool overdue = !r_waves_.empty() && rr_->predicted > 0 &&
+                       EarliestUndetectedR() > r_waves_.back() + 0.5 * rr_->predicted;
+  if (overdue || overdue != r_overdue_) ++template_epoch_;
+  r_overdue_ = overdue;
   // Without an R wave for two predicted beats the phase is unknown: hand over to the fallback.
   ecg_lost_ = r_waves_.empty() || rr_->predicted <= 0 || t_now - r_waves_.back() > 2.0 * rr_->predicted + 0.3;
   if (fallback_) fallback_->Advance(t_now, dt);

@@ -19,8 +19,11 @@ bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next, do
     return true;
   }
   if (rr_->predicted <= 0) return false;
-  // Past the last detected R wave: later R waves come at the predicted RR.
-  const double first = std::max(rr_->predicted + rr_shift, 0.5 * rr_->predicted);
+  // Past the last detected R wave: later R waves come at the predicted RR, the first of them
+  // no earlier than the detector's latency allows (a late beat stretches diastole). The bound
+  // moves with now, so the estimate slides rather than jumps.
+  const double first =
+      std::max({rr_->predicted + rr_shift, 0.5 * rr_->predicted, EarliestUndetectedR() - *r_k});
   if (*r_k + first > t) {
     *r_next = *r_k + first;
     return true;
@@ -30,6 +33,11 @@ bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next, do
   *r_k = r;
   *r_next = r + rr_->predicted;
   return true;
+}
+
+double BeatTemplateEstimator::EarliestUndetectedR() const {
+  if (config_.overdue_latency_beats <= 0 || qrs_latency_.empty()) return -std::numeric_limits<double>::infinity();
+  return now_ - qrs_latency_.Longest();
 }
 
 }  // namespace beatsync::motion

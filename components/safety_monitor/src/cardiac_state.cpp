@@ -72,8 +72,9 @@ void CardiacStateConfig::Describe(config::Schema<CardiacStateConfig>& s) {
           config::IntInRange(1, 100));
 }
 
-CardiacStateMachine::CardiacStateMachine(const CardiacStateConfig& config) : config_(config) {}
-
+CardiacStateMachine::CardiacStateMachine(const CardiacStateConfig& config) : config_(config) {
+  beat_->qrs_latency = QrsLatencyWindow(static_cast<std::size_t>(std::max(0, config_.overdue_latency_beats)));
+}
 
 double CardiacStateMachine::median_rr_s() const { return Median(beat_->rr); }
 
@@ -122,10 +123,7 @@ void CardiacStateMachine::OnQrs(const EcgWaveEvent& w) {
   Beat& b = *beat_;
   ++b.beats;
   const double now = w.detected_s;
-  if (config_.overdue_latency_beats > 0) {
-    b.qrs_latency.push_back(std::max(0.0, w.detected_s - w.wave_time_s));
-    while (static_cast<int>(b.qrs_latency.size()) > config_.overdue_latency_beats) b.qrs_latency.pop_front();
-  }
+  b.qrs_latency.Add(w);
   aortic_opens_ = aortic_closes_ = mitral_opens_ = -1;
   if (b.last_r < 0) {  // the first beat: nothing to compare
     b.last_r = w.wave_time_s;
@@ -232,9 +230,7 @@ void CardiacStateMachine::Tick(double now_s) {
   if (config_.overdue_latency_beats > 0 && Judged() && b.overdue_flagged_for != b.last_r) {
     // Had the beat been on time its QRS would have come by now: it is late, whatever comes.
     const double limit = LateOrSuddenRrS(median);
-    // Every QRS taken since the first is in qrs_latency (OnQrs), so it is not empty here.
-    const double latency = *std::max_element(b.qrs_latency.begin(), b.qrs_latency.end());
-    const double due = limit + latency + config_.overdue_margin_s;
+    const double due = limit + b.qrs_latency.Longest() + config_.overdue_margin_s;
     if (now_s - b.last_r > due) {
       char why[200];
       std::snprintf(why, sizeof why,

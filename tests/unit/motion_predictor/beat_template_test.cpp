@@ -297,6 +297,58 @@ TEST(BeatTemplate, HandsOverToTheFallbackWhenTheEcgStops) {
   EXPECT_TRUE(e.ready()) << "the fallback answers instead";
 }
 
+// An R wave that was due and has not been detected is late: the estimator cannot know when it
+// comes, only that it cannot lie earlier than now minus the detection latency (80 ms here), or
+// it would have been reported. The open beat is stretched to that bound (its diastole longer,
+// as in the heart), sliding with now, instead of forecasting a systole from the predicted RR.
+TEST(BeatTemplate, AnOverdueRWaveStretchesTheBeatInsteadOfForecastingItsSystole) {
+  for (const int latency_beats : {64, 0}) {
+    SCOPED_TRACE(latency_beats ? "R waves placed no earlier than the latency allows" : "at the predicted RR");
+    Beats b;
+    for (int k = 0; k < 20; ++k) b.r.push_back(0.3 + k * 0.9);
+    const double last = b.r.back();
+    b.r.push_back(last + 1.3);  // the next beat 0.4 s late; not detected in this test
+    BeatTemplateConfig config;
+    config.overdue_latency_beats = latency_beats;
+    BeatTemplateEstimator e(config);
+    const double dt = 0.01, frame = 1.0 / 34, delay = 0.111;
+    double next_frame = 0, previous = 0, largest_step = 0;
+    std::size_t next_r = 0;
+    const double stop = last + 1.08;  // 0.18 s after the R wave's predicted time (0.9 s)
+    for (double t = 0; t < stop; t += dt) {
+      while (next_frame + delay <= t) {
+        e.AddMeasurement({next_frame, b.Motion(next_frame), true});
+        next_frame += frame;
+      }
+      while (next_r < 20 && b.r[next_r] + 0.08 <= t) {
+        e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.08, 0, 1});
+        ++next_r;
+      }
+      e.Advance(t, dt);
+      const double now = e.EstimateAt(t);
+      if (t > last + 1.0) largest_step = std::max(largest_step, std::fabs(now - previous));
+      previous = now;
+    }
+    ASSERT_TRUE(e.TemplateReady());
+    ASSERT_NEAR(e.predicted_rr(), 0.9, 1e-9);
+    const double now = stop - dt;  // the last Advance
+    // Where the beat after the open one begins: at now - 80 ms once overdue, else at the predicted RR.
+    const double placed_r = latency_beats ? now - 0.08 : last + 0.9;
+    const double learned_beat = b.r[18];
+    for (double ahead : {0.0, 0.05, 0.1}) {
+      const double tau = now + ahead - placed_r;
+      EXPECT_NEAR(*e.TemplateAt(now + ahead), *e.TemplateAt(learned_beat + tau), 0.05)
+          << "at now + " << ahead << " s: the learned stroke " << tau << " s after the placed R wave";
+    }
+    // Once overdue the placed R wave moves with now, so the estimate of now holds where the
+    // stroke was 80 ms after an R wave, tick after tick (at the predicted RR it would rise on;
+    // here the frames of the stretched diastole pull it back down in steps of 2 mm).
+    if (latency_beats) {
+      EXPECT_LT(largest_step, 0.05);
+    }
+  }
+}
+
 TEST(BeatTemplate, ARevisedRWaveIsReplaced) {
   // Every fourth R wave is first reported on its P wave 0.2 s early, then revised (both
   // before the next tick): the estimate must be the one made with the right R waves alone.

@@ -1,6 +1,10 @@
 // An ECG wave event as the detector emits it and the predictors and the safety monitor use it.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
+#include <deque>
+
 namespace beatsync {
 
 enum class EcgWaveKind { kP, kQrs, kT };
@@ -30,6 +34,27 @@ struct EcgWaveEvent {
   // A QRS that replaces the detector's previous QRS: that one was another wave (a large P
   // wave before a long PR interval), and this is its beat. Consumers drop the previous QRS.
   bool revises_previous = false;
+};
+
+// How long after its R wave a QRS is known: the longest decision latency (detected_s -
+// wave_time_s) of the last `beats` QRS. A QRS not known by the R wave's time plus this is
+// overdue: its beat is later than that, whatever comes.
+class QrsLatencyWindow {
+ public:
+  QrsLatencyWindow() = default;
+  explicit QrsLatencyWindow(std::size_t beats) : beats_(beats) {}
+  void Add(const EcgWaveEvent& qrs) {
+    if (beats_ == 0) return;
+    latency_.push_back(std::max(0.0, qrs.detected_s - qrs.wave_time_s));
+    while (latency_.size() > beats_) latency_.pop_front();
+  }
+  bool empty() const { return latency_.empty(); }
+  // 0 before any QRS.
+  double Longest() const { return latency_.empty() ? 0.0 : *std::max_element(latency_.begin(), latency_.end()); }
+
+ private:
+  std::size_t beats_ = 64;
+  std::deque<double> latency_;
 };
 
 }  // namespace beatsync

@@ -33,17 +33,22 @@
 // compared after a low-pass (score_filter_s): the tracking loop the estimate feeds follows a
 // slow error and filters a fast one. The estimate at any target time,
 // now or over the horizon, is the fit evaluated there, with the R waves not yet detected placed
-// at the predicted RR. Nothing is interpolated, so there is no upsampling delay.
+// at the predicted RR, but never earlier than the detector's latency allows (an R wave that
+// was due and has not been detected is late: the open beat's diastole is stretched, as it is
+// in the heart, instead of forecasting a systole nobody has seen begin; overdue_latency_beats).
+// Nothing is interpolated, so there is no upsampling delay.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
 
 #include "beatsync/common/config.hpp"
+#include "beatsync/common/ecg_wave.hpp"
 #include "beatsync/common/qrs_revision.hpp"
 #include "beatsync/motion_predictor/estimator.hpp"
 
@@ -73,6 +78,10 @@ struct BeatTemplateConfig {
   double outlier_gate_sd = 0.0;      // a sample this many robust sd off the forecast is left out of the fits, unless the next one confirms it (0: off)
   double rr_min_s = 0.25;            // R-R intervals outside these bounds are ignored
   double rr_max_s = 2.5;
+  // An R wave not yet detected cannot lie earlier than now minus the longest detection latency
+  // of this many recent QRS, or it would have been: the open beat is stretched to that bound
+  // (0: the R wave stays at the predicted RR however late it is).
+  int overdue_latency_beats = 64;
   static void Describe(config::Schema<BeatTemplateConfig>& s);
 };
 
@@ -128,6 +137,9 @@ class BeatTemplateEstimator final : public MotionEstimator {
   void UpdateValues(Accumulator& a) const;
   // Beat boundaries around t: R_k <= t < R_k+1 (R_k+1 predicted if not yet detected).
   bool BeatAround(double t, double* r_k, double* r_next, double rr_shift = 0.0) const;
+  // The earliest time the open beat's R wave can still come, given that it has not been detected
+  // by now (-inf with overdue_latency_beats 0 or before any QRS).
+  double EarliestUndetectedR() const;
   double Blend(double tau, double rr) const;
   std::optional<double> Lookup(const Accumulator& a, double x, double rr) const;
   void LearnBeat(double r_k, double r_next);
@@ -177,6 +189,9 @@ class BeatTemplateEstimator final : public MotionEstimator {
   std::unique_ptr<MotionEstimator> fallback_;
   bool ecg_lost_ = false;
   bool fit_valid_ = false;
+  QrsLatencyWindow qrs_latency_;   // how late the recent QRS were detected (overdue_latency_beats)
+  double now_ = -std::numeric_limits<double>::infinity();  // the last Advance's time
+  bool r_overdue_ = false;         // the open beat's R wave is stretched past its predicted time
   double last_value_ = 0;
   bool have_value_ = false;
 };

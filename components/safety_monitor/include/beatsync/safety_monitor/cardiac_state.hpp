@@ -131,7 +131,7 @@ class CardiacStateMachine {
     std::int64_t beats = 0;
     double missing_flagged_for = -1;  // the R wave after which a missing QRS was flagged
     double overdue_flagged_for = -1;  // ... after which an overdue (late) QRS was flagged
-    std::deque<double> qrs_latency;   // recent QRS' decision time - R wave, s
+    QrsLatencyWindow qrs_latency;     // recent QRS' decision time - R wave (overdue_latency_beats)
   };
   void OnQrs(const EcgWaveEvent& wave);
   // Enough RR intervals to judge a beat's timing against.
