@@ -23,7 +23,7 @@ namespace beatsync::bench {
 namespace {
 
 launch::Manifest SingleHost() {
-  return config::LoadFile<launch::Manifest>(std::string(BEATSYNC_SOURCE_DIR) + "/deploy/manifests/single-host.yaml");
+  return launch::LoadManifest(std::string(BEATSYNC_SOURCE_DIR) + "/deploy/manifests/single-host.yaml");
 }
 
 // Lateness of the robot's ticks (stamp_acquired - its slot k dt on the run clock), us.

@@ -62,6 +62,10 @@ void BeatTemplateConfig::Describe(config::Schema<BeatTemplateConfig>& s) {
           "an undetected R wave is placed no earlier than now minus the longest detection latency of this many recent "
           "QRS (0: at the predicted RR however late)",
           config::InRange(0, 10000));
+  s.Enum("overdue_forecast", &BeatTemplateConfig::overdue_forecast,
+         "while the R wave is overdue: lower, the lower of the forecasts with the R wave at the latency bound and "
+         "at the predicted RR (away from the tissue); latest, the bound's alone",
+         {{"lower", BeatTemplateConfig::OverdueForecast::kLower}, {"latest", BeatTemplateConfig::OverdueForecast::kLatest}});
   s.Check("blend_end", [](const BeatTemplateConfig& c) {
     return c.blend_end > c.blend_start ? std::string() : std::string("must be greater than blend_start");
   });

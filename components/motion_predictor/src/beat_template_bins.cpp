@@ -33,8 +33,12 @@ std::optional<double> BeatTemplateEstimator::Lookup(const Accumulator& a, double
 }
 
 std::optional<double> BeatTemplateEstimator::TemplateAt(double t, double rr_shift) const {
+  return TemplateAt(t, rr_shift, true);
+}
+
+std::optional<double> BeatTemplateEstimator::TemplateAt(double t, double rr_shift, bool latency_bound) const {
   double r_k, r_next;
-  if (!BeatAround(t, &r_k, &r_next, rr_shift)) return std::nullopt;
+  if (!BeatAround(t, &r_k, &r_next, rr_shift, latency_bound)) return std::nullopt;
   const double tau = t - r_k, sigma = r_next - t, rr = r_next - r_k;
   const double w = Blend(tau, rr);
   const auto f = Lookup(forward_, tau, rr);

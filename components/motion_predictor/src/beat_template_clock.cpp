@@ -10,7 +10,7 @@
 
 namespace beatsync::motion {
 
-bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next, double rr_shift) const {
+bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next, double rr_shift, bool latency_bound) const {
   if (r_waves_.empty() || t < r_waves_.front()) return false;
   auto it = std::upper_bound(r_waves_.begin(), r_waves_.end(), t);
   *r_k = *(it - 1);
@@ -23,7 +23,8 @@ bool BeatTemplateEstimator::BeatAround(double t, double* r_k, double* r_next, do
   // no earlier than the detector's latency allows (a late beat stretches diastole). The bound
   // moves with now, so the estimate slides rather than jumps.
   const double first =
-      std::max({rr_->predicted + rr_shift, 0.5 * rr_->predicted, EarliestUndetectedR() - *r_k});
+      std::max({rr_->predicted + rr_shift, 0.5 * rr_->predicted,
+                latency_bound ? EarliestUndetectedR() - *r_k : -std::numeric_limits<double>::infinity()});
   if (*r_k + first > t) {
     *r_next = *r_k + first;
     return true;

@@ -55,7 +55,12 @@ void BeatTemplateEstimator::ScoreCandidates(const Sample& s) {
 double BeatTemplateEstimator::EvaluateFit(const Fit& f, double residual_time_s, double t) const {
   const double u = t - f.t0;
   const double decay = residual_time_s > 0 ? std::exp(-u / residual_time_s) : 0.0;
-  return f.Baseline(t) + f.s * TemplateAt(t, f.rr_shift).value_or(0.0) + decay * (f.residual + f.residual_slope * u);
+  double beat = f.s * TemplateAt(t, f.rr_shift).value_or(0.0);
+  if (r_overdue_ && config_.overdue_forecast == BeatTemplateConfig::OverdueForecast::kLower) {
+    // Late, or come and not detected: never forecast above either (the tissue's side).
+    if (const auto on_time = TemplateAt(t, f.rr_shift, false)) beat = std::min(beat, f.s * *on_time);
+  }
+  return f.Baseline(t) + beat + decay * (f.residual + f.residual_slope * u);
 }
 
 }  // namespace beatsync::motion

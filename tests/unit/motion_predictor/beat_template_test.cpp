@@ -302,14 +302,23 @@ TEST(BeatTemplate, HandsOverToTheFallbackWhenTheEcgStops) {
 // it would have been reported. The open beat is stretched to that bound (its diastole longer,
 // as in the heart), sliding with now, instead of forecasting a systole from the predicted RR.
 TEST(BeatTemplate, AnOverdueRWaveStretchesTheBeatInsteadOfForecastingItsSystole) {
-  for (const int latency_beats : {64, 0}) {
-    SCOPED_TRACE(latency_beats ? "R waves placed no earlier than the latency allows" : "at the predicted RR");
+  using Forecast = BeatTemplateConfig::OverdueForecast;
+  struct Case {
+    int latency_beats;
+    Forecast forecast;
+    const char* what;
+  };
+  for (const Case c : {Case{64, Forecast::kLower, "the lower of the bound's and the on-time forecast"},
+                       Case{64, Forecast::kLatest, "R waves placed no earlier than the latency allows"},
+                       Case{0, Forecast::kLatest, "at the predicted RR"}}) {
+    SCOPED_TRACE(c.what);
     Beats b;
     for (int k = 0; k < 20; ++k) b.r.push_back(0.3 + k * 0.9);
     const double last = b.r.back();
     b.r.push_back(last + 1.3);  // the next beat 0.4 s late; not detected in this test
     BeatTemplateConfig config;
-    config.overdue_latency_beats = latency_beats;
+    config.overdue_latency_beats = c.latency_beats;
+    config.overdue_forecast = c.forecast;
     BeatTemplateEstimator e(config);
     const double dt = 0.01, frame = 1.0 / 34, delay = 0.111;
     double next_frame = 0, previous = 0, largest_step = 0;
@@ -333,18 +342,25 @@ TEST(BeatTemplate, AnOverdueRWaveStretchesTheBeatInsteadOfForecastingItsSystole)
     ASSERT_NEAR(e.predicted_rr(), 0.9, 1e-9);
     const double now = stop - dt;  // the last Advance
     // Where the beat after the open one begins: at now - 80 ms once overdue, else at the predicted RR.
-    const double placed_r = latency_beats ? now - 0.08 : last + 0.9;
+    const double placed_r = c.latency_beats ? now - 0.08 : last + 0.9;
     const double learned_beat = b.r[18];
     for (double ahead : {0.0, 0.05, 0.1}) {
       const double tau = now + ahead - placed_r;
       EXPECT_NEAR(*e.TemplateAt(now + ahead), *e.TemplateAt(learned_beat + tau), 0.05)
           << "at now + " << ahead << " s: the learned stroke " << tau << " s after the placed R wave";
     }
-    // Once overdue the placed R wave moves with now, so the estimate of now holds where the
-    // stroke was 80 ms after an R wave, tick after tick (at the predicted RR it would rise on;
-    // here the frames of the stretched diastole pull it back down in steps of 2 mm).
-    if (latency_beats) {
+    if (c.latency_beats) {
+      // Once overdue the placed R wave moves with now, so the estimate of now holds where the
+      // stroke was 80 ms after an R wave, tick after tick (at the predicted RR it would rise on;
+      // there the frames of the stretched diastole pull it back down in steps of 2 mm).
       EXPECT_LT(largest_step, 0.05);
+      // 0.3 s ahead the on-time stroke is over (the true motion, its R wave late, is at rest:
+      // 0 mm) while the bound's is halfway down (2.4 mm): the lower one is forecast.
+      if (c.forecast == Forecast::kLower) {
+        EXPECT_LT(e.EstimateAt(now + 0.3), 0.5);
+      } else {
+        EXPECT_GT(e.EstimateAt(now + 0.3), 1.5);
+      }
     }
   }
 }

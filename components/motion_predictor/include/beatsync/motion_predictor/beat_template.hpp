@@ -82,6 +82,12 @@ struct BeatTemplateConfig {
   // of this many recent QRS, or it would have been: the open beat is stretched to that bound
   // (0: the R wave stays at the predicted RR however late it is).
   int overdue_latency_beats = 64;
+  // While the R wave is overdue it may be late, or it may have come undetected (a detector that
+  // stopped): kLower forecasts the lower of the two (the R wave at the latency bound, and at
+  // the predicted RR), the side away from the tissue (tool - POI > 0 is past it); kLatest the
+  // bound's alone.
+  enum class OverdueForecast { kLatest, kLower };
+  OverdueForecast overdue_forecast = OverdueForecast::kLower;
   static void Describe(config::Schema<BeatTemplateConfig>& s);
 };
 
@@ -136,7 +142,10 @@ class BeatTemplateEstimator final : public MotionEstimator {
   };
   void UpdateValues(Accumulator& a) const;
   // Beat boundaries around t: R_k <= t < R_k+1 (R_k+1 predicted if not yet detected).
-  bool BeatAround(double t, double* r_k, double* r_next, double rr_shift = 0.0) const;
+  // latency_bound false: the open beat's R wave at the predicted RR however late (its on-time
+  // forecast, overdue_forecast).
+  bool BeatAround(double t, double* r_k, double* r_next, double rr_shift = 0.0, bool latency_bound = true) const;
+  std::optional<double> TemplateAt(double t, double rr_shift, bool latency_bound) const;
   // The earliest time the open beat's R wave can still come, given that it has not been detected
   // by now (-inf with overdue_latency_beats 0 or before any QRS).
   double EarliestUndetectedR() const;
