@@ -4,8 +4,13 @@
   BEATSYNC_DDS_PROFILE.
     single_host   every node on one machine, and every test: shared memory plus UDPv4 bound
                   to 127.0.0.1 only, builtin transports off. No packet leaves the host.
-    imaging_cart  the imaging cart of a two-cart deployment: UDPv4 on the cart link only.
-    robot_cart    the robot cart of a two-cart deployment.
+    imaging_cart  the imaging cart of a two-cart deployment: shared memory inside the cart,
+                  UDPv4 on the cart link only; simple discovery over the link's multicast
+                  (the cart's own participants hear it too).
+    robot_cart    the robot cart of a two-cart deployment, the same way.
+    imaging_cart_ds, robot_cart_ds
+                  the carts discovering through two Fast DDS discovery servers, one per cart
+                  (deploy/manifests/*-cart-ds.yaml start them), instead of simple discovery.
   The cart link addresses (10.42.0.1 imaging, 10.42.0.2 robot) are the ones
   deploy/netns/two-carts.sh creates; edit them for a real bench (docs/operations.md).
 -->
@@ -79,10 +84,6 @@
               <period><sec>0</sec><nanosec>100000000</nanosec></period>
             </initialAnnouncements>
           </discovery_config>
-          <!-- Unicast discovery of the other cart: works where multicast is filtered. -->
-          <initialPeersList>
-            <locator><udpv4><address>10.42.0.2</address></udpv4></locator>
-          </initialPeersList>
         </builtin>
       </rtps>
     </participant>
@@ -103,9 +104,76 @@
               <period><sec>0</sec><nanosec>100000000</nanosec></period>
             </initialAnnouncements>
           </discovery_config>
-          <initialPeersList>
-            <locator><udpv4><address>10.42.0.1</address></udpv4></locator>
-          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- imaging_cart_ds: the same cart, discovering through the two discovery servers (one per
+         cart, every node a client of both) instead of announcing itself to the other cart. -->
+    <participant profile_name="imaging_cart_ds">
+      <rtps>
+        <userTransports>
+          <transport_id>shm_large</transport_id>
+          <transport_id>udp_imaging_cart</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+          <discoveryServersList>
+            <!-- fastdds discovery -i 0 -l 10.42.0.1 -p 11811, on the imaging cart -->
+            <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+              <metatrafficUnicastLocatorList>
+                <locator><udpv4><address>10.42.0.1</address><port>11811</port></udpv4></locator>
+              </metatrafficUnicastLocatorList>
+            </RemoteServer>
+            <!-- fastdds discovery -i 1 -l 10.42.0.2 -p 11811, on the robot cart -->
+            <RemoteServer prefix="44.53.01.5f.45.50.52.4f.53.49.4d.41">
+              <metatrafficUnicastLocatorList>
+                <locator><udpv4><address>10.42.0.2</address><port>11811</port></udpv4></locator>
+              </metatrafficUnicastLocatorList>
+            </RemoteServer>
+          </discoveryServersList>
+            <!-- How often a client pings a server it has not yet heard from. -->
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>250000000</nanosec></clientAnnouncementPeriod>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- robot_cart_ds: the same cart, discovering through the two discovery servers (one per
+         cart, every node a client of both) instead of announcing itself to the other cart. -->
+    <participant profile_name="robot_cart_ds">
+      <rtps>
+        <userTransports>
+          <transport_id>shm_large</transport_id>
+          <transport_id>udp_robot_cart</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+          <discoveryServersList>
+            <!-- fastdds discovery -i 0 -l 10.42.0.1 -p 11811, on the imaging cart -->
+            <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+              <metatrafficUnicastLocatorList>
+                <locator><udpv4><address>10.42.0.1</address><port>11811</port></udpv4></locator>
+              </metatrafficUnicastLocatorList>
+            </RemoteServer>
+            <!-- fastdds discovery -i 1 -l 10.42.0.2 -p 11811, on the robot cart -->
+            <RemoteServer prefix="44.53.01.5f.45.50.52.4f.53.49.4d.41">
+              <metatrafficUnicastLocatorList>
+                <locator><udpv4><address>10.42.0.2</address><port>11811</port></udpv4></locator>
+              </metatrafficUnicastLocatorList>
+            </RemoteServer>
+          </discoveryServersList>
+            <!-- How often a client pings a server it has not yet heard from. -->
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>250000000</nanosec></clientAnnouncementPeriod>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
         </builtin>
       </rtps>
     </participant>

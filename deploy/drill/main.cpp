@@ -52,7 +52,7 @@ int Run(const DrillOptions& o) {
   if (script.duration_s <= sys.loop.tracking_start_s + 1.0)
     throw InputError(o.script + ": duration_s " + config::FormatDouble(script.duration_s) + " must exceed the warm-up of system '" +
                      sys.name + "' (" + config::FormatDouble(sys.loop.tracking_start_s) + " s) by more than 1 s");
-  const launch::Manifest manifest = config::LoadFile<launch::Manifest>(ManifestPath(script.manifest));
+  const launch::Manifest manifest = launch::LoadManifest(ManifestPath(script.manifest));
   std::map<std::string, std::string> standby;
   for (const auto& n : manifest.nodes)
     if (!n.standby.empty()) standby[n.name] = n.standby;

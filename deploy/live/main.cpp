@@ -28,7 +28,9 @@ struct LiveOptions {
   double duration_s = 30;
   std::int64_t seed = -1;
   std::string method;  // method file (empty: the scenario's system's)
-  std::string manifest = std::string(BEATSYNC_SOURCE_DIR) + "/deploy/manifests/single-host.yaml";
+  // Deployment manifests, run as one (the two carts on one machine: each role under its command).
+  std::vector<std::string> manifests = {std::string(BEATSYNC_SOURCE_DIR) + "/deploy/manifests/single-host.yaml"};
+  std::vector<std::string> role_commands;  // ROLE=COMMAND (launcher.hpp, ParseRoleCommand)
   std::string output_dir;
   std::string json_path;
   bool plots = true;
@@ -84,8 +86,11 @@ int Run(const LiveOptions& o) {
   // The simulated world runs a little past the end so that no stream ends inside the run.
   const double sim_duration = std::ceil(o.duration_s + 15.0);
 
-  launch::Manifest manifest = config::LoadFile<launch::Manifest>(o.manifest);
+  std::vector<launch::Manifest> loaded;
+  for (const auto& m : o.manifests) loaded.push_back(launch::LoadManifest(m));
+  const launch::Manifest manifest = launch::CombineManifests(loaded);
   launch::LaunchOptions lo;
+  for (const auto& rc : o.role_commands) lo.role_command.insert(launch::ParseRoleCommand(rc, "--role-command"));
   lo.duration_s = o.duration_s;
   lo.vars = bench::SimulatedSiteVars(sc, o.config_dir, method_file, dir);
   lo.vars["SCENARIO"] = o.scenario;
@@ -212,8 +217,12 @@ int main(int argc, char** argv) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--method", o.method, "Method file the predictor and controllers run: config/methods/NAME.yaml or a YAML file (default: the scenario's system's)")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  app.add_option("--manifest", o.manifest, "Deployment manifest")->check(CLI::ExistingFile)->capture_default_str()
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--manifest", o.manifests, "Deployment manifest; several run as one (repeatable)")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--role-command", o.role_commands,
+                 "ROLE=COMMAND: start the nodes of ROLE under COMMAND, e.g. "
+                 "imaging-cart='deploy/netns/two-carts.sh exec imaging' (repeatable)");
   app.add_option("--output-dir", o.output_dir, "Where the recording and plots go (default runs/SCENARIO-TIME)")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--json", o.json_path, "Also write the summary as JSON here")

@@ -41,6 +41,8 @@ variables:
   - TRUTH_RATE_HZ=0
   - PREDICTION_RATE_HZ=0
   - SURGEON_RATE_HZ=0
+  # The recording's manifest entry (the cart manifests name the deployment).
+  - MANIFEST=single-host
 nodes:
   - name: robot
     executable: beatsync-robot
@@ -93,6 +95,6 @@ nodes:
   - name: recorder
     executable: beatsync-recorder
     args: [--output, "${RECORDING}", --meta, "scenario=${SCENARIO}", --meta, "seed=${SEED}", --meta, "system=${SYSTEM}", --meta, "method=${METHOD}",
-           --meta, "scenario_duration_s=${SIM_DURATION}", --meta, "manifest=single-host"]
+           --meta, "scenario_duration_s=${SIM_DURATION}", --meta, "manifest=${MANIFEST}"]
     role: robot-cart
     rt_priority: 37

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <dirent.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <iostream>
@@ -50,22 +51,13 @@ bool AnyBeatsyncNodeRunning() {
   return found;
 }
 
-TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
-  testing::CleanSharedMemory();
-  const auto shm_before = ShmSegments();
-  const std::string dir = testing::WriteTempFile("keep", "");
-  const std::string out = dir.substr(0, dir.rfind('/'));
-  const std::string json_path = out + "/summary.json";
-  NodeProcess live("beatsync-live",
-                   {"--scenario", "bowthorpe2016-us", "--duration", "10", "--output-dir", out, "--json", json_path,
-                    "--no-plots"},
-                   {{"BEATSYNC_DOMAIN", "152"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
-  auto st = live.WaitExit(180s);
-  ASSERT_TRUE(st.has_value()) << live.AllOutput();
-  EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
-
+// What every live run must show (beatsync-live's --json summary at json_path): every node
+// ended cleanly, every topic flowed, no deadline missed and no retraction but in a host stall,
+// nothing lost, tracking within 2x of the bench, the four hops measured, nothing left running.
+void ExpectACleanRunThatTracksLikeTheBench(const std::string& json_path, const std::set<std::string>& shm_before,
+                                           const std::string& output) {
   std::ifstream in(json_path);
-  ASSERT_TRUE(in.good()) << "no " << json_path << "\n" << live.AllOutput();
+  ASSERT_TRUE(in.good()) << "no " << json_path << "\n" << output;
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_TRUE(j["nodes_died"].empty()) << j["nodes_died"].dump();
   for (const auto& n : j["nodes"]) EXPECT_TRUE(n["clean"].get<bool>()) << n.dump();
@@ -77,7 +69,7 @@ TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
   for (const char* topic : {"us/frame", "us/poi", "ecg/samples", "ecg/wave", "heart/state", "motion/predicted",
                             "surgeon/command", "haptic/feedback", "robot/state", "robot/command", "safety/mode",
                             "sim/truth", "health"})
-    EXPECT_TRUE(flowed.count(topic)) << topic << " did not flow\n" << live.AllOutput();
+    EXPECT_TRUE(flowed.count(topic)) << topic << " did not flow\n" << output;
   // No deadline missed, except where the machine itself froze: the recorder's probe (a thread
   // above every node's priority) saw a stall then. Such a miss is reported, and the system's
   // answer to it (retract, then track again) is checked below.
@@ -132,6 +124,48 @@ TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
   for (const auto& s : shm_after)
     if (!shm_before.count(s)) left.push_back(s);
   EXPECT_TRUE(left.empty()) << left.size() << " shared-memory segments left, e.g. " << (left.empty() ? "" : left[0]);
+}
+
+TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
+  testing::CleanSharedMemory();
+  const auto shm_before = ShmSegments();
+  const std::string dir = testing::WriteTempFile("keep", "");
+  const std::string out = dir.substr(0, dir.rfind('/'));
+  const std::string json_path = out + "/summary.json";
+  NodeProcess live("beatsync-live",
+                   {"--scenario", "bowthorpe2016-us", "--duration", "10", "--output-dir", out, "--json", json_path,
+                    "--no-plots"},
+                   {{"BEATSYNC_DOMAIN", "152"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
+  auto st = live.WaitExit(180s);
+  ASSERT_TRUE(st.has_value()) << live.AllOutput();
+  EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
+  ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput());
+}
+
+// The same system as two carts (deploy/manifests/imaging-cart.yaml and robot-cart.yaml), each
+// in a network namespace of its own joined by the cart link (deploy/netns/two-carts.sh): the
+// imaging cart's streams reach the robot cart over UDP, and the run is as clean as on one host.
+TEST(LiveSystem, TwoCartsOverTheCartLinkTrackLikeTheBenchAndEndCleanly) {
+  testing::TwoCartLink link("bslive" + std::to_string(getpid() % 100000));
+  if (!link.available()) GTEST_SKIP() << link.unavailable_reason();
+  testing::CleanSharedMemory();
+  const auto shm_before = ShmSegments();
+  const std::string dir = testing::WriteTempFile("keep-carts", "");
+  const std::string out = dir.substr(0, dir.rfind('/')) + "/carts";
+  const std::string json_path = out + "/summary.json";
+  const long sent_before = link.TxPackets("imaging");
+  std::vector<std::string> args = {"--manifest", testing::SourceDir() + "/deploy/manifests/imaging-cart.yaml",
+                                   "--manifest", testing::SourceDir() + "/deploy/manifests/robot-cart.yaml",
+                                   "--scenario", "bowthorpe2016-us", "--duration", "10", "--output-dir", out,
+                                   "--json", json_path, "--no-plots"};
+  for (const auto& a : link.RoleCommandArgs()) args.push_back(a);
+  NodeProcess live("beatsync-live", args, {{"BEATSYNC_DOMAIN", "176"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}, link.Env()});
+  auto st = live.WaitExit(180s);
+  ASSERT_TRUE(st.has_value()) << live.AllOutput();
+  EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
+  ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput());
+  // The imaging cart's streams crossed the link: at least a packet per frame (34 Hz, 10 s).
+  EXPECT_GT(link.TxPackets("imaging") - sent_before, 340) << link.Run("stats").second;
 }
 
 // A system-identification experiment over DDS (deploy/manifests/sysid.yaml): the real-time

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
 
 namespace beatsync::testing {
 
@@ -12,6 +16,56 @@ std::string BinDir() { return BEATSYNC_TEST_BIN_DIR; }
 std::string ConfigDir() { return BEATSYNC_TEST_CONFIG_DIR; }
 std::string SourceDir() { return BEATSYNC_TEST_SOURCE_DIR; }
 std::string BinPath(const std::string& program) { return BinDir() + "/" + program; }
+
+TwoCartLink::TwoCartLink(const std::string& prefix)
+    : prefix_(prefix), script_(SourceDir() + "/deploy/netns/two-carts.sh") {
+  auto [check_rc, check_out] = Run("check");
+  if (check_rc != 0) {
+    reason_ = check_out.empty() ? "two-carts.sh check failed (exit " + std::to_string(check_rc) + ")" : check_out;
+    return;
+  }
+  auto [up_rc, up_out] = Run("up");
+  up_ = true;  // whatever it made, the destructor removes
+  if (up_rc != 0) {
+    reason_ = "two-carts.sh up failed (exit " + std::to_string(up_rc) + "): " + up_out;
+    return;
+  }
+  available_ = true;
+}
+
+TwoCartLink::~TwoCartLink() {
+  if (up_) Run("down");
+}
+
+std::pair<int, std::string> TwoCartLink::Run(const std::string& args) const {
+  const std::string command = "BEATSYNC_NETNS_PREFIX=" + prefix_ + " " + script_ + " " + args + " 2>&1";
+  std::string out;
+  FILE* p = popen(command.c_str(), "r");
+  if (p == nullptr) return {-1, "popen failed: " + command};
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int status = pclose(p);
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::vector<std::string> TwoCartLink::RoleCommandArgs() const {
+  return {"--role-command", "imaging-cart=" + script_ + " exec imaging", "--role-command",
+          "robot-cart=" + script_ + " exec robot"};
+}
+
+long TwoCartLink::TxPackets(const std::string& cart) const {
+  const auto [rc, out] = Run("stats");
+  if (rc != 0) return -1;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::string name, key;
+    long packets = -1;
+    if (words >> name >> key >> packets && name == cart && key == "tx_packets") return packets;
+  }
+  return -1;
+}
 
 void CleanSharedMemory() { [[maybe_unused]] int rc = std::system("fastdds shm clean >/dev/null 2>&1"); }
 

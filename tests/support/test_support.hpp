@@ -55,6 +55,35 @@ class NodeProcess {
   std::size_t scanned_ = 0;
 };
 
+// The two carts on this machine (deploy/netns/two-carts.sh): two network namespaces joined by
+// a veth link, made by the constructor (if this machine allows it) and removed by the
+// destructor, under a prefix of the test's own so that tests side by side do not meet.
+class TwoCartLink {
+ public:
+  explicit TwoCartLink(const std::string& prefix);
+  ~TwoCartLink();
+  TwoCartLink(const TwoCartLink&) = delete;
+  TwoCartLink& operator=(const TwoCartLink&) = delete;
+  // False where namespaces cannot be made (not root, no CAP_SYS_ADMIN); unavailable_reason() says why.
+  bool available() const { return available_; }
+  const std::string& unavailable_reason() const { return reason_; }
+  // The script with its arguments (loss 5, partition on, stats); its exit code and output.
+  std::pair<int, std::string> Run(const std::string& args) const;
+  // The launcher's --role-command for each cart, and the environment a process needs to see
+  // these namespaces (BEATSYNC_NETNS_PREFIX).
+  std::vector<std::string> RoleCommandArgs() const;
+  std::pair<std::string, std::string> Env() const { return {"BEATSYNC_NETNS_PREFIX", prefix_}; }
+  // Packets each cart sent over the link so far.
+  long TxPackets(const std::string& cart) const;
+
+ private:
+  std::string prefix_;
+  std::string script_;
+  bool available_ = false;
+  bool up_ = false;
+  std::string reason_;
+};
+
 // Writes `text` to a fresh file under the test's temporary folder and returns its path.
 std::string WriteTempFile(const std::string& name, const std::string& text);
 

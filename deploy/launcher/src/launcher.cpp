@@ -10,6 +10,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "beatsync/common/clock.hpp"
@@ -246,10 +247,24 @@ std::vector<std::string> LaunchResult::died() const {
   return out;
 }
 
+std::pair<std::string, std::vector<std::string>> ParseRoleCommand(const std::string& text, const std::string& where) {
+  const auto eq = text.find('=');
+  const std::string role = text.substr(0, eq);
+  if (eq == std::string::npos || (role != "single-host" && role != "imaging-cart" && role != "robot-cart"))
+    throw InputError(where + ": '" + text + "' is not ROLE=COMMAND with ROLE single-host, imaging-cart or robot-cart");
+  std::vector<std::string> words;
+  std::istringstream in(text.substr(eq + 1));
+  for (std::string w; in >> w;) words.push_back(w);
+  if (words.empty()) throw InputError(where + ": '" + text + "': no command after '='");
+  return {role, words};
+}
+
 std::map<std::string, std::string> RunVariables(const Manifest& manifest,
                                                 const std::map<std::string, std::string>& overrides) {
   std::map<std::string, std::string> vars;
-  for (const auto& v : manifest.variables) vars.insert(ParseAssignment(v, "manifest '" + manifest.name + "' variables"));
+  // A later default wins (a cart manifest's over its base's).
+  for (const auto& v : manifest.variables) vars.insert_or_assign(ParseAssignment(v, "manifest '" + manifest.name + "' variables").first,
+                                                                 ParseAssignment(v, "manifest '" + manifest.name + "' variables").second);
   for (const auto& [k, v] : overrides) vars[k] = v;
   return vars;
 }
@@ -288,7 +303,8 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
 
   // The run's time origin, shared by every node through the environment and ${RUN_EPOCH_NS}.
   const std::int64_t launch_steady = clock.SteadyNowNs();
-  result.epoch_ns = clock.SystemNowNs() + SecondsToNs(manifest.epoch_delay_s);
+  const std::int64_t now_ns = clock.SystemNowNs();
+  result.epoch_ns = options.epoch_ns > 0 ? options.epoch_ns : now_ns + SecondsToNs(manifest.epoch_delay_s);
   auto vars = RunVariables(manifest, options.vars);
   vars["RUN_EPOCH_NS"] = std::to_string(result.epoch_ns);
   setenv("BEATSYNC_RUN_EPOCH_NS", vars["RUN_EPOCH_NS"].c_str(), 1);
@@ -312,6 +328,20 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
     }
     if (auto it = options.extra_args.find(n->name); it != options.extra_args.end())
       opts.args.insert(opts.args.end(), it->second.begin(), it->second.end());
+    for (const auto& e : n->environment)
+      opts.env.push_back(ParseAssignment(
+          ExpandVariables(e, vars, "manifest '" + manifest.name + "': node '" + n->name + "' environment"),
+          "manifest '" + manifest.name + "': node '" + n->name + "' environment"));
+    if (auto it = options.role_command.find(n->role); it != options.role_command.end() && !it->second.empty()) {
+      const std::string wrapper = FindExecutable(it->second.front(), options.bin_dir);
+      if (wrapper.empty())
+        throw InputError("the command for role " + n->role + ": '" + it->second.front() + "' not found (a path, or in PATH)");
+      std::vector<std::string> args(it->second.begin() + 1, it->second.end());
+      args.push_back(opts.executable);
+      args.insert(args.end(), opts.args.begin(), opts.args.end());
+      opts.executable = wrapper;
+      opts.args = std::move(args);
+    }
     spawn.push_back(std::move(opts));
   }
 
@@ -328,7 +358,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
     nodes.push_back(std::move(r));
   }
 
-  const std::int64_t epoch_steady = launch_steady + SecondsToNs(manifest.epoch_delay_s);
+  const std::int64_t epoch_steady = launch_steady + (result.epoch_ns - now_ns);
   const std::int64_t end = options.duration_s > 0 ? epoch_steady + SecondsToNs(options.duration_s) : INT64_MAX;
   while (!Shutdown::Requested() && clock.SteadyNowNs() < end) {
     // Wake for the next action on time (the record keeps when it was done).

@@ -2,7 +2,11 @@
 
 #include <cctype>
 
+#include <algorithm>
+#include <filesystem>
 #include <set>
+
+#include <yaml-cpp/yaml.h>
 
 namespace beatsync::launch {
 
@@ -21,11 +25,41 @@ void NodeEntry::Describe(config::Schema<NodeEntry>& s) {
   s.Field("pass_name", &NodeEntry::pass_name, "append --name <name> to its arguments");
   s.Field("rt_priority", &NodeEntry::rt_priority, "SCHED_FIFO priority passed as --rt-priority (0: none)",
           config::IntInRange(0, 99));
+  s.Field("environment", &NodeEntry::environment, "environment variables for the node, NAME=value");
+  s.Check("environment", [](const NodeEntry& n) -> std::string {
+    for (const auto& v : n.environment) {
+      try {
+        ParseAssignment(v, "environment");
+      } catch (const InputError& e) {
+        return e.what();
+      }
+    }
+    return {};
+  });
 }
 
 void Manifest::Describe(config::Schema<Manifest>& s) {
   s.Field("name", &Manifest::name, "manifest name", config::NotEmpty());
   s.Field("description", &Manifest::description, "what it runs");
+  s.Field("base", &Manifest::base, "a manifest (path from this file's folder) whose variables and nodes this one takes");
+  s.Field("roles", &Manifest::roles, "only the nodes of these host roles (empty: all)");
+  s.Check("roles", [](const Manifest& m) -> std::string {
+    for (const auto& r : m.roles)
+      if (r != "single-host" && r != "imaging-cart" && r != "robot-cart")
+        return "'" + r + "' is not a host role (single-host, imaging-cart, robot-cart)";
+    return {};
+  });
+  s.Field("environment", &Manifest::environment, "environment variables for every node, NAME=value");
+  s.Check("environment", [](const Manifest& m) -> std::string {
+    for (const auto& v : m.environment) {
+      try {
+        ParseAssignment(v, "environment");
+      } catch (const InputError& e) {
+        return e.what();
+      }
+    }
+    return {};
+  });
   s.Field("stop_grace_s", &Manifest::stop_grace_s, "SIGTERM-to-SIGKILL grace, s", config::InRange(0.1, 60.0));
   s.Field("epoch_delay_s", &Manifest::epoch_delay_s, "run time origin after the launch, s",
           config::InRange(0.0, 60.0));
@@ -50,12 +84,71 @@ void Manifest::Describe(config::Schema<Manifest>& s) {
     return {};
   });
   s.Check("nodes", [](const Manifest& m) -> std::string {
-    if (m.nodes.empty()) return "must list at least one node";
+    if (m.nodes.empty() && m.base.empty()) return "must list at least one node (or take them from a base)";
     std::set<std::string> names;
     for (const auto& n : m.nodes)
       if (!names.insert(n.name).second) return "node name '" + n.name + "' is used twice";
     return {};
   });
+}
+
+Manifest LoadManifest(const std::string& path) {
+  Manifest m = config::LoadFile<Manifest>(path);
+  const config::Context where{path, ""};
+  if (!m.base.empty()) {
+    const std::filesystem::path base = std::filesystem::path(path).parent_path() / m.base;
+    if (!std::filesystem::exists(base)) where.FailAt("base", "'" + base.string() + "' does not exist");
+    if (std::filesystem::weakly_canonical(base) == std::filesystem::weakly_canonical(path))
+      where.FailAt("base", "a manifest cannot be its own base");
+    const Manifest b = LoadManifest(base.string());
+    // The base's timing, unless this file sets its own.
+    const YAML::Node own = YAML::LoadFile(path);
+    if (!own["epoch_delay_s"]) m.epoch_delay_s = b.epoch_delay_s;
+    if (!own["stop_grace_s"]) m.stop_grace_s = b.stop_grace_s;
+    std::vector<std::string> variables = b.variables;
+    variables.insert(variables.end(), m.variables.begin(), m.variables.end());
+    m.variables = std::move(variables);
+    // Its own nodes start first (a discovery server before its clients) and stop last.
+    m.nodes.insert(m.nodes.end(), b.nodes.begin(), b.nodes.end());
+    m.base.clear();
+  }
+  if (!m.roles.empty()) {
+    for (const auto& r : m.roles)
+      if (std::none_of(m.nodes.begin(), m.nodes.end(), [&](const NodeEntry& n) { return n.role == r; }))
+        where.FailAt("roles", "no node has role '" + r + "'");
+    std::erase_if(m.nodes, [&](const NodeEntry& n) { return std::find(m.roles.begin(), m.roles.end(), n.role) == m.roles.end(); });
+    m.roles.clear();
+  }
+  for (auto& n : m.nodes) {
+    std::vector<std::string> env = m.environment;
+    env.insert(env.end(), n.environment.begin(), n.environment.end());
+    n.environment = std::move(env);
+  }
+  m.environment.clear();
+  // What the selection left must still hold together (a standby that is now on no node).
+  config::SchemaOf<Manifest>().Validate(m, where);
+  return m;
+}
+
+Manifest CombineManifests(const std::vector<Manifest>& manifests) {
+  if (manifests.empty()) throw InputError("no manifest to run");
+  if (manifests.size() == 1) return manifests.front();
+  Manifest all;
+  all.stop_grace_s = all.epoch_delay_s = 0;
+  std::set<std::string> names;
+  for (const Manifest& m : manifests) {
+    all.name += (all.name.empty() ? "" : "+") + m.name;
+    all.description += (all.description.empty() ? "" : "; ") + m.description;
+    all.stop_grace_s = std::max(all.stop_grace_s, m.stop_grace_s);
+    all.epoch_delay_s = std::max(all.epoch_delay_s, m.epoch_delay_s);
+    all.variables.insert(all.variables.end(), m.variables.begin(), m.variables.end());
+    for (const auto& n : m.nodes) {
+      if (!names.insert(n.name).second)
+        throw InputError("manifests '" + all.name + "': node '" + n.name + "' is started by two of them");
+      all.nodes.push_back(n);
+    }
+  }
+  return all;
 }
 
 std::pair<std::string, std::string> ParseAssignment(const std::string& text, const std::string& where) {

@@ -42,6 +42,10 @@ struct ActionRecord {
   std::string error;           // why it could not be done (empty: done)
 };
 
+// "imaging-cart=two-carts.sh exec imaging" -> ("imaging-cart", {"two-carts.sh", "exec", "imaging"});
+// throws InputError naming `where` for an unknown role or an empty command.
+std::pair<std::string, std::vector<std::string>> ParseRoleCommand(const std::string& text, const std::string& where);
+
 struct LaunchOptions {
   std::set<std::string> roles;              // only nodes of these roles (empty: all)
   double duration_s = 0;                    // run this long after the epoch (0: until Ctrl-C)
@@ -53,6 +57,13 @@ struct LaunchOptions {
   // Arguments appended to a node's command line (a drill's --faults FILE), by node name; a
   // restart starts it with them too. An unknown node name is an InputError.
   std::map<std::string, std::vector<std::string>> extra_args;
+  // The run's time origin, system clock ns (0: the launch plus the manifest's epoch_delay_s).
+  // Launchers on two carts given the same one share the run's time.
+  std::int64_t epoch_ns = 0;
+  // A command each node of a role runs under, by role, e.g. {"imaging-cart", {"two-carts.sh",
+  // "exec", "imaging"}}: the node's executable and arguments follow it. The command must
+  // exec the node (its pid is the one signalled).
+  std::map<std::string, std::vector<std::string>> role_command;
 };
 
 struct NodeOutcome {

@@ -20,6 +20,7 @@ struct NodeEntry {
   std::string standby;             // a node that takes over its work: while that one runs, its death does not end the run
   bool pass_name = true;           // append --name <name>
   int rt_priority = 0;             // > 0: append --rt-priority N (SCHED_FIFO for the node's threads)
+  std::vector<std::string> environment;  // NAME=value set for the node (${NAME} expanded), after the manifest's
 
   static void Describe(config::Schema<NodeEntry>& s);
 };
@@ -27,6 +28,12 @@ struct NodeEntry {
 struct Manifest {
   std::string name;
   std::string description;
+  // Another manifest (a path from this file's folder) whose variables, nodes and timing (unless
+  // set here) this one takes (LoadManifest): a cart's manifest is the system's with the cart's
+  // roles and environment.
+  std::string base;
+  std::vector<std::string> roles;        // only the nodes of these host roles (empty: all)
+  std::vector<std::string> environment;  // NAME=value set for every node (${NAME} expanded)
   double stop_grace_s = 5.0;       // SIGTERM, then SIGKILL after this long (per node)
   // The run's time origin (BEATSYNC_RUN_EPOCH_NS, ${RUN_EPOCH_NS}) is this long after the
   // launch: time for every node to start and discover the others before the streams begin.
@@ -37,6 +44,17 @@ struct Manifest {
 
   static void Describe(config::Schema<Manifest>& s);
 };
+
+// Loads a manifest file and resolves it: its base's variables then its own, its own nodes
+// then its base's (its own start first and stop last), those of its roles, each with the manifest's environment before its own; the
+// result has no base, no roles and no manifest environment left. Throws config::ConfigError
+// naming the file and key (a base that does not load, a role with no node, a bad NAME=value).
+Manifest LoadManifest(const std::string& path);
+
+// Several resolved manifests run as one (the two carts of a two-cart run on one machine): the
+// nodes in order, the variables in order (a later value wins), the longest epoch delay and
+// grace. Throws InputError naming a node that two of them start.
+Manifest CombineManifests(const std::vector<Manifest>& manifests);
 
 // Replaces every ${NAME} in `text` by its value; throws InputError naming `where` and the
 // variable if it has none.

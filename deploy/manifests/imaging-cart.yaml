@@ -1,0 +1,15 @@
+# The imaging cart of a two-cart deployment: the simulated world (or, at a site, the scanner
+# and ECG bridges in its place), the imaging node and the ECG detector. Its nodes are those of
+# single-host.yaml with role imaging-cart, each on the imaging_cart participant profile:
+# shared memory inside the cart, UDPv4 on the cart link to the robot cart
+# (config/dds/participants.xml; docs/operations.md, "Two carts").
+#   beatsync-launch deploy/manifests/imaging-cart.yaml --epoch-ns N   (N: the same on both carts)
+name: imaging-cart
+description: beatsync's imaging cart (simulated heart, scanner and ECG; imaging; ECG detection)
+base: single-host.yaml
+roles: [imaging-cart]
+environment:
+  - BEATSYNC_DDS_PROFILE=${IMAGING_CART_DDS_PROFILE}
+variables:
+  - IMAGING_CART_DDS_PROFILE=imaging_cart
+  - MANIFEST=two-carts
