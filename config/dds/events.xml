@@ -14,6 +14,8 @@
         <deadline><period><sec>3</sec><nanosec>0</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration><announcement_period><sec>1</sec><nanosec>500000000</nanosec></announcement_period></liveliness>
       </qos>
+      <!-- A lost wave is repaired on the next heartbeat: 20 ms, not the 3 s default (a lossy cart link held the waves behind one lost for 3 s). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="ecg/wave">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
@@ -33,6 +35,8 @@
         <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period></liveliness>
       </qos>
+      <!-- A lost state is repaired within 50 ms. -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="heart/state">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
@@ -54,6 +58,8 @@
         <deadline><period><sec>1</sec><nanosec>500000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration><announcement_period><sec>1</sec><nanosec>500000000</nanosec></announcement_period></liveliness>
       </qos>
+      <!-- A lost report is repaired within 200 ms. -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="health">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>

@@ -15,6 +15,8 @@
         <deadline><period><sec>0</sec><nanosec>300000000</nanosec></period></deadline>
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>600000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>300000000</nanosec></announcement_period></liveliness>
       </qos>
+      <!-- A lost mode change is repaired within 20 ms, not the 3 s default. -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="safety/mode">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
