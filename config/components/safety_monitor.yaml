@@ -29,6 +29,7 @@ cardiac:  # the cardiac state machine (paper 002 Fig. 8) on the ECG waves
   missing_qrs_rr: 2.0  # no QRS for this many median RR: a missing beat (0: off)
   overdue_latency_beats: 64  # a beat without a QRS by the late limit plus the longest latency of this many recent QRS is late now (0: at its QRS only)
   overdue_margin_s: 0.03  # ... plus this margin, s
+  cancel_when_qrs_regular: true  # an episode begun by an overdue or missing QRS ends when that QRS comes and is regular
   t_required: false  # a QRS before the last beat's T wave is out of sequence
   p_required: false  # a QRS without a P wave since the T wave is out of sequence
   settle_beats: 40  # regular beats in a row, at a rate other than before the episode, that end F

@@ -64,6 +64,9 @@ void CardiacStateConfig::Describe(config::Schema<CardiacStateConfig>& s) {
           config::IntInRange(0, 1000));
   s.Field("overdue_margin_s", &CardiacStateConfig::overdue_margin_s, "... plus this margin, s",
           config::InRange(0.0, 2.0));
+  s.Field("cancel_when_qrs_regular", &CardiacStateConfig::cancel_when_qrs_regular,
+          "an episode begun by an overdue or missing QRS ends when that QRS comes and is regular (its QRS was late, "
+          "not the beat)");
   s.Field("t_required", &CardiacStateConfig::t_required, "a QRS before the last beat's T wave is out of sequence");
   s.Field("p_required", &CardiacStateConfig::p_required, "a QRS without a P wave since the T wave is out of sequence");
   s.Field("settle_beats", &CardiacStateConfig::settle_beats,
@@ -133,6 +136,9 @@ void CardiacStateMachine::OnQrs(const EcgWaveEvent& w) {
   const double rr = w.wave_time_s - b.last_r;
   const double median = Median(b.rr);
   const bool judged = Judged();
+  // The QRS the timing rules were waiting for when they began this episode.
+  const bool awaited = b.irregular && b.timing_episode_after >= 0 && b.timing_episode_after == b.last_r;
+  b.timing_episode_after = -1;
   // The first test the beat fails names the irregularity.
   Irregularity cause = Irregularity::kNone;
   char why[200] = "";
@@ -183,6 +189,14 @@ void CardiacStateMachine::OnQrs(const EcgWaveEvent& w) {
   if (w.width_s > 0) {
     b.width.push_back(w.width_s);
     while (static_cast<int>(b.width.size()) > 2 * config_.rr_history) b.width.pop_front();
+  }
+  if (awaited && judged && config_.cancel_when_qrs_regular) {
+    // It came after all, on time and regular: the rhythm never changed, only its QRS was late.
+    b.irregular = false;
+    b.reason.clear();
+    b.cause = Irregularity::kNone;
+    ++b.cancelled;
+    return;
   }
   // In F, a beat counts toward leaving it if its RR is that of the rhythm before the episode;
   // a new rhythm (a tachycardia, an ectopic atrial rhythm) is accepted only after
@@ -237,6 +251,7 @@ void CardiacStateMachine::Tick(double now_s) {
                     "late beat: no QRS %.3f s after the one at t = %.3f s (late from %.3f s, its QRS due by %.3f s; median RR %.3f s)",
                     now_s - b.last_r, b.last_r, limit, due, median);
       b.overdue_flagged_for = b.last_r;
+      if (!b.irregular) b.timing_episode_after = b.last_r;
       EnterF(now_s, Irregularity::kLateBeat, why);
     }
   }
@@ -246,6 +261,7 @@ void CardiacStateMachine::Tick(double now_s) {
     std::snprintf(why, sizeof why, "missing QRS: none for %.3f s since t = %.3f s (median RR %.3f s)", now_s - b.last_r,
                   b.last_r, median);
     b.missing_flagged_for = b.last_r;
+    if (!b.irregular) b.timing_episode_after = b.last_r;
     EnterF(now_s, Irregularity::kMissingQrs, why);
   }
 }

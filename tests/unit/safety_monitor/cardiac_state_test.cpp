@@ -145,6 +145,46 @@ TEST(CardiacState, ABeatOnTimeButSlowerIsNotFlaggedBeforeItsQrs) {
   EXPECT_FALSE(m.irregular()) << m.reason();
 }
 
+// The waves held back (a cart link down for 2 s, a detector slower than ever): the overdue
+// and missing-QRS rules begin an episode, and then the QRS they waited for comes after all,
+// on time. The beat was regular, only its QRS late: the episode ends with that QRS, not 16
+// beats later. A QRS that comes late (its RR long) keeps the episode.
+TEST(CardiacState, AnEpisodeTheTimingRulesBeganEndsWhenItsQrsComesRegular) {
+  for (const bool cancel : {true, false}) {
+    SCOPED_TRACE(cancel ? "cancel_when_qrs_regular" : "off");
+    CardiacStateConfig c;
+    c.cancel_when_qrs_regular = cancel;
+    CardiacStateMachine m(c);
+    const double last = Regular(m, 1.0, 0.8, 10);
+    for (double t = last + 0.01; t < last + 2.0; t += 0.01) m.Tick(t);  // nothing for 2 s
+    ASSERT_TRUE(m.irregular());
+    EXPECT_EQ(m.cause(), Irregularity::kLateBeat);
+    // The held waves arrive: the next beat was at RR 0.8, the one after too.
+    const double decided = last + 2.0;
+    m.OnWave(Wave(EcgWaveKind::kT, last + 0.3, decided));
+    m.OnWave(Wave(EcgWaveKind::kP, last + 0.8 - 0.16, decided));
+    m.OnWave(Wave(EcgWaveKind::kQrs, last + 0.8, decided));
+    EXPECT_EQ(m.irregular(), !cancel) << m.reason();
+    EXPECT_EQ(m.entries_into_f(), 1) << "the episode happened: it is counted";
+    EXPECT_EQ(m.cancelled_entries(), cancel ? 1 : 0);
+  }
+  // Late indeed: the QRS comes at RR 1.3 (late above 1.08): F stays.
+  CardiacStateMachine m;
+  const double last = Regular(m, 1.0, 0.8, 10);
+  for (double t = last + 0.01; t < last + 1.3; t += 0.01) m.Tick(t);
+  ASSERT_TRUE(m.irregular());
+  Beat(m, last + 1.3, last);
+  EXPECT_TRUE(m.irregular());
+  // And a regular QRS after an episode its own QRS began (a premature beat) does not end it.
+  CardiacStateMachine p;
+  double r = Regular(p, 1.0, 0.8, 10);
+  Beat(p, r + 0.5, r);  // premature
+  ASSERT_TRUE(p.irregular());
+  Beat(p, r + 1.3, r + 0.5);
+  EXPECT_TRUE(p.irregular()) << "only 1 of 16 recovery beats";
+  EXPECT_EQ(p.cancelled_entries(), 0);
+}
+
 TEST(CardiacState, AMissingQrsIsFAtTwoMedianRr) {
   CardiacStateConfig c;
   c.overdue_latency_beats = 0;  // the missing-QRS rule alone (the overdue one would come first)

@@ -78,6 +78,11 @@ struct CardiacStateConfig {
   // overdue_latency_beats QRS (decision time - R wave), plus overdue_margin_s (0 beats: judged
   // at its QRS only).
   int overdue_latency_beats = 64;
+  // An episode the timing rules began (an overdue or missing QRS: no QRS came in time) ends
+  // when that QRS comes after all and passes every test, its RR regular: the beat was on time,
+  // only its QRS was late (a detector slower than usual, a link that held the waves). false:
+  // such an episode ends as any other, after recovery_beats.
+  bool cancel_when_qrs_regular = true;
   double overdue_margin_s = 0.03;
   bool t_required = false;                 // a QRS before the last beat's T wave is out of sequence
   bool p_required = false;                 // a QRS without a P wave since the last T is out of sequence
@@ -106,6 +111,8 @@ class CardiacStateMachine {
   double irregular_since_s() const { return beat_->irregular_since_s; }
   int regular_beats() const { return beat_->regular_run; }  // in a row, toward leaving F
   std::int64_t entries_into_f() const { return beat_->entries; }
+  // Of those, the episodes the timing rules began and their awaited, regular QRS ended.
+  std::int64_t cancelled_entries() const { return beat_->cancelled; }
   std::int64_t beats() const { return beat_->beats; }  // QRS taken (a revised one counts once)
   double rr_s() const { return beat_->rr_s; }
   double median_rr_s() const;
@@ -128,9 +135,11 @@ class CardiacStateMachine {
     int settled_run = 0;   // regular beats in a row at any rate
     double rr_at_entry = 0;  // the median RR when F began
     std::int64_t entries = 0;
+    std::int64_t cancelled = 0;  // timing episodes their awaited QRS ended (cancel_when_qrs_regular)
     std::int64_t beats = 0;
     double missing_flagged_for = -1;  // the R wave after which a missing QRS was flagged
     double overdue_flagged_for = -1;  // ... after which an overdue (late) QRS was flagged
+    double timing_episode_after = -1; // the R wave after which the timing rules began the episode (-1: they did not)
     QrsLatencyWindow qrs_latency;     // recent QRS' decision time - R wave (overdue_latency_beats)
   };
   void OnQrs(const EcgWaveEvent& wave);
