@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--role", roles, "Only start nodes of this host role (repeatable)")
-      ->check(CLI::IsMember({"single-host", "imaging-cart", "robot-cart"}));
+      ->check(CLI::IsMember(launch::HostRoles()));
   app.add_option("--duration", options.duration_s, "Stop everything this many seconds after the run's epoch (0: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--bin-dir", options.bin_dir, "Where the node executables are (default: next to beatsync-launch)");

@@ -250,7 +250,7 @@ std::vector<std::string> LaunchResult::died() const {
 std::pair<std::string, std::vector<std::string>> ParseRoleCommand(const std::string& text, const std::string& where) {
   const auto eq = text.find('=');
   const std::string role = text.substr(0, eq);
-  if (eq == std::string::npos || (role != "single-host" && role != "imaging-cart" && role != "robot-cart"))
+  if (eq == std::string::npos || std::find(HostRoles().begin(), HostRoles().end(), role) == HostRoles().end())
     throw InputError(where + ": '" + text + "' is not ROLE=COMMAND with ROLE single-host, imaging-cart or robot-cart");
   std::vector<std::string> words;
   std::istringstream in(text.substr(eq + 1));

@@ -10,12 +10,30 @@
 
 namespace beatsync::launch {
 
+const std::vector<std::string>& HostRoles() {
+  static const std::vector<std::string> roles = {"single-host", "imaging-cart", "robot-cart"};
+  return roles;
+}
+
+namespace {
+// The first of `assignments` that is not NAME=value, as the problem (empty: none).
+std::string AssignmentsProblem(const std::vector<std::string>& assignments, const std::string& key) {
+  for (const auto& v : assignments) {
+    try {
+      ParseAssignment(v, key);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+  }
+  return {};
+}
+}  // namespace
+
 void NodeEntry::Describe(config::Schema<NodeEntry>& s) {
   s.Field("name", &NodeEntry::name, "instance name; prefixes its output", config::NotEmpty());
   s.Field("executable", &NodeEntry::executable, "program to run", config::NotEmpty());
   s.Field("args", &NodeEntry::args, "its arguments");
-  s.Field("role", &NodeEntry::role, "host role",
-          config::OneOf({"single-host", "imaging-cart", "robot-cart"}));
+  s.Field("role", &NodeEntry::role, "host role", config::OneOf(HostRoles()));
   s.Field("start_delay_s", &NodeEntry::start_delay_s, "delay after the previous node, s",
           config::InRange(0.0, 60.0));
   s.Field("required", &NodeEntry::required, "its death fails the run");
@@ -26,16 +44,7 @@ void NodeEntry::Describe(config::Schema<NodeEntry>& s) {
   s.Field("rt_priority", &NodeEntry::rt_priority, "SCHED_FIFO priority passed as --rt-priority (0: none)",
           config::IntInRange(0, 99));
   s.Field("environment", &NodeEntry::environment, "environment variables for the node, NAME=value");
-  s.Check("environment", [](const NodeEntry& n) -> std::string {
-    for (const auto& v : n.environment) {
-      try {
-        ParseAssignment(v, "environment");
-      } catch (const InputError& e) {
-        return e.what();
-      }
-    }
-    return {};
-  });
+  s.Check("environment", [](const NodeEntry& n) { return AssignmentsProblem(n.environment, "environment"); });
 }
 
 void Manifest::Describe(config::Schema<Manifest>& s) {
@@ -45,35 +54,17 @@ void Manifest::Describe(config::Schema<Manifest>& s) {
   s.Field("roles", &Manifest::roles, "only the nodes of these host roles (empty: all)");
   s.Check("roles", [](const Manifest& m) -> std::string {
     for (const auto& r : m.roles)
-      if (r != "single-host" && r != "imaging-cart" && r != "robot-cart")
+      if (std::find(HostRoles().begin(), HostRoles().end(), r) == HostRoles().end())
         return "'" + r + "' is not a host role (single-host, imaging-cart, robot-cart)";
     return {};
   });
   s.Field("environment", &Manifest::environment, "environment variables for every node, NAME=value");
-  s.Check("environment", [](const Manifest& m) -> std::string {
-    for (const auto& v : m.environment) {
-      try {
-        ParseAssignment(v, "environment");
-      } catch (const InputError& e) {
-        return e.what();
-      }
-    }
-    return {};
-  });
+  s.Check("environment", [](const Manifest& m) { return AssignmentsProblem(m.environment, "environment"); });
   s.Field("stop_grace_s", &Manifest::stop_grace_s, "SIGTERM-to-SIGKILL grace, s", config::InRange(0.1, 60.0));
   s.Field("epoch_delay_s", &Manifest::epoch_delay_s, "run time origin after the launch, s",
           config::InRange(0.0, 60.0));
   s.Field("variables", &Manifest::variables, "defaults of the ${NAME} variables, NAME=value");
-  s.Check("variables", [](const Manifest& m) -> std::string {
-    for (const auto& v : m.variables) {
-      try {
-        ParseAssignment(v, "variables");
-      } catch (const InputError& e) {
-        return e.what();
-      }
-    }
-    return {};
-  });
+  s.Check("variables", [](const Manifest& m) { return AssignmentsProblem(m.variables, "variables"); });
   s.List("nodes", &Manifest::nodes, "the node processes, in start order");
   s.Check("nodes", [](const Manifest& m) -> std::string {
     std::set<std::string> names;

@@ -10,6 +10,9 @@
 
 namespace beatsync::launch {
 
+// The host roles a node may have: single-host, imaging-cart, robot-cart.
+const std::vector<std::string>& HostRoles();
+
 struct NodeEntry {
   std::string name;                // prefix of its output lines, and its --name
   std::string executable;          // program name (found next to the launcher, then in PATH) or path
