@@ -3,7 +3,9 @@
 // retracts (but where the host froze, as the recorder's stall probe shows), no sample is lost,
 // the tracking error is within 2x of the
 // bench's for the same scenario and seed, and everything ends
-// cleanly (every node exits 0, no process and no shared-memory segment left behind).
+// cleanly (every node exits 0, no process and no shared-memory segment left behind). The same
+// for the two carts in two network namespaces over the cart link (skipped where this machine
+// cannot make namespaces).
 #include <gtest/gtest.h>
 
 #include <dirent.h>
