@@ -34,9 +34,7 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-launch", app, [&] {
     app.parse(argc, argv);
     Shutdown::Install();
-    std::vector<launch::Manifest> manifests;
-    for (const auto& p : manifest_paths) manifests.push_back(launch::LoadManifest(p));
-    launch::Manifest m = launch::CombineManifests(manifests);
+    launch::Manifest m = launch::LoadManifests(manifest_paths);
     for (const auto& s : sets) config::ApplyOverride(m, s);
     for (const auto& rc : role_commands) options.role_command.insert(launch::ParseRoleCommand(rc, "--role-command"));
     options.roles.insert(roles.begin(), roles.end());

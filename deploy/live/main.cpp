@@ -86,9 +86,7 @@ int Run(const LiveOptions& o) {
   // The simulated world runs a little past the end so that no stream ends inside the run.
   const double sim_duration = std::ceil(o.duration_s + 15.0);
 
-  std::vector<launch::Manifest> loaded;
-  for (const auto& m : o.manifests) loaded.push_back(launch::LoadManifest(m));
-  const launch::Manifest manifest = launch::CombineManifests(loaded);
+  const launch::Manifest manifest = launch::LoadManifests(o.manifests);
   launch::LaunchOptions lo;
   for (const auto& rc : o.role_commands) lo.role_command.insert(launch::ParseRoleCommand(rc, "--role-command"));
   lo.duration_s = o.duration_s;

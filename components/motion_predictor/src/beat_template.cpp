@@ -198,9 +198,15 @@ double BeatTemplateEstimator::Evaluate(double t) const {
 
 void BeatTemplateEstimator::Advance(double t_now, double dt) {
   now_ = t_now;
-  // While the open beat's R wave is overdue its end moves with now: cached template values change.
-  const bool overdue = !r_waves_.empty() && rr_->predicted > 0 &&
-                       EarliestUndetectedR() > r_waves_.back() + 0.5 * rr_->predicted;
+  // The latency bound moves the open beat's R wave once it passes where BeatAround would put it
+  // for any RR shift in use: the fits' own, 0 (the cached sample values) and the derivative's
+  // step. While it does, the open beat's end moves with now and cached template values change.
+  double earliest_shift = -kRrDerivativeStepS;
+  for (const Candidate& c : candidates_)
+    if (c.fit.valid) earliest_shift = std::min(earliest_shift, c.fit.rr_shift);
+  const bool overdue =
+      !r_waves_.empty() && rr_->predicted > 0 &&
+      EarliestUndetectedR() > r_waves_.back() + std::max(rr_->predicted + earliest_shift, 0.5 * rr_->predicted);
   if (overdue || overdue != r_overdue_) ++template_epoch_;
   r_overdue_ = overdue;
   // Without an R wave for two predicted beats the phase is unknown: hand over to the fallback.

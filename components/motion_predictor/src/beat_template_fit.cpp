@@ -21,7 +21,7 @@ std::optional<double> BeatTemplateEstimator::SampleTemplate(const Sample& s) con
 
 std::optional<double> BeatTemplateEstimator::SampleRrDerivative(const Sample& s) const {
   if (s.rr_derivative_epoch != template_epoch_) {
-    const double h = 0.005;
+    const double h = kRrDerivativeStepS;
     const auto hi = TemplateAt(s.t, h), lo = TemplateAt(s.t, -h);
     s.rr_derivative = hi && lo ? (*hi - *lo) / (2 * h) : std::numeric_limits<double>::quiet_NaN();
     s.rr_derivative_epoch = template_epoch_;

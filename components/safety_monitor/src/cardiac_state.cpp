@@ -137,7 +137,7 @@ void CardiacStateMachine::OnQrs(const EcgWaveEvent& w) {
   const double median = Median(b.rr);
   const bool judged = Judged();
   // The QRS the timing rules were waiting for when they began this episode.
-  const bool awaited = b.irregular && b.timing_episode_after >= 0 && b.timing_episode_after == b.last_r;
+  const bool awaited = b.irregular && b.timing_episode_after == b.last_r;
   b.timing_episode_after = -1;
   // The first test the beat fails names the irregularity.
   Irregularity cause = Irregularity::kNone;

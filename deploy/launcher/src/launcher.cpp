@@ -263,8 +263,10 @@ std::map<std::string, std::string> RunVariables(const Manifest& manifest,
                                                 const std::map<std::string, std::string>& overrides) {
   std::map<std::string, std::string> vars;
   // A later default wins (a cart manifest's over its base's).
-  for (const auto& v : manifest.variables) vars.insert_or_assign(ParseAssignment(v, "manifest '" + manifest.name + "' variables").first,
-                                                                 ParseAssignment(v, "manifest '" + manifest.name + "' variables").second);
+  for (const auto& v : manifest.variables) {
+    auto [name, value] = ParseAssignment(v, "manifest '" + manifest.name + "' variables");
+    vars[name] = std::move(value);
+  }
   for (const auto& [k, v] : overrides) vars[k] = v;
   return vars;
 }

@@ -84,8 +84,10 @@ void Manifest::Describe(config::Schema<Manifest>& s) {
 }
 
 Manifest LoadManifest(const std::string& path) {
-  Manifest m = config::LoadFile<Manifest>(path);
   const config::Context where{path, ""};
+  const YAML::Node own = config::detail::ParseYamlFile(path);
+  Manifest m;
+  config::SchemaOf<Manifest>().ReadInto(own, m, where);
   if (!m.base.empty()) {
     const std::filesystem::path base = std::filesystem::path(path).parent_path() / m.base;
     if (!std::filesystem::exists(base)) where.FailAt("base", "'" + base.string() + "' does not exist");
@@ -93,7 +95,6 @@ Manifest LoadManifest(const std::string& path) {
       where.FailAt("base", "a manifest cannot be its own base");
     const Manifest b = LoadManifest(base.string());
     // The base's timing, unless this file sets its own.
-    const YAML::Node own = YAML::LoadFile(path);
     if (!own["epoch_delay_s"]) m.epoch_delay_s = b.epoch_delay_s;
     if (!own["stop_grace_s"]) m.stop_grace_s = b.stop_grace_s;
     std::vector<std::string> variables = b.variables;
@@ -119,6 +120,12 @@ Manifest LoadManifest(const std::string& path) {
   // What the selection left must still hold together (a standby that is now on no node).
   config::SchemaOf<Manifest>().Validate(m, where);
   return m;
+}
+
+Manifest LoadManifests(const std::vector<std::string>& paths) {
+  std::vector<Manifest> manifests;
+  for (const auto& p : paths) manifests.push_back(LoadManifest(p));
+  return CombineManifests(manifests);
 }
 
 Manifest CombineManifests(const std::vector<Manifest>& manifests) {

@@ -26,8 +26,10 @@ struct Beats {
   }
 };
 
-void RunBeats(BeatTemplateEstimator& e, const Beats& b, double until, double baseline_slope,
-         std::vector<double>* errors, double score_from) {
+// Drives the estimator from t = 0 to `until` in 10 ms ticks: 34 Hz frames 111 ms late, the
+// first `waves` R waves of `b` reported 80 ms after them; `on_tick(t)` after each Advance.
+void Drive(BeatTemplateEstimator& e, const Beats& b, double until, std::size_t waves, double baseline_slope,
+           const std::function<void(double)>& on_tick) {
   const double dt = 0.01, frame = 1.0 / 34, delay = 0.111;
   std::size_t next_r = 0;
   double next_frame = 0;
@@ -36,13 +38,20 @@ void RunBeats(BeatTemplateEstimator& e, const Beats& b, double until, double bas
       e.AddMeasurement({next_frame, b.Motion(next_frame) + baseline_slope * next_frame, true});
       next_frame += frame;
     }
-    while (next_r < b.r.size() && b.r[next_r] + 0.08 <= t) {
+    while (next_r < std::min(waves, b.r.size()) && b.r[next_r] + 0.08 <= t) {
       e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.08, 0, 1});
       ++next_r;
     }
     e.Advance(t, dt);
-    if (t >= score_from && e.ready()) errors->push_back(e.EstimateAt(t) - (b.Motion(t) + baseline_slope * t));
+    on_tick(t);
   }
+}
+
+void RunBeats(BeatTemplateEstimator& e, const Beats& b, double until, double baseline_slope,
+         std::vector<double>* errors, double score_from) {
+  Drive(e, b, until, b.r.size(), baseline_slope, [&](double t) {
+    if (t >= score_from && e.ready()) errors->push_back(e.EstimateAt(t) - (b.Motion(t) + baseline_slope * t));
+  });
 }
 
 TEST(BeatTemplate, LearnsThePeriodicMotionAndPredictsThroughTheDelay) {
@@ -276,22 +285,10 @@ TEST(BeatTemplate, HandsOverToTheFallbackWhenTheEcgStops) {
   fb.sensor_period_s = 1.0 / 34;
   fb.initial_period_s = 0.9;
   BeatTemplateEstimator e(BeatTemplateConfig{}, std::make_unique<PipelineEstimator>(fb));
-  const double dt = 0.01, frame = 1.0 / 34, delay = 0.111;
-  double next_frame = 0;
-  std::size_t next_r = 0;
   bool was_ready = false;
-  for (double t = 0; t < 16; t += dt) {
-    while (next_frame + delay <= t) {
-      e.AddMeasurement({next_frame, b.Motion(next_frame), true});
-      next_frame += frame;
-    }
-    while (next_r < 12 && b.r[next_r] + 0.08 <= t) {
-      e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.08, 0, 1});
-      ++next_r;
-    }
-    e.Advance(t, dt);
+  Drive(e, b, 16, 12, 0.0, [&](double t) {
     if (t > 9 && t < 10.5) was_ready = was_ready || e.TemplateReady();
-  }
+  });
   EXPECT_TRUE(was_ready);
   EXPECT_FALSE(e.TemplateReady()) << "no R wave for 6 s: the template must not answer";
   EXPECT_TRUE(e.ready()) << "the fallback answers instead";
@@ -320,24 +317,14 @@ TEST(BeatTemplate, AnOverdueRWaveStretchesTheBeatInsteadOfForecastingItsSystole)
     config.overdue_latency_beats = c.latency_beats;
     config.overdue_forecast = c.forecast;
     BeatTemplateEstimator e(config);
-    const double dt = 0.01, frame = 1.0 / 34, delay = 0.111;
-    double next_frame = 0, previous = 0, largest_step = 0;
-    std::size_t next_r = 0;
+    const double dt = 0.01;
+    double previous = 0, largest_step = 0;
     const double stop = last + 1.08;  // 0.18 s after the R wave's predicted time (0.9 s)
-    for (double t = 0; t < stop; t += dt) {
-      while (next_frame + delay <= t) {
-        e.AddMeasurement({next_frame, b.Motion(next_frame), true});
-        next_frame += frame;
-      }
-      while (next_r < 20 && b.r[next_r] + 0.08 <= t) {
-        e.AddWave({EcgWaveKind::kQrs, b.r[next_r], b.r[next_r] + 0.08, 0, 1});
-        ++next_r;
-      }
-      e.Advance(t, dt);
+    Drive(e, b, stop, 20, 0.0, [&](double t) {
       const double now = e.EstimateAt(t);
       if (t > last + 1.0) largest_step = std::max(largest_step, std::fabs(now - previous));
       previous = now;
-    }
+    });
     ASSERT_TRUE(e.TemplateReady());
     ASSERT_NEAR(e.predicted_rr(), 0.9, 1e-9);
     const double now = stop - dt;  // the last Advance

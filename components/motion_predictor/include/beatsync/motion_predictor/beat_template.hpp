@@ -124,6 +124,8 @@ class BeatTemplateEstimator final : public MotionEstimator {
     mutable double rr_derivative = 0;
     mutable std::uint64_t rr_derivative_epoch = ~std::uint64_t{0};
   };
+  // The open beat's RR step of SampleRrDerivative's central difference, s.
+  static constexpr double kRrDerivativeStepS = 0.005;
   std::optional<double> SampleTemplate(const Sample& s) const;
   std::optional<double> SampleRrDerivative(const Sample& s) const;
   std::uint64_t template_epoch_ = 0;  // bumped whenever TemplateAt could change
@@ -200,7 +202,7 @@ class BeatTemplateEstimator final : public MotionEstimator {
   bool fit_valid_ = false;
   QrsLatencyWindow qrs_latency_;   // how late the recent QRS were detected (overdue_latency_beats)
   double now_ = -std::numeric_limits<double>::infinity();  // the last Advance's time
-  bool r_overdue_ = false;         // the open beat's R wave is stretched past its predicted time
+  bool r_overdue_ = false;         // the latency bound moves the open beat's R wave (of some fit or cached value)
   double last_value_ = 0;
   bool have_value_ = false;
 };

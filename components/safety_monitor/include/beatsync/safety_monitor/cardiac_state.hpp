@@ -78,12 +78,12 @@ struct CardiacStateConfig {
   // overdue_latency_beats QRS (decision time - R wave), plus overdue_margin_s (0 beats: judged
   // at its QRS only).
   int overdue_latency_beats = 64;
+  double overdue_margin_s = 0.03;
   // An episode the timing rules began (an overdue or missing QRS: no QRS came in time) ends
   // when that QRS comes after all and passes every test, its RR regular: the beat was on time,
   // only its QRS was late (a detector slower than usual, a link that held the waves). false:
   // such an episode ends as any other, after recovery_beats.
   bool cancel_when_qrs_regular = true;
-  double overdue_margin_s = 0.03;
   bool t_required = false;                 // a QRS before the last beat's T wave is out of sequence
   bool p_required = false;                 // a QRS without a P wave since the last T is out of sequence
   int recovery_beats = 16;                  // regular beats in a row, at the rate before the episode, that end F

@@ -49,8 +49,9 @@ struct Manifest {
 };
 
 // Loads a manifest file and resolves it: its base's variables then its own, its own nodes
-// then its base's (its own start first and stop last), those of its roles, each with the manifest's environment before its own; the
-// result has no base, no roles and no manifest environment left. Throws config::ConfigError
+// then its base's (its own start first and stop last), those of its roles, each with the
+// manifest's environment before its own; the result has no base, no roles and no manifest
+// environment left. Throws config::ConfigError
 // naming the file and key (a base that does not load, a role with no node, a bad NAME=value).
 Manifest LoadManifest(const std::string& path);
 
@@ -58,6 +59,8 @@ Manifest LoadManifest(const std::string& path);
 // nodes in order, the variables in order (a later value wins), the longest epoch delay and
 // grace. Throws InputError naming a node that two of them start.
 Manifest CombineManifests(const std::vector<Manifest>& manifests);
+// LoadManifest of each path, combined.
+Manifest LoadManifests(const std::vector<std::string>& paths);
 
 // Replaces every ${NAME} in `text` by its value; throws InputError naming `where` and the
 // variable if it has none.
