@@ -11,4 +11,4 @@ beatsync_add_library(beatsync_dds
   DEPS beatsync_common fastrtps fastcdr)
 
 # beatsync_health: every node's health sample (needs the IDL types).
-beatsync_add_library(beatsync_health SOURCES src/dds/health.cpp DEPS beatsync_dds beatsync_idl)
+beatsync_add_library(beatsync_health SOURCES src/dds/health.cpp src/dds/clock_sync.cpp DEPS beatsync_dds beatsync_idl)

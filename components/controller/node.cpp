@@ -130,7 +130,8 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   poi_options.on_sample = [&](const idl::PoiMeasurement& m, const dds::ReceiveInfo&) {
     if (!m.valid() || !std::isfinite(m.poi_position_m())) return;
     std::lock_guard<std::mutex> lock(mutex);
-    held_poi.Add(run.ToSeconds(m.header().stamp_acquired_ns()), m.poi_position_m());
+    held_poi.Add(run.ToSeconds(health.clocks().ToLocalNs(m.header().source_id(), m.header().stamp_acquired_ns())),
+                 m.poi_position_m());
   };
   dds::ReaderOptions<idl::SafetyModePubSubType> mode_options;
   mode_options.on_sample = [&](const idl::SafetyMode& m, const dds::ReceiveInfo&) {

@@ -97,7 +97,8 @@ int Run(const NodeOptions& node, const EcgDetectorNodeConfig& cfg) {
     next_index = b.first_sample_index() + b.samples_mv().size();
     ++blocks;
     waves.clear();
-    const double t_first = run.ToSeconds(b.header().stamp_acquired_ns());
+    // The ECG source's stamp on this node's clock (another host's clock may disagree).
+    const double t_first = run.ToSeconds(health.clocks().ToLocalNs(b.header().source_id(), b.header().stamp_acquired_ns()));
     if (two_lead) {
       two_lead->Push(b.samples_mv().data(), b.second_lead_mv().data(), b.samples_mv().size(), t_first, &waves);
     } else {

@@ -65,16 +65,18 @@ class ImagingNode {
   // frame) published as invalid with what is wrong, so that the loop sees the frame failed
   // rather than a gap.
   void ProcessFrame(const idl::UsFrame& f) {
+    // The frame's stamp on this node's clock (a scanner bridge on another host may disagree).
+    const std::int64_t acquired_ns = health_.clocks().ToLocalNs(f.header().source_id(), f.header().stamp_acquired_ns());
     if (const std::string bad = imaging::CheckUsFrame(f); !bad.empty()) {
       imaging::TrackResult r;
       r.reason = "corrupt frame: " + bad;
       tracker_.Reset();
-      Publish(r, f.header().stamp_acquired_ns(), f.header().seq(), std::nan(""));
+      Publish(r, acquired_ns, f.header().seq(), std::nan(""));
       return;
     }
     const auto t0 = clock_.SteadyNowNs();
     const imaging::TrackResult r = tracker_.Process(imaging::ImageOf(f));
-    Publish(r, f.header().stamp_acquired_ns(), f.header().seq(), NsToSeconds(clock_.SteadyNowNs() - t0) * 1e3);
+    Publish(r, acquired_ns, f.header().seq(), NsToSeconds(clock_.SteadyNowNs() - t0) * 1e3);
   }
 
   void Publish(const imaging::TrackResult& r, std::int64_t acquired_ns, std::uint64_t frame_seq, double process_ms) {

@@ -75,7 +75,8 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
 
   dds::ReaderOptions<idl::PoiMeasurementPubSubType> poi_options;
   poi_options.on_sample = [&](const idl::PoiMeasurement& m, const dds::ReceiveInfo&) {
-    const double t_acq = run.ToSeconds(m.header().stamp_acquired_ns());
+    // The imaging node's stamp on this node's clock (another cart's clock may disagree).
+    const double t_acq = run.ToSeconds(health.clocks().ToLocalNs(m.header().source_id(), m.header().stamp_acquired_ns()));
     std::lock_guard<std::mutex> lock(mutex);
     if (t_acq <= last_t_acq) {
       spdlog::warn("us/poi seq {} from '{}' acquired at {:.4f} s, not after the last ({:.4f} s); ignored",
@@ -92,7 +93,7 @@ int Run(const NodeOptions& node, const PredictorConfig& cfg, const system::Syste
   };
   dds::ReaderOptions<idl::EcgWavePubSubType> wave_options;
   wave_options.on_sample = [&](const idl::EcgWave& w, const dds::ReceiveInfo&) {
-    const EcgWaveEvent e = idl::FromIdl(w, run);
+    const EcgWaveEvent e = idl::FromIdl(w, run, health.clocks().SourceOffsetNs(w.header().source_id()));
     std::lock_guard<std::mutex> lock(mutex);
     estimator->AddWave(e);
     ++waves;

@@ -101,13 +101,11 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   const int stalls_table = store.AddTable("host_stalls", {{"due_system_ns", ColumnType::kInteger}, {"late_ms", ColumnType::kReal},
                                                           {"cpu", ColumnType::kInteger}});
   auto put = [&](const std::string& k, const std::string& v) { store.Enqueue({run_table, {k, v}}); };
-  char host[256] = {0};
-  gethostname(host, sizeof host - 1);
   put("epoch_ns", std::to_string(run.epoch_ns()));
   put("epoch_from", run.from_environment() ? "BEATSYNC_RUN_EPOCH_NS" : "recorder start");
   put("started_ns", std::to_string(clock.SystemNowNs()));
   put("recorder", node.name);
-  put("host", host);
+  put("host", health.clocks().host());  // the run report puts other hosts' stamps on this host's clock
   put("dds_profile", node.dds_profile);
   put("domain", std::to_string(node.domain));
   for (const auto& m : meta) {

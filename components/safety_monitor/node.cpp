@@ -179,10 +179,12 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     options.on_sample = [&, topic, watch_it, check_valid](const Sample& s, const dds::ReceiveInfo&) {
       std::lock_guard<std::mutex> lock(mutex);
       const double now = run.NowS();
-      if (auto v = sample_limits.Check(s, topic, now)) arbiter.OnViolation(*v);
+      // Another cart's stamps on this node's clock.
+      const std::int64_t source_offset_ns = health.clocks().SourceOffsetNs(s.header().source_id());
+      if (auto v = sample_limits.Check(s, topic, now, source_offset_ns)) arbiter.OnViolation(*v);
       if constexpr (std::is_same_v<Sample, idl::EcgWave>) {
         cardiac.Tick(now);
-        cardiac.OnWave(idl::FromIdl(s, run));
+        cardiac.OnWave(idl::FromIdl(s, run, source_offset_ns));
         publish_heart(now, false);
       }
       if (watch_it) {

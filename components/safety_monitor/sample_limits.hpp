@@ -34,14 +34,17 @@ class SampleLimits {
     });
   }
 
-  // A sample of `topic` received at `now` (run seconds): the fault it shows, if any.
+  // A sample of `topic` received at `now` (run seconds), written on a clock `source_offset_ns`
+  // ahead of this node's (dds::ClockSync): the fault it shows, if any.
   template <typename Sample>
-  std::optional<safety::LimitViolation> Check(const Sample& s, const std::string& topic, double now) {
+  std::optional<safety::LimitViolation> Check(const Sample& s, const std::string& topic, double now,
+                                              std::int64_t source_offset_ns) {
+    auto local_s = [&](std::int64_t ns) { return run_.ToSeconds(ns - source_offset_ns); };
     const auto& h = s.header();
     auto check = [&](double stamp_s, std::initializer_list<double> values) {
       return limits_.OnSample(topic, h.source_id(), now, stamp_s, h.seq(), values);
     };
-    const double stamp = run_.ToSeconds(h.stamp_acquired_ns());
+    const double stamp = local_s(h.stamp_acquired_ns());
     if constexpr (std::is_same_v<Sample, idl::RobotState>) {
       if (auto v = check(stamp, {s.position_m(), s.velocity_m_s(), s.current_a(), s.command_current_a()})) return v;
       return horizon_ ? limits_.OnToolPosition(now, stamp, s.position_m()) : std::nullopt;
@@ -54,7 +57,7 @@ class SampleLimits {
       if (auto v = check(stamp, {s.dt_s()})) return v;
       if (s.valid() && !s.poi_m().empty() && s.dt_s() > 0) {
         horizon_ = control::PredictionHorizon{s.dt_s(), s.poi_m()};
-        t0_ns_ = s.t0_ns();
+        t0_ns_ = s.t0_ns() - source_offset_ns;
       }
       return std::nullopt;
     } else if constexpr (std::is_same_v<Sample, idl::SurgeonCommand>) {
@@ -66,7 +69,7 @@ class SampleLimits {
     } else if constexpr (std::is_same_v<Sample, idl::EcgWave>) {
       // A wave is stamped with its own time, which the detector decides up to a second later:
       // its decision time is the sample's acquisition.
-      return check(run_.ToSeconds(s.detected_ns()), {s.rr_s(), s.amplitude()});
+      return check(local_s(s.detected_ns()), {s.rr_s(), s.amplitude()});
     } else {
       return check(stamp, {});
     }

@@ -116,7 +116,9 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
   ToolPosition tool(sim::ToolStartMm(heart, sc));
   dds::ReaderOptions<idl::RobotStatePubSubType> robot_options;
   robot_options.on_sample = [&](const idl::RobotState& s, const dds::ReceiveInfo&) {
-    tool.Update(run.ToSeconds(s.header().stamp_acquired_ns()), s.position_m(), s.velocity_m_s());
+    // The robot's stamp on this node's clock (the robot cart's clock may disagree).
+    tool.Update(run.ToSeconds(health.clocks().ToLocalNs(s.header().source_id(), s.header().stamp_acquired_ns())), s.position_m(),
+                s.velocity_m_s());
   };
   dds::Reader<idl::RobotStatePubSubType> robot_reader(*participant, topics::kRobotState, robot_options);
 

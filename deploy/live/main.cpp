@@ -178,6 +178,8 @@ int Run(const LiveOptions& o) {
   j["safety_retractions"] = report.safety_retractions;
   j["safety_retractions_in_host_stalls"] = report.safety_retractions_in_host_stalls;
   j["host_probe"] = report.host_probe;
+  j["clock_offsets_ms"] = nlohmann::json::object();
+  for (const auto& [host, o] : report.clock_offsets) j["clock_offsets_ms"][host] = 1e-6 * static_cast<double>(o.first);
   j["host_stalls"] = nlohmann::json::array();
   for (const auto& st : report.host_stalls) j["host_stalls"].push_back({{"t_s", st.t_s}, {"ms", st.ms}});
   j["tracking_following"] = {{"mae_mm", report.tracking_following.mae}, {"rms_mm", report.tracking_following.rms},

@@ -10,6 +10,7 @@
 #include "beatsync/common/error.hpp"
 #include "beatsync/common/stats.hpp"
 #include "beatsync/idl/topics.hpp"
+#include "beatsync/recorder/stamp_correction.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
 #include "beatsync/recorder/topics.hpp"
 
@@ -111,18 +112,21 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
   const recorder::RunReport& run = v.run;
   recorder::SqliteReader db(recording);
   auto run_s = [&](std::int64_t ns) { return NsToSeconds(ns - run.epoch_ns); };
+  // Every stamp on the recorder's clock (another cart's are on that cart's).
+  const recorder::StampCorrection clocks(db);
+  auto local_s = [&](const Value& source_id, const Value& ns) { return run_s(clocks.ToRecorderNs(AsText(source_id), AsInt(ns))); };
 
   std::vector<ModeRow> modes;
   if (!db.HasTable("safety_mode")) throw InputError(recording + ": no table 'safety_mode' (was the safety monitor in the run?)");
   db.Query("SELECT stamp_acquired_ns, reception_ns, mode, reason, trigger, source_id FROM safety_mode ORDER BY stamp_acquired_ns",
            [&](const std::vector<Value>& r) {
-             modes.push_back({run_s(AsInt(r[0])), run_s(AsInt(r[1])), AsText(r[2]), AsText(r[3]), AsText(r[4]), AsText(r[5])});
+             modes.push_back({local_s(r[5], r[0]), run_s(AsInt(r[1])), AsText(r[2]), AsText(r[3]), AsText(r[4]), AsText(r[5])});
            });
   std::vector<StateRow> states;
-  db.Query("SELECT stamp_acquired_ns, command_current_a, command_source, command_received_ns, retracting FROM robot_state "
+  db.Query("SELECT stamp_acquired_ns, command_current_a, command_source, command_received_ns, retracting, source_id FROM robot_state "
            "ORDER BY stamp_acquired_ns",
            [&](const std::vector<Value>& r) {
-             states.push_back({run_s(AsInt(r[0])), AsDouble(r[1]), AsText(r[2]), run_s(AsInt(r[3])), AsInt(r[4]) != 0});
+             states.push_back({local_s(r[5], r[0]), AsDouble(r[1]), AsText(r[2]), local_s(r[5], r[3]), AsInt(r[4]) != 0});
            });
   // Publication times per (watched topic, writer).
   std::map<std::pair<std::string, std::string>, std::vector<double>> published;
@@ -130,7 +134,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     const std::string table = recorder::TableName(topic);
     if (!db.HasTable(table)) continue;
     db.Query("SELECT source_id, stamp_published_ns FROM \"" + table + "\" ORDER BY stamp_published_ns",
-             [&](const std::vector<Value>& r) { published[{topic, AsText(r[0])}].push_back(run_s(AsInt(r[1]))); });
+             [&](const std::vector<Value>& r) { published[{topic, AsText(r[0])}].push_back(local_s(r[0], r[1])); });
   }
   struct PoiRow {
     double acquired_s, received_s;
@@ -139,14 +143,14 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
   };
   std::vector<PoiRow> poi_rows;
   if (db.HasTable("us_poi"))
-    db.Query("SELECT stamp_acquired_ns, reception_ns, valid, reason FROM us_poi ORDER BY stamp_acquired_ns",
+    db.Query("SELECT stamp_acquired_ns, reception_ns, valid, reason, source_id FROM us_poi ORDER BY stamp_acquired_ns",
              [&](const std::vector<Value>& r) {
-               poi_rows.push_back({run_s(AsInt(r[0])), run_s(AsInt(r[1])), AsInt(r[2]) != 0, AsText(r[3])});
+               poi_rows.push_back({local_s(r[4], r[0]), run_s(AsInt(r[1])), AsInt(r[2]) != 0, AsText(r[3])});
              });
   std::vector<std::pair<double, bool>> predictions;  // published s, valid
   if (db.HasTable("motion_predicted"))
-    db.Query("SELECT stamp_published_ns, valid FROM motion_predicted ORDER BY stamp_published_ns",
-             [&](const std::vector<Value>& r) { predictions.emplace_back(run_s(AsInt(r[0])), AsInt(r[1]) != 0); });
+    db.Query("SELECT stamp_published_ns, valid, source_id FROM motion_predicted ORDER BY stamp_published_ns",
+             [&](const std::vector<Value>& r) { predictions.emplace_back(local_s(r[2], r[0]), AsInt(r[1]) != 0); });
   auto in_stall = [&](double t) {
     for (const auto& st : run.host_stalls)
       if (t >= st.t_s - cr.stall_margin_s && t <= st.t_s + 1e-3 * st.ms + cr.stall_margin_s) return true;

@@ -8,6 +8,7 @@
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/error.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
+#include "beatsync/recorder/stamp_correction.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "beatsync/recorder/topics.hpp"
 
@@ -34,17 +35,21 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
   if (!r.run.count("epoch_ns")) throw InputError(path + ": table 'run' has no epoch_ns");
   r.epoch_ns = std::stoll(r.run["epoch_ns"]);
   auto run_s = [&](std::int64_t ns) { return NsToSeconds(ns - r.epoch_ns); };
+  // Every stamp on the recorder's clock: a stamp of another host's is on that host's clock.
+  const StampCorrection clocks(db);
+  auto local = [&](const Value& source_id, const Value& ns) { return clocks.ToRecorderNs(S(source_id), I(ns)); };
+  r.clock_offsets = clocks.MedianOffsets();
 
   // Tracking error at every robot state: (tool - POI) - surgeon offset, with the truth
   // interpolated at the state's time and the surgeon's latest command (what the law saw).
   std::vector<double> truth_t, truth_poi, surgeon_t, surgeon_off;
-  db.Query("SELECT stamp_acquired_ns, poi_m FROM sim_truth ORDER BY stamp_acquired_ns", [&](const std::vector<Value>& v) {
-    truth_t.push_back(run_s(I(v[0])));
+  db.Query("SELECT stamp_acquired_ns, poi_m, source_id FROM sim_truth ORDER BY stamp_acquired_ns", [&](const std::vector<Value>& v) {
+    truth_t.push_back(run_s(local(v[2], v[0])));
     truth_poi.push_back(D(v[1]));
   });
-  db.Query("SELECT stamp_acquired_ns, offset_m FROM surgeon_command ORDER BY stamp_acquired_ns",
+  db.Query("SELECT stamp_acquired_ns, offset_m, source_id FROM surgeon_command ORDER BY stamp_acquired_ns",
            [&](const std::vector<Value>& v) {
-             surgeon_t.push_back(run_s(I(v[0])));
+             surgeon_t.push_back(run_s(local(v[2], v[0])));
              surgeon_off.push_back(D(v[1]));
            });
   if (truth_t.size() < 2) throw InputError(path + ": sim_truth has fewer than 2 samples");
@@ -55,8 +60,8 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     bool retracting;
   };
   std::vector<State> states;
-  db.Query("SELECT stamp_acquired_ns, position_m, retracting FROM robot_state ORDER BY stamp_acquired_ns",
-           [&](const std::vector<Value>& v) { states.push_back({run_s(I(v[0])), D(v[1]), I(v[2]) != 0}); });
+  db.Query("SELECT stamp_acquired_ns, position_m, retracting, source_id FROM robot_state ORDER BY stamp_acquired_ns",
+           [&](const std::vector<Value>& v) { states.push_back({run_s(local(v[3], v[0])), D(v[1]), I(v[2]) != 0}); });
   if (states.empty()) throw InputError(path + ": robot_state is empty");
   r.first_s = states.front().t;
   r.last_s = states.back().t;
@@ -94,20 +99,21 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
   };
   if (db.HasTable("us_frame") && db.HasTable("us_poi")) {
     std::unordered_map<std::int64_t, std::int64_t> frame_pub;
-    db.Query("SELECT seq, stamp_published_ns FROM us_frame", [&](const std::vector<Value>& v) { frame_pub[I(v[0])] = I(v[1]); });
+    db.Query("SELECT seq, stamp_published_ns, source_id FROM us_frame",
+             [&](const std::vector<Value>& v) { frame_pub[I(v[0])] = local(v[2], v[1]); });
     std::vector<double> d;
-    db.Query("SELECT frame_seq, stamp_published_ns FROM us_poi", [&](const std::vector<Value>& v) {
+    db.Query("SELECT frame_seq, stamp_published_ns, source_id FROM us_poi", [&](const std::vector<Value>& v) {
       auto it = frame_pub.find(I(v[0]));
-      if (it != frame_pub.end()) d.push_back(1e-6 * static_cast<double>(I(v[1]) - it->second));
+      if (it != frame_pub.end()) d.push_back(1e-6 * static_cast<double>(local(v[2], v[1]) - it->second));
     });
     hop("imaging", "us/frame published -> its us/poi published (DDS + tracker)", d);
   }
   if (db.HasTable("us_poi") && db.HasTable("motion_predicted")) {
     std::vector<std::pair<std::int64_t, std::int64_t>> poi, pred;  // (seq, published)
-    db.Query("SELECT seq, stamp_published_ns FROM us_poi ORDER BY stamp_published_ns",
-             [&](const std::vector<Value>& v) { poi.push_back({I(v[0]), I(v[1])}); });
-    db.Query("SELECT poi_seq, stamp_published_ns FROM motion_predicted ORDER BY stamp_published_ns",
-             [&](const std::vector<Value>& v) { pred.push_back({I(v[0]), I(v[1])}); });
+    db.Query("SELECT seq, stamp_published_ns, source_id FROM us_poi ORDER BY stamp_published_ns",
+             [&](const std::vector<Value>& v) { poi.push_back({I(v[0]), local(v[2], v[1])}); });
+    db.Query("SELECT poi_seq, stamp_published_ns, source_id FROM motion_predicted ORDER BY stamp_published_ns",
+             [&](const std::vector<Value>& v) { pred.push_back({I(v[0]), local(v[2], v[1])}); });
     std::vector<double> d;
     std::size_t j = 0;
     for (const auto& [seq, pub] : poi) {
@@ -118,24 +124,25 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
   }
   if (db.HasTable("robot_command")) {
     std::unordered_map<std::int64_t, std::int64_t> state_pub;
-    db.Query("SELECT seq, stamp_published_ns FROM robot_state", [&](const std::vector<Value>& v) { state_pub[I(v[0])] = I(v[1]); });
+    db.Query("SELECT seq, stamp_published_ns, source_id FROM robot_state",
+             [&](const std::vector<Value>& v) { state_pub[I(v[0])] = local(v[2], v[1]); });
     std::vector<double> d;
     std::map<std::pair<std::string, std::int64_t>, std::int64_t> cmd_pub;
     db.Query("SELECT state_seq, stamp_published_ns, source_id, seq FROM robot_command", [&](const std::vector<Value>& v) {
       auto it = state_pub.find(I(v[0]));
-      if (it != state_pub.end()) d.push_back(1e-6 * static_cast<double>(I(v[1]) - it->second));
-      cmd_pub[{S(v[2]), I(v[3])}] = I(v[1]);
+      if (it != state_pub.end()) d.push_back(1e-6 * static_cast<double>(local(v[2], v[1]) - it->second));
+      cmd_pub[{S(v[2]), I(v[3])}] = local(v[2], v[1]);
     });
     hop("controller", "robot/state published -> robot/command published (DDS + law)", d);
     std::vector<double> rx;
     std::map<std::pair<std::string, std::int64_t>, bool> seen;
-    db.Query("SELECT command_source, command_seq, command_received_ns FROM robot_state WHERE command_received_ns > 0",
+    db.Query("SELECT command_source, command_seq, command_received_ns, source_id FROM robot_state WHERE command_received_ns > 0",
              [&](const std::vector<Value>& v) {
                const std::pair<std::string, std::int64_t> key{S(v[0]), I(v[1])};
                if (seen[key]) return;
                seen[key] = true;
                auto it = cmd_pub.find(key);
-               if (it != cmd_pub.end()) rx.push_back(1e-6 * static_cast<double>(I(v[2]) - it->second));
+               if (it != cmd_pub.end()) rx.push_back(1e-6 * static_cast<double>(local(v[3], v[2]) - it->second));
              });
     hop("robot", "robot/command published -> received by the robot (DDS)", rx);
   }
@@ -182,11 +189,12 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     t.topic = topic;
     std::vector<double> tr;
     std::int64_t first = 0, last = 0;
-    db.Query("SELECT reception_ns, stamp_published_ns FROM \"" + table + "\" ORDER BY reception_ns", [&](const std::vector<Value>& v) {
+    db.Query("SELECT reception_ns, stamp_published_ns, source_id FROM \"" + table + "\" ORDER BY reception_ns",
+             [&](const std::vector<Value>& v) {
       if (t.samples == 0) first = I(v[0]);
       last = I(v[0]);
       ++t.samples;
-      tr.push_back(1e-6 * static_cast<double>(I(v[0]) - I(v[1])));
+      tr.push_back(1e-6 * static_cast<double>(I(v[0]) - local(v[2], v[1])));
     });
     t.rate_hz = t.samples > 1 ? static_cast<double>(t.samples - 1) / NsToSeconds(last - first) : 0.0;
     // robot/command is exclusive: the recorder sees the owner's samples only, so a writer's
@@ -204,12 +212,12 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
              [&](const std::vector<Value>& v) { r.cpu.push_back({S(v[0]), D(v[1]), D(v[2]), I(v[3])}); });
   if (db.HasTable("safety_mode")) {
     std::string last_mode, last_reason;
-    db.Query("SELECT stamp_published_ns, mode, reason FROM safety_mode ORDER BY stamp_published_ns", [&](const std::vector<Value>& v) {
+    db.Query("SELECT stamp_published_ns, mode, reason, source_id FROM safety_mode ORDER BY stamp_published_ns", [&](const std::vector<Value>& v) {
       if (S(v[1]) == last_mode && S(v[2]) == last_reason) return;
       last_mode = S(v[1]);
       last_reason = S(v[2]);
       const bool retraction = !r.safety.empty() && r.safety.back().mode == "TRACKING" && last_mode == "RETRACT";
-      r.safety.push_back({run_s(I(v[0])), last_mode, last_reason});
+      r.safety.push_back({run_s(local(v[3], v[0])), last_mode, last_reason});
       if (retraction) {
         ++r.safety_retractions;
         if (in_stall(r.safety.back().t_s)) ++r.safety_retractions_in_host_stalls;
@@ -252,6 +260,9 @@ std::string FormatReport(const RunReport& r) {
         t.transport_ms.p50, t.transport_ms.p99, static_cast<long long>(t.deadline_misses), lost);
   }
   add("  (* robot/command has exclusive ownership: the recorder sees only the owner's samples)\n");
+  for (const auto& [host, o] : r.clock_offsets)
+    add("  host %s: its clock %+.3f ms from the recorder's (median of %zu estimates); its stamps corrected by it\n", host.c_str(),
+        1e-6 * static_cast<double>(o.first), o.second);
   if (!r.host_probe.empty()) {
     std::int64_t total = 0;
     for (const auto& t : r.topics) total += t.deadline_misses;

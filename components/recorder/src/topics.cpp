@@ -215,8 +215,44 @@ TopicBinding<idl::HealthPubSubType> HealthTopic() {
       .Text("status", [](const S& s) { return ToString(s.status()); })
       .Real("cpu_percent", [](const S& s) { return s.cpu_percent(); })
       .Int("rss_kb", [](const S& s) { return static_cast<std::int64_t>(s.rss_kb()); })
-      .Int("clock_offset_ns", [](const S& s) { return s.clock_offset_ns(); })
+      .Text("host", [](const S& s) { return s.host(); })
       .Text("detail", [](const S& s) { return s.detail(); });
+  return b;
+}
+
+TopicBinding<idl::ClockRequestPubSubType> ClockRequestTopic() {
+  using S = idl::ClockRequest;
+  TopicBinding<idl::ClockRequestPubSubType> b{topics::kClockRequest.name, {}, {}};
+  b.fields.Text("requester_host", [](const S& s) { return s.requester_host(); }).Int("t1_ns", [](const S& s) { return s.t1_ns(); });
+  b.retime_fields = [](S& s, const auto& map) { s.t1_ns(map(s.t1_ns())); };
+  return b;
+}
+
+TopicBinding<idl::ClockReplyPubSubType> ClockReplyTopic() {
+  using S = idl::ClockReply;
+  TopicBinding<idl::ClockReplyPubSubType> b{topics::kClockReply.name, {}, {}};
+  b.fields.Text("requester", [](const S& s) { return s.requester(); })
+      .Text("responder_host", [](const S& s) { return s.responder_host(); })
+      .Int("t1_ns", [](const S& s) { return s.t1_ns(); })
+      .Int("t2_ns", [](const S& s) { return s.t2_ns(); })
+      .Int("t3_ns", [](const S& s) { return s.t3_ns(); });
+  b.retime_fields = [](S& s, const auto& map) {
+    s.t1_ns(map(s.t1_ns()));
+    s.t2_ns(map(s.t2_ns()));
+    s.t3_ns(map(s.t3_ns()));
+  };
+  return b;
+}
+
+TopicBinding<idl::ClockOffsetPubSubType> ClockOffsetTopic() {
+  using S = idl::ClockOffset;
+  TopicBinding<idl::ClockOffsetPubSubType> b{topics::kClockOffset.name, {}, {}};
+  b.fields.Text("node", [](const S& s) { return s.node(); })
+      .Text("node_host", [](const S& s) { return s.node_host(); })
+      .Text("peer_host", [](const S& s) { return s.peer_host(); })
+      .Int("offset_ns", [](const S& s) { return s.offset_ns(); })
+      .Int("delay_ns", [](const S& s) { return s.delay_ns(); })
+      .Int("exchanges", [](const S& s) { return static_cast<std::int64_t>(s.exchanges()); });
   return b;
 }
 

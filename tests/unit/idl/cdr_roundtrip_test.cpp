@@ -180,13 +180,38 @@ TEST(CdrRoundTrip, HealthAndPing) {
   h.status(NODE_DEGRADED);
   h.cpu_percent(12.5);
   h.rss_kb(40960);
-  h.clock_offset_ns(-1500);
+  h.host("robot-cart");
   h.detail("frame source stalled");
   ExpectRoundTrip<HealthPubSubType>(h);
   Ping p;
   FillHeader(p.header(), 14);
   p.payload({1, 2, 3, 4, 5});
   ExpectRoundTrip<PingPubSubType>(p);
+}
+
+TEST(CdrRoundTrip, ClockRequestReplyAndOffset) {
+  ClockRequest q;
+  FillHeader(q.header(), 15);
+  q.requester_host("robot-cart");
+  q.t1_ns(1'700'000'000'123'456'789LL);
+  ExpectRoundTrip<ClockRequestPubSubType>(q);
+  ClockReply r;
+  FillHeader(r.header(), 16);
+  r.requester("motion-predictor");
+  r.responder_host("imaging-cart");
+  r.t1_ns(1'700'000'000'123'456'789LL);
+  r.t2_ns(1'700'000'000'163'556'789LL);
+  r.t3_ns(1'700'000'000'163'606'789LL);
+  ExpectRoundTrip<ClockReplyPubSubType>(r);
+  ClockOffset o;
+  FillHeader(o.header(), 17);
+  o.node("recorder");
+  o.node_host("robot-cart");
+  o.peer_host("imaging-cart");
+  o.offset_ns(-40'012'345);
+  o.delay_ns(350'000);
+  o.exchanges(8);
+  ExpectRoundTrip<ClockOffsetPubSubType>(o);
 }
 
 }  // namespace

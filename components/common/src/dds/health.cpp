@@ -47,6 +47,7 @@ struct HealthPublisher::Impl {
   // robot's first state or the first POI at the start of the run, the stream stopped for a
   // third of a second (docs/results.md). The samples themselves are not used.
   Reader<idl::HealthPubSubType> peers;
+  ClockSync clocks;
   std::string name;
   std::int64_t period_ns;
   std::mutex mutex;
@@ -56,7 +57,7 @@ struct HealthPublisher::Impl {
   std::string detail;
   std::thread thread;
   Impl(Participant& p, const std::string& n, double rate_hz)
-      : writer(p, topics::kHealth, clock, {n, "", {}}), peers(p, topics::kHealth, {}), name(n), period_ns(static_cast<std::int64_t>(1e9 / rate_hz)) {}
+      : writer(p, topics::kHealth, clock, {n, "", {}}), peers(p, topics::kHealth, {}), clocks(p, n, clock), name(n), period_ns(static_cast<std::int64_t>(1e9 / rate_hz)) {}
 
   void Publish(double cpu_percent) {
     idl::Health h;
@@ -68,7 +69,7 @@ struct HealthPublisher::Impl {
     h.node(name);
     h.cpu_percent(cpu_percent);
     h.rss_kb(RssKb());
-    h.clock_offset_ns(0);
+    h.host(clocks.host());
     h.header().stamp_acquired_ns(clock.SystemNowNs());
     writer.Write(h);
   }
@@ -108,6 +109,8 @@ HealthPublisher::~HealthPublisher() {
   impl_->thread.join();
   impl_->Publish(cpu_percent_.load());
 }
+
+const ClockSync& HealthPublisher::clocks() const { return impl_->clocks; }
 
 void HealthPublisher::Set(NodeStatus status, const std::string& detail) {
   std::lock_guard<std::mutex> lock(impl_->mutex);

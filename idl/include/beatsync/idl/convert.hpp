@@ -40,12 +40,13 @@ inline beatsync::EcgWaveKind FromIdl(EcgWaveKind k) {
   return beatsync::EcgWaveKind::kQrs;
 }
 
-// An ecg/wave sample as the cores take it: its stamps in seconds of the run clock.
-inline EcgWaveEvent FromIdl(const EcgWave& w, const RunClock& run) {
+// An ecg/wave sample as the cores take it: its stamps in seconds of the run clock, on this
+// node's clock (the writer's clock is `source_offset_ns` ahead of it: dds::ClockSync).
+inline EcgWaveEvent FromIdl(const EcgWave& w, const RunClock& run, std::int64_t source_offset_ns) {
   EcgWaveEvent e;
   e.kind = FromIdl(w.kind());
-  e.wave_time_s = run.ToSeconds(w.wave_time_ns());
-  e.detected_s = run.ToSeconds(w.detected_ns());
+  e.wave_time_s = run.ToSeconds(w.wave_time_ns() - source_offset_ns);
+  e.detected_s = run.ToSeconds(w.detected_ns() - source_offset_ns);
   e.rr_s = w.rr_s();
   e.amplitude = w.amplitude();
   e.width_s = w.width_s();

@@ -44,6 +44,12 @@ inline constexpr Topic<idl::SimTruthPubSubType> kSimTruth{
     "sim/truth", "SimTruth", "simulator", "recorder (evaluation only)"};
 inline constexpr Topic<idl::HealthPubSubType> kHealth{
     "health", "Health", "every node", "every node, safety_monitor, recorder"};
+inline constexpr Topic<idl::ClockRequestPubSubType> kClockRequest{
+    "clock/request", "ClockRequest", "every node", "every node, recorder"};
+inline constexpr Topic<idl::ClockReplyPubSubType> kClockReply{
+    "clock/reply", "ClockReply", "every node", "every node, recorder"};
+inline constexpr Topic<idl::ClockOffsetPubSubType> kClockOffset{
+    "clock/offset", "ClockOffset", "every node", "recorder"};
 inline constexpr Topic<idl::PingPubSubType> kPing{
     "ping", "Ping", "beatsync-ping pub, pingpong", "beatsync-ping sub, echo"};
 inline constexpr Topic<idl::PingPubSubType> kPingEcho{
@@ -70,6 +76,9 @@ void ForEachTopic(F&& f) {
   f(kSafetyMode);
   f(kSimTruth);
   f(kHealth);
+  f(kClockRequest);
+  f(kClockReply);
+  f(kClockOffset);
   f(kPing);
   f(kPingEcho);
 }

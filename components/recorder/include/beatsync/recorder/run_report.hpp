@@ -70,6 +70,9 @@ struct RunReport {
   std::int64_t samples_lost = 0;
   std::vector<NodeCpu> cpu;
   std::vector<SafetyChange> safety;
+  // Per host other than the recorder's: the median of the recorder's estimates of its clock
+  // against the recorder's (ns; every other stamp above is corrected by them), and how many.
+  std::map<std::string, std::pair<std::int64_t, std::size_t>> clock_offsets;
   int retracting_states = 0;               // robot/state samples with retracting set in the window
   std::string host_probe;                  // how the recorder's stall probe ran ("": no probe)
   std::vector<HostStallSeen> host_stalls;  // the whole recording

@@ -149,6 +149,9 @@ TopicBinding<idl::RobotCommandPubSubType> RobotCommandTopic();
 TopicBinding<idl::SafetyModePubSubType> SafetyModeTopic();
 TopicBinding<idl::SimTruthPubSubType> SimTruthTopic();
 TopicBinding<idl::HealthPubSubType> HealthTopic();
+TopicBinding<idl::ClockRequestPubSubType> ClockRequestTopic();
+TopicBinding<idl::ClockReplyPubSubType> ClockReplyTopic();
+TopicBinding<idl::ClockOffsetPubSubType> ClockOffsetTopic();
 TopicBinding<idl::PingPubSubType> PingTopic();
 
 // Calls visit(binding) for every topic of the system, in docs/topics.md's order.
@@ -167,6 +170,9 @@ void ForEachTopic(Visitor&& visit) {
   visit(SafetyModeTopic());
   visit(SimTruthTopic());
   visit(HealthTopic());
+  visit(ClockRequestTopic());
+  visit(ClockReplyTopic());
+  visit(ClockOffsetTopic());
   visit(PingTopic());
 }
 

@@ -1,5 +1,7 @@
 // Every node's health sample on `health` (2 Hz, keyed by node): status, CPU and memory use,
-// and a detail line. Its own thread; the node sets status and detail when they change.
+// its host, and a detail line. Its own thread; the node sets status and detail when they
+// change. It also runs the node's clock sync (clock_sync.hpp): every node answers the other
+// hosts' clock requests, and converts another host's stamps through clocks().
 #pragma once
 
 #include <atomic>
@@ -9,6 +11,7 @@
 #include <thread>
 
 #include "beatsync/common/clock.hpp"
+#include "beatsync/common/dds/clock_sync.hpp"
 #include "beatsync/common/dds/participant.hpp"
 
 namespace beatsync::dds {
@@ -24,6 +27,8 @@ class HealthPublisher {
   void Set(NodeStatus status, const std::string& detail = "");
   // CPU use of this process since the last sample, % of one core.
   double last_cpu_percent() const { return cpu_percent_.load(); }
+  // The node's offsets to the other hosts' clocks.
+  const ClockSync& clocks() const;
 
  private:
   struct Impl;
