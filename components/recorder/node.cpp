@@ -86,7 +86,10 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
     const ScopedFifoPriority priority(cfg.bulk_priority);  // its threads start now and inherit it
     bulk_participant = dds::Participant::Create(options);
   }
-  dds::HealthPublisher health(*participant, node.name);
+  // The recorder measures every other host's clock: the run report corrects their stamps by it.
+  dds::ClockSyncOptions clock_sync;
+  clock_sync.measure_every_host = true;
+  dds::HealthPublisher health(*participant, node.name, 2.0, clock_sync);
   using recorder::Column;
   using recorder::ColumnType;
   const int events_table = store.AddTable("events", {{"steady_ns", ColumnType::kInteger}, {"system_ns", ColumnType::kInteger},

@@ -70,10 +70,10 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration></liveliness>
       </qos>
     </data_reader>
-    <!-- clock/request, clock/reply, clock/offset: the clock offsets between hosts (NTP's four
-         stamps, beatsync/common/dds/clock_sync.hpp). Best effort: a lost exchange is one fewer
-         in the estimator's window, never worth a repair that would come late and be dropped
-         as a slow round trip. -->
+    <!-- clock/request, clock/reply: the clock offsets between hosts (NTP's four
+         stamps, beatsync/common/dds/clock_sync.hpp). Best effort: a lost exchange is one fewer in
+         the estimator's window, never worth a repair that would come late and be dropped as a
+         slow round trip. The estimates go out in each node's health sample. -->
     <data_writer profile_name="clock/request">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <qos>
@@ -100,22 +100,6 @@
     </data_writer>
     <data_reader profile_name="clock/reply">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration></liveliness>
-      </qos>
-    </data_reader>
-    <data_writer profile_name="clock/offset">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration><announcement_period><sec>1</sec><nanosec>500000000</nanosec></announcement_period></liveliness>
-      </qos>
-    </data_writer>
-    <data_reader profile_name="clock/offset">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

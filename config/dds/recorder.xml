@@ -150,13 +150,5 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration></liveliness>
       </qos>
     </data_reader>
-    <data_reader profile_name="recorder/clock/offset">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration></liveliness>
-      </qos>
-    </data_reader>
   </profiles>
 </dds>

@@ -14,6 +14,7 @@
 
 #include "beatsync/bench/simulated_site.hpp"
 #include "beatsync/bench/track.hpp"
+#include "beatsync/common/fault_injection.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/process.hpp"
 #include "beatsync/launcher/launcher.hpp"
@@ -31,6 +32,7 @@ struct LiveOptions {
   // Deployment manifests, run as one (the two carts on one machine: each role under its command).
   std::vector<std::string> manifests = {std::string(BEATSYNC_SOURCE_DIR) + "/deploy/manifests/single-host.yaml"};
   std::vector<std::string> role_commands;  // ROLE=COMMAND (launcher.hpp, ParseRoleCommand)
+  std::vector<std::string> clock_offsets;  // ROLE=MS: the role's nodes' clocks MS ahead (tests; a fault plan)
   std::string output_dir;
   std::string json_path;
   bool plots = true;
@@ -90,6 +92,34 @@ int Run(const LiveOptions& o) {
   launch::LaunchOptions lo;
   for (const auto& rc : o.role_commands) lo.role_command.insert(launch::ParseRoleCommand(rc, "--role-command"));
   lo.duration_s = o.duration_s;
+  // A host whose clock disagrees, for tests: each beatsync node of the role gets a fault plan
+  // (beatsync/common/fault_injection.hpp) whose clock step comes before the run's start.
+  for (const auto& co : o.clock_offsets) {
+    const auto eq = co.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--clock-offset '" + co + "': expected ROLE=MS");
+    const std::string role = co.substr(0, eq), ms_text = co.substr(eq + 1);
+    char* end = nullptr;
+    const double ms = std::strtod(ms_text.c_str(), &end);
+    if (end == ms_text.c_str() || *end != '\0' || !std::isfinite(ms) || ms == 0 || std::fabs(ms) > 1e6)
+      throw InputError("--clock-offset " + co + ": '" + ms_text + "' is not a non-zero number of milliseconds");
+    FaultPlan plan;
+    FaultStep step;
+    step.at_s = -3600;
+    step.fault = FaultKind::kClockStep;
+    step.step_ms = ms;
+    plan.faults.push_back(step);
+    int nodes = 0;
+    std::filesystem::create_directories(dir + "/faults");
+    for (const auto& n : manifest.nodes) {
+      if (n.role != role || !n.pass_name) continue;
+      const std::string path = std::filesystem::absolute(dir + "/faults/" + n.name + ".yaml").string();
+      std::ofstream(path) << "# beatsync-live --clock-offset " << co << "\n" << config::ToYaml(plan);
+      lo.extra_args[n.name].push_back("--faults");
+      lo.extra_args[n.name].push_back(path);
+      ++nodes;
+    }
+    if (nodes == 0) throw InputError("--clock-offset " + co + ": no beatsync node of the manifests has role '" + role + "'");
+  }
   lo.vars = bench::SimulatedSiteVars(sc, o.config_dir, method_file, dir);
   lo.vars["SCENARIO"] = o.scenario;
   lo.vars["SIM_DURATION"] = std::to_string(static_cast<int>(sim_duration));
@@ -223,6 +253,8 @@ int main(int argc, char** argv) {
   app.add_option("--role-command", o.role_commands,
                  "ROLE=COMMAND: start the nodes of ROLE under COMMAND, e.g. "
                  "imaging-cart='deploy/netns/two-carts.sh exec imaging' (repeatable)");
+  app.add_option("--clock-offset", o.clock_offsets,
+                 "ROLE=MS (tests): the nodes of ROLE run with their system clock MS ms ahead, through a fault plan (repeatable)");
   app.add_option("--output-dir", o.output_dir, "Where the recording and plots go (default runs/SCENARIO-TIME)")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--json", o.json_path, "Also write the summary as JSON here")

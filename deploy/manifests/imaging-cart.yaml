@@ -10,6 +10,9 @@ base: single-host.yaml
 roles: [imaging-cart]
 environment:
   - BEATSYNC_DDS_PROFILE=${IMAGING_CART_DDS_PROFILE}
+  # The cart's name for the other cart's clock offsets (beatsync/common/dds/clock_sync.hpp).
+  - BEATSYNC_HOST=${IMAGING_CART_HOST}
 variables:
   - IMAGING_CART_DDS_PROFILE=imaging_cart
+  - IMAGING_CART_HOST=imaging-cart
   - MANIFEST=two-carts

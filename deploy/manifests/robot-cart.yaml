@@ -10,6 +10,9 @@ base: single-host.yaml
 roles: [robot-cart]
 environment:
   - BEATSYNC_DDS_PROFILE=${ROBOT_CART_DDS_PROFILE}
+  # The cart's name for the other cart's clock offsets (beatsync/common/dds/clock_sync.hpp).
+  - BEATSYNC_HOST=${ROBOT_CART_HOST}
 variables:
   - ROBOT_CART_DDS_PROFILE=robot_cart
+  - ROBOT_CART_HOST=robot-cart
   - MANIFEST=two-carts

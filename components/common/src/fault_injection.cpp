@@ -26,7 +26,11 @@ const char* ToString(FaultKind kind) {
 }
 
 void FaultStep::Describe(config::Schema<FaultStep>& s) {
-  s.Field("at_s", &FaultStep::at_s, "run time the fault begins, s", InRange(0.0, 86400.0));
+  s.Field("at_s", &FaultStep::at_s, "run time the fault begins, s (a clock_step may come before the start: a clock that disagrees from the first stamp)",
+          InRange(-3600.0, 86400.0));
+  s.Check("at_s", [](const FaultStep& f) -> std::string {
+    return f.at_s < 0 && f.fault != FaultKind::kClockStep ? std::string("must be >= 0 for ") + ToString(f.fault) : "";
+  });
   s.Enum("fault", &FaultStep::fault, "what is done",
          {{"silence", FaultKind::kSilence},
           {"clock_step", FaultKind::kClockStep},

@@ -1,6 +1,9 @@
 #include "beatsync/recorder/stamp_correction.hpp"
 
 #include <algorithm>
+#include <sstream>
+
+#include "beatsync/common/error.hpp"
 
 namespace beatsync::recorder {
 
@@ -10,16 +13,30 @@ StampCorrection::StampCorrection(const SqliteReader& db) {
     db.Query("SELECT key, value FROM run WHERE key IN ('recorder', 'host')", [&](const std::vector<Value>& v) {
       (AsText(v[0]) == "host" ? recorder_host_ : recorder) = AsText(v[1]);
     });
-  if (recorder_host_.empty() || !db.HasTable("clock_request")) return;
-  db.Query("SELECT source_id, requester_host FROM clock_request GROUP BY source_id, requester_host",
+  if (recorder_host_.empty() || !db.HasTable("health")) return;
+  bool has_offsets = false;  // a recording from before the clock sync has no such column
+  db.Query("SELECT name FROM pragma_table_info('health')",
+           [&](const std::vector<Value>& v) { has_offsets = has_offsets || AsText(v[0]) == "clock_offsets"; });
+  if (!has_offsets) return;
+  db.Query("SELECT node, host FROM health WHERE host != '' GROUP BY node, host",
            [&](const std::vector<Value>& v) { host_of_[AsText(v[0])] = AsText(v[1]); });
-  if (!db.HasTable("clock_offset")) return;
+  // The recorder's own estimates, from its health samples' clock_offsets
+  // ("HOST OFFSET_NS DELAY_NS EXCHANGES;...": recorder/topics.hpp).
   std::string quoted;
   for (char c : recorder) quoted += c == '\'' ? std::string("''") : std::string(1, c);
-  db.Query("SELECT peer_host, stamp_acquired_ns, offset_ns FROM clock_offset WHERE node = '" + quoted + "' ORDER BY stamp_acquired_ns",
+  db.Query("SELECT stamp_acquired_ns, clock_offsets FROM health WHERE node = '" + quoted + "' AND clock_offsets != '' "
+           "ORDER BY stamp_acquired_ns",
            [&](const std::vector<Value>& v) {
-             const std::string host = AsText(v[0]);
-             if (host != recorder_host_) offsets_[host].push_back({AsInt(v[1]), AsInt(v[2])});
+             std::istringstream entries(AsText(v[1]));
+             for (std::string entry; std::getline(entries, entry, ';');) {
+               std::istringstream fields(entry);
+               std::string host;
+               long long offset = 0;
+               if (!(fields >> host >> offset))
+                 throw InputError(db.path() + ": table health, node '" + recorder + "': clock_offsets entry '" + entry +
+                                  "' is not HOST OFFSET_NS DELAY_NS EXCHANGES");
+               if (host != recorder_host_) offsets_[host].push_back({AsInt(v[0]), offset});
+             }
            });
 }
 

@@ -208,6 +208,15 @@ TopicBinding<idl::SimTruthPubSubType> SimTruthTopic() {
   return b;
 }
 
+std::string FormatClockOffsets(const std::vector<idl::HostClockOffset>& offsets) {
+  std::string out;
+  for (const auto& o : offsets) {
+    if (!out.empty()) out += ';';
+    out += o.host() + ' ' + std::to_string(o.offset_ns()) + ' ' + std::to_string(o.delay_ns()) + ' ' + std::to_string(o.exchanges());
+  }
+  return out;
+}
+
 TopicBinding<idl::HealthPubSubType> HealthTopic() {
   using S = idl::Health;
   TopicBinding<idl::HealthPubSubType> b{topics::kHealth.name, {}, {}};
@@ -216,6 +225,7 @@ TopicBinding<idl::HealthPubSubType> HealthTopic() {
       .Real("cpu_percent", [](const S& s) { return s.cpu_percent(); })
       .Int("rss_kb", [](const S& s) { return static_cast<std::int64_t>(s.rss_kb()); })
       .Text("host", [](const S& s) { return s.host(); })
+      .Text("clock_offsets", [](const S& s) { return FormatClockOffsets(s.clock_offsets()); })
       .Text("detail", [](const S& s) { return s.detail(); });
   return b;
 }
@@ -223,7 +233,9 @@ TopicBinding<idl::HealthPubSubType> HealthTopic() {
 TopicBinding<idl::ClockRequestPubSubType> ClockRequestTopic() {
   using S = idl::ClockRequest;
   TopicBinding<idl::ClockRequestPubSubType> b{topics::kClockRequest.name, {}, {}};
-  b.fields.Text("requester_host", [](const S& s) { return s.requester_host(); }).Int("t1_ns", [](const S& s) { return s.t1_ns(); });
+  b.fields.Text("responder", [](const S& s) { return s.responder(); })
+      .Text("requester_host", [](const S& s) { return s.requester_host(); })
+      .Int("t1_ns", [](const S& s) { return s.t1_ns(); });
   b.retime_fields = [](S& s, const auto& map) { s.t1_ns(map(s.t1_ns())); };
   return b;
 }
@@ -241,18 +253,6 @@ TopicBinding<idl::ClockReplyPubSubType> ClockReplyTopic() {
     s.t2_ns(map(s.t2_ns()));
     s.t3_ns(map(s.t3_ns()));
   };
-  return b;
-}
-
-TopicBinding<idl::ClockOffsetPubSubType> ClockOffsetTopic() {
-  using S = idl::ClockOffset;
-  TopicBinding<idl::ClockOffsetPubSubType> b{topics::kClockOffset.name, {}, {}};
-  b.fields.Text("node", [](const S& s) { return s.node(); })
-      .Text("node_host", [](const S& s) { return s.node_host(); })
-      .Text("peer_host", [](const S& s) { return s.peer_host(); })
-      .Int("offset_ns", [](const S& s) { return s.offset_ns(); })
-      .Int("delay_ns", [](const S& s) { return s.delay_ns(); })
-      .Int("exchanges", [](const S& s) { return static_cast<std::int64_t>(s.exchanges()); });
   return b;
 }
 

@@ -37,6 +37,12 @@ TEST(FaultPlan, WhatIsActiveWhen) {
   EXPECT_EQ(p.Arrhythmia(), nullptr);
 }
 
+TEST(FaultPlan, AClockStepBeforeTheStartIsAClockThatDisagreesFromTheFirstStamp) {
+  const FaultPlan p = Plan("faults:\n  - {at_s: -60, fault: clock_step, step_ms: 40}\n");
+  EXPECT_EQ(p.ClockStepNs(-59.0), 40 * kNsPerMs) << "while the node starts, before t = 0";
+  EXPECT_EQ(p.ClockStepNs(100.0), 40 * kNsPerMs);
+}
+
 TEST(FaultPlan, BadStepsAreClearErrors) {
   auto error_of = [](const std::string& yaml) {
     try {
@@ -51,6 +57,8 @@ TEST(FaultPlan, BadStepsAreClearErrors) {
   EXPECT_NE(error_of("faults:\n  - {at_s: 1, fault: clock_step}\n").find("must not be 0"), std::string::npos);
   EXPECT_NE(error_of("faults:\n  - {at_s: 1, fault: arrhythmia}\n").find("required for an arrhythmia"), std::string::npos);
   EXPECT_NE(error_of("faults:\n  - {at_s: 1, fault: melt}\n").find("melt"), std::string::npos);
+  EXPECT_NE(error_of("faults:\n  - {at_s: -1, fault: silence, topic: us/poi, duration_s: 1}\n").find("at_s: must be >= 0 for silence"),
+            std::string::npos);
   EXPECT_NE(error_of("faults:\n  - {at_s: 1, fault: arrhythmia, record: a}\n  - {at_s: 2, fault: arrhythmia, record: b}\n")
                 .find("at most one arrhythmia"),
             std::string::npos);

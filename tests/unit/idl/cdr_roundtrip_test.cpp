@@ -181,6 +181,12 @@ TEST(CdrRoundTrip, HealthAndPing) {
   h.cpu_percent(12.5);
   h.rss_kb(40960);
   h.host("robot-cart");
+  HostClockOffset o;
+  o.host("imaging-cart");
+  o.offset_ns(-40'012'345);
+  o.delay_ns(350'000);
+  o.exchanges(8);
+  h.clock_offsets({o});
   h.detail("frame source stalled");
   ExpectRoundTrip<HealthPubSubType>(h);
   Ping p;
@@ -189,9 +195,10 @@ TEST(CdrRoundTrip, HealthAndPing) {
   ExpectRoundTrip<PingPubSubType>(p);
 }
 
-TEST(CdrRoundTrip, ClockRequestReplyAndOffset) {
+TEST(CdrRoundTrip, ClockRequestAndReply) {
   ClockRequest q;
   FillHeader(q.header(), 15);
+  q.responder("imaging");
   q.requester_host("robot-cart");
   q.t1_ns(1'700'000'000'123'456'789LL);
   ExpectRoundTrip<ClockRequestPubSubType>(q);
@@ -203,15 +210,6 @@ TEST(CdrRoundTrip, ClockRequestReplyAndOffset) {
   r.t2_ns(1'700'000'000'163'556'789LL);
   r.t3_ns(1'700'000'000'163'606'789LL);
   ExpectRoundTrip<ClockReplyPubSubType>(r);
-  ClockOffset o;
-  FillHeader(o.header(), 17);
-  o.node("recorder");
-  o.node_host("robot-cart");
-  o.peer_host("imaging-cart");
-  o.offset_ns(-40'012'345);
-  o.delay_ns(350'000);
-  o.exchanges(8);
-  ExpectRoundTrip<ClockOffsetPubSubType>(o);
 }
 
 }  // namespace

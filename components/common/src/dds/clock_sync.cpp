@@ -8,11 +8,13 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
 #include "beatsync/common/dds/reader.hpp"
 #include "beatsync/common/error.hpp"
+#include "beatsync/common/node.hpp"
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/common/pi_mutex.hpp"
 #include "beatsync/idl/DiagnosticsPubSubTypes.h"
@@ -35,10 +37,11 @@ struct ClockSync::Impl {
   ClockSyncOptions options;
   Writer<idl::ClockRequestPubSubType> request_writer;
   Writer<idl::ClockReplyPubSubType> reply_writer;
-  Writer<idl::ClockOffsetPubSubType> offset_writer;
   mutable PiMutex mutex;  // read from the listener threads and the nodes' own (real-time) threads
   std::map<std::string, std::string> host_of;                // node -> host
   std::map<std::string, ClockOffsetEstimator> estimators;    // other host -> its exchanges
+  mutable std::set<std::string> wanted;                      // other hosts whose stamps were read
+  std::map<std::string, std::size_t> next_responder;         // other host -> whose turn it is to answer
   mutable std::set<std::string> warned_hosts;
   mutable std::atomic<std::uint64_t> uncorrected{0};
   std::mutex stop_mutex;
@@ -55,21 +58,19 @@ struct ClockSync::Impl {
         host(std::move(h)),
         options(o),
         request_writer(p, topics::kClockRequest, c, {n, "", {}}),
-        reply_writer(p, topics::kClockReply, c, {n, "", {}}),
-        offset_writer(p, topics::kClockOffset, c, {n, "", {}}) {
+        reply_writer(p, topics::kClockReply, c, {n, "", {}}) {
     host_of[node] = host;
   }
 
   void OnRequest(const idl::ClockRequest& q) {
     const std::int64_t t2 = clock.SystemNowNs();
-    const std::string& requester = q.header().source_id();
+    if (q.responder() != node) return;
     {
       std::lock_guard<PiMutex> lock(mutex);
-      host_of[requester] = q.requester_host();
+      host_of[q.header().source_id()] = q.requester_host();
     }
-    if (requester == node || q.requester_host() == host) return;
     idl::ClockReply r;
-    r.requester(requester);
+    r.requester(q.header().source_id());
     r.responder_host(host);
     r.t1_ns(q.t1_ns());
     r.t2_ns(t2);
@@ -89,27 +90,22 @@ struct ClockSync::Impl {
   }
 
   void Tick() {
-    idl::ClockRequest q;
-    q.requester_host(host);
-    q.t1_ns(clock.SystemNowNs());
-    q.header().stamp_acquired_ns(q.t1_ns());
-    request_writer.Write(q);
-    std::map<std::string, ClockOffsetEstimate> now;
+    // Whom to ask: per other host wanted, its nodes in turn (a dead one costs one exchange).
+    std::vector<std::string> ask;
     {
       std::lock_guard<PiMutex> lock(mutex);
-      for (const auto& [h, e] : estimators)
-        if (auto est = e.Estimate()) now[h] = *est;
+      std::map<std::string, std::vector<std::string>> nodes_of;
+      for (const auto& [n, h] : host_of)
+        if (h != host && (options.measure_every_host || wanted.count(h))) nodes_of[h].push_back(n);
+      for (const auto& [h, nodes] : nodes_of) ask.push_back(nodes[next_responder[h]++ % nodes.size()]);
     }
-    for (const auto& [h, est] : now) {
-      idl::ClockOffset o;
-      o.node(node);
-      o.node_host(host);
-      o.peer_host(h);
-      o.offset_ns(est.offset_ns);
-      o.delay_ns(est.delay_ns);
-      o.exchanges(static_cast<std::uint32_t>(est.exchanges));
-      o.header().stamp_acquired_ns(clock.SystemNowNs());
-      offset_writer.Write(o);
+    for (const auto& responder : ask) {
+      idl::ClockRequest q;
+      q.responder(responder);
+      q.requester_host(host);
+      q.t1_ns(clock.SystemNowNs());
+      q.header().stamp_acquired_ns(q.t1_ns());
+      request_writer.Write(q);
     }
   }
 };
@@ -129,6 +125,8 @@ ClockSync::ClockSync(Participant& participant, const std::string& node_name, con
   rr.on_sample = [impl](const idl::ClockReply& r, const ReceiveInfo&) { impl->OnReply(r); };
   impl->reply_reader = std::make_unique<Reader<idl::ClockReplyPubSubType>>(participant, topics::kClockReply, rr);
   impl->thread = std::thread([impl] {
+    // Not real-time: a late request is a slow exchange, which the estimator leaves out.
+    UseNormalScheduling();
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / impl->options.request_rate_hz));
     std::unique_lock<std::mutex> lock(impl->stop_mutex);
     while (!impl->stop) {
@@ -153,6 +151,12 @@ ClockSync::~ClockSync() {
 
 const std::string& ClockSync::host() const { return impl_->host; }
 
+void ClockSync::NotePeer(const std::string& node, const std::string& host) {
+  if (node.empty() || host.empty()) return;
+  std::lock_guard<PiMutex> lock(impl_->mutex);
+  impl_->host_of[node] = host;
+}
+
 std::int64_t ClockSync::SourceOffsetNs(const std::string& source_id) const {
   std::lock_guard<PiMutex> lock(impl_->mutex);
   const auto h = impl_->host_of.find(source_id);
@@ -161,6 +165,7 @@ std::int64_t ClockSync::SourceOffsetNs(const std::string& source_id) const {
     return 0;
   }
   if (h->second == impl_->host) return 0;
+  impl_->wanted.insert(h->second);
   const auto e = impl_->estimators.find(h->second);
   const auto est = e == impl_->estimators.end() ? std::nullopt : e->second.Estimate();
   if (!est) {

@@ -40,14 +40,14 @@ idl::NodeStatusKind ToIdl(NodeStatus s) {
 struct HealthPublisher::Impl {
   RealClock clock;
   Writer<idl::HealthPubSubType> writer;
-  // Every node also reads health, so that each node's health samples open every other
+  // Every node also reads health: each node's host, for the clock sync; and so that each node's health samples open every other
   // participant's shared-memory port while the nodes start. Fast DDS 2.9 opens a port on the
   // first sample sent to it, and the opening can sleep 333 ms in its healthy check
   // (healthy_check_timeout_ms / 3, eProsima/Fast-DDS#6535): when that first sample was the
   // robot's first state or the first POI at the start of the run, the stream stopped for a
   // third of a second (docs/results.md). The samples themselves are not used.
+  ClockSync clocks;  // before peers: their samples tell it each node's host
   Reader<idl::HealthPubSubType> peers;
-  ClockSync clocks;
   std::string name;
   std::int64_t period_ns;
   std::mutex mutex;
@@ -56,8 +56,18 @@ struct HealthPublisher::Impl {
   NodeStatus status = NodeStatus::kStarting;
   std::string detail;
   std::thread thread;
-  Impl(Participant& p, const std::string& n, double rate_hz)
-      : writer(p, topics::kHealth, clock, {n, "", {}}), peers(p, topics::kHealth, {}), clocks(p, n, clock), name(n), period_ns(static_cast<std::int64_t>(1e9 / rate_hz)) {}
+  Impl(Participant& p, const std::string& n, double rate_hz, ClockSyncOptions clock_sync)
+      : writer(p, topics::kHealth, clock, {n, "", {}}),
+        clocks(p, n, clock, clock_sync),
+        peers(p, topics::kHealth, PeerOptions(this)),
+        name(n),
+        period_ns(static_cast<std::int64_t>(1e9 / rate_hz)) {}
+  // Each node's host, for the clock sync.
+  static ReaderOptions<idl::HealthPubSubType> PeerOptions(Impl* self) {
+    ReaderOptions<idl::HealthPubSubType> o;
+    o.on_sample = [self](const idl::Health& h, const ReceiveInfo&) { self->clocks.NotePeer(h.node(), h.host()); };
+    return o;
+  }
 
   void Publish(double cpu_percent) {
     idl::Health h;
@@ -70,13 +80,22 @@ struct HealthPublisher::Impl {
     h.cpu_percent(cpu_percent);
     h.rss_kb(RssKb());
     h.host(clocks.host());
+    for (const auto& [host, est] : clocks.Offsets()) {
+      idl::HostClockOffset o;
+      o.host(host);
+      o.offset_ns(est.offset_ns);
+      o.delay_ns(est.delay_ns);
+      o.exchanges(static_cast<std::uint32_t>(est.exchanges));
+      h.clock_offsets().push_back(o);
+    }
     h.header().stamp_acquired_ns(clock.SystemNowNs());
     writer.Write(h);
   }
 };
 
-HealthPublisher::HealthPublisher(Participant& participant, const std::string& node_name, double rate_hz)
-    : impl_(std::make_unique<Impl>(participant, node_name, rate_hz)) {
+HealthPublisher::HealthPublisher(Participant& participant, const std::string& node_name, double rate_hz,
+                                 ClockSyncOptions clock_sync)
+    : impl_(std::make_unique<Impl>(participant, node_name, rate_hz, clock_sync)) {
   impl_->thread = std::thread([this] {
     double cpu_last = CpuSeconds();
     std::int64_t wall_last = impl_->clock.SteadyNowNs();

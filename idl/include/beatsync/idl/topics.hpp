@@ -48,8 +48,6 @@ inline constexpr Topic<idl::ClockRequestPubSubType> kClockRequest{
     "clock/request", "ClockRequest", "every node", "every node, recorder"};
 inline constexpr Topic<idl::ClockReplyPubSubType> kClockReply{
     "clock/reply", "ClockReply", "every node", "every node, recorder"};
-inline constexpr Topic<idl::ClockOffsetPubSubType> kClockOffset{
-    "clock/offset", "ClockOffset", "every node", "recorder"};
 inline constexpr Topic<idl::PingPubSubType> kPing{
     "ping", "Ping", "beatsync-ping pub, pingpong", "beatsync-ping sub, echo"};
 inline constexpr Topic<idl::PingPubSubType> kPingEcho{
@@ -78,7 +76,6 @@ void ForEachTopic(F&& f) {
   f(kHealth);
   f(kClockRequest);
   f(kClockReply);
-  f(kClockOffset);
   f(kPing);
   f(kPingEcho);
 }

@@ -4,7 +4,8 @@
 //
 //   silence         the node's writer of `topic` drops every write for duration_s
 //   clock_step      the node's system clock (every stamp it writes, its run time) steps by
-//                   step_ms from at_s on; steps add up
+//                   step_ms from at_s on; steps add up. At an at_s before the start (< 0) the
+//                   node's clock disagrees from its first stamp: another host's clock
 //   freeze_frames   the frames acquired for duration_s repeat the last good frame's pixels
 //                   (fresh stamps: a frozen scanner image), by the node that writes us/frame
 //   corrupt_frames  the frames acquired for duration_s are corrupted (corruption: noise, the

@@ -1,7 +1,6 @@
 // A recording's stamps on the recorder's clock. A sample written on another host carries that
-// host's clock; the recorder's own clock-offset estimates (table clock_offset, node = the
-// recorder) say by how much it differs, and table clock_request says which host each writer
-// is on. A writer of the recorder's host, or of a recording without those tables (one host,
+// host's clock; the recorder's own clock-offset estimates (its health samples' clock_offsets)
+// say by how much it differs, and table health says which host each writer is on. A writer of the recorder's host, or of a recording without those tables (one host,
 // or a recording older than them), is taken as it is.
 #pragma once
 
@@ -20,7 +19,7 @@ class StampCorrection {
   explicit StampCorrection(const SqliteReader& db);
   // The recorder's host (table run, key host; empty in a recording without it).
   const std::string& recorder_host() const { return recorder_host_; }
-  // `source_id`'s host as its clock requests said (empty: unknown).
+  // `source_id`'s host as its health samples said (empty: unknown).
   std::string HostOf(const std::string& source_id) const;
   // The offset of `source_id`'s clock to the recorder's at recorder time `at_ns` (the newest
   // estimate by then, else the first), ns; 0 for the recorder's host and unknown writers.

@@ -33,6 +33,9 @@ const char* ToString(idl::CardiacStateKind k);
 const char* ToString(idl::EcgWaveKind k);
 const char* ToString(idl::NodeStatusKind k);
 
+// health's clock_offsets column: "HOST OFFSET_NS DELAY_NS EXCHANGES" per host, ';' between.
+std::string FormatClockOffsets(const std::vector<idl::HostClockOffset>& offsets);
+
 // robot/state -> robot_state.
 std::string TableName(const std::string& topic);
 
@@ -151,7 +154,6 @@ TopicBinding<idl::SimTruthPubSubType> SimTruthTopic();
 TopicBinding<idl::HealthPubSubType> HealthTopic();
 TopicBinding<idl::ClockRequestPubSubType> ClockRequestTopic();
 TopicBinding<idl::ClockReplyPubSubType> ClockReplyTopic();
-TopicBinding<idl::ClockOffsetPubSubType> ClockOffsetTopic();
 TopicBinding<idl::PingPubSubType> PingTopic();
 
 // Calls visit(binding) for every topic of the system, in docs/topics.md's order.
@@ -172,7 +174,6 @@ void ForEachTopic(Visitor&& visit) {
   visit(HealthTopic());
   visit(ClockRequestTopic());
   visit(ClockReplyTopic());
-  visit(ClockOffsetTopic());
   visit(PingTopic());
 }
 

@@ -2,12 +2,13 @@
 // stamp written on another host (the imaging cart's, read on the robot cart) is on that
 // host's clock, which may disagree with ours by more than the loop's latencies.
 //
-// Twice a second the node asks (clock/request, NTP's t1); every node of another host answers
-// at once (clock/reply: t1, its t2 on arrival, its t3 on leaving); the node stamps t4 on the
-// reply's arrival and keeps one ClockOffsetEstimator per host (beatsync/common/clock_offset.hpp).
-// It publishes each estimate on clock/offset. Nodes of the same host do not answer each
-// other: the offset between them is 0 by construction, and a one-host system exchanges nothing
-// but the requests. A node learns each other node's host from its requests.
+// A node learns each other node's host from its health samples (NotePeer). Once it has read a
+// stamp of another host's node, it asks twice a second (clock/request, NTP's t1) one node of
+// that host, in turn; that node answers at once (clock/reply: t1, its t2 on arrival, its t3 on
+// leaving); the asker stamps t4 on the reply's arrival and keeps one ClockOffsetEstimator per
+// host (beatsync/common/clock_offset.hpp); its health sample carries the estimates. Nodes
+// of one host never ask each other (the offset between them is 0 by construction), so a
+// one-host system exchanges nothing.
 #pragma once
 
 #include <cstdint>
@@ -23,8 +24,9 @@
 namespace beatsync::dds {
 
 struct ClockSyncOptions {
-  double request_rate_hz = 2.0;   // clock/request (and clock/offset) per second
-  ClockOffsetOptions estimator;   // the window and the exchanges it keeps
+  double request_rate_hz = 2.0;      // clock/request per other host per second
+  ClockOffsetOptions estimator;      // the window and the exchanges it keeps
+  bool measure_every_host = false;   // ask every other host, not only those whose stamps it read (the recorder)
 };
 
 // This process's host: $BEATSYNC_HOST (a cart's manifest sets it), else the machine's name.
@@ -39,9 +41,12 @@ class ClockSync {
   ClockSync& operator=(const ClockSync&) = delete;
 
   const std::string& host() const;
+  // A node of the system and its host (from its health samples).
+  void NotePeer(const std::string& node, const std::string& host);
   // The offset of `source_id`'s clock to this node's (theirs minus ours), ns. 0 for a node of
   // this host, and for one whose host is not known yet or has no estimate yet (counted in
-  // uncorrected_samples(); the first of a known other host's is logged).
+  // uncorrected_samples(); the first of a known other host's is logged). A node of another
+  // host asked about is measured from then on.
   std::int64_t SourceOffsetNs(const std::string& source_id) const;
   // `stamp_ns` of `source_id`'s on this node's clock.
   std::int64_t ToLocalNs(const std::string& source_id, std::int64_t stamp_ns) const {
@@ -52,7 +57,7 @@ class ClockSync {
   std::optional<ClockOffsetEstimate> OffsetToHost(const std::string& host) const;
   // Every other host's estimate, by host.
   std::map<std::string, ClockOffsetEstimate> Offsets() const;
-  // Samples of another host's node converted before there was an estimate for that host.
+  // Samples of other nodes converted while their host was unknown or had no estimate yet.
   std::uint64_t uncorrected_samples() const;
 
  private:

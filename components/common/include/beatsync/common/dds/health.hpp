@@ -20,7 +20,8 @@ enum class NodeStatus { kStarting, kOk, kDegraded, kFailed, kStopping };
 
 class HealthPublisher {
  public:
-  HealthPublisher(Participant& participant, const std::string& node_name, double rate_hz = 2.0);
+  HealthPublisher(Participant& participant, const std::string& node_name, double rate_hz = 2.0,
+                  ClockSyncOptions clock_sync = {});
   ~HealthPublisher();  // publishes STOPPING once, then stops
   HealthPublisher(const HealthPublisher&) = delete;
   HealthPublisher& operator=(const HealthPublisher&) = delete;
