@@ -147,27 +147,57 @@ TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
 // The same system as two carts (deploy/manifests/imaging-cart.yaml and robot-cart.yaml), each
 // in a network namespace of its own joined by the cart link (deploy/netns/two-carts.sh): the
 // imaging cart's streams reach the robot cart over UDP, and the run is as clean as on one host.
-TEST(LiveSystem, TwoCartsOverTheCartLinkTrackLikeTheBenchAndEndCleanly) {
+// Then again with the imaging cart's clock 40 ms ahead of the robot cart's (a test-only fault
+// plan, beatsync-live --clock-offset): the nodes measure the offset (dds::ClockSync) and put
+// the imaging cart's stamps on their own clock, and the robot tracks within 10 % of the first run.
+TEST(LiveSystem, TwoCartsOverTheCartLinkTrackLikeTheBenchAlsoWithTheirClocksApart) {
   testing::TwoCartLink link("bslive" + std::to_string(getpid() % 100000));
   if (!link.available()) GTEST_SKIP() << link.unavailable_reason();
-  testing::CleanSharedMemory();
-  const auto shm_before = ShmSegments();
   const std::string dir = testing::WriteTempFile("keep-carts", "");
-  const std::string out = dir.substr(0, dir.rfind('/')) + "/carts";
-  const std::string json_path = out + "/summary.json";
-  const long sent_before = link.TxPackets("imaging");
-  std::vector<std::string> args = {"--manifest", testing::SourceDir() + "/deploy/manifests/imaging-cart.yaml",
-                                   "--manifest", testing::SourceDir() + "/deploy/manifests/robot-cart.yaml",
-                                   "--scenario", "bowthorpe2016-us", "--duration", "10", "--output-dir", out,
-                                   "--json", json_path, "--no-plots"};
-  for (const auto& a : link.RoleCommandArgs()) args.push_back(a);
-  NodeProcess live("beatsync-live", args, {{"BEATSYNC_DOMAIN", "176"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}, link.Env()});
-  auto st = live.WaitExit(180s);
-  ASSERT_TRUE(st.has_value()) << live.AllOutput();
-  EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
-  ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput());
-  // The imaging cart's streams crossed the link: at least a packet per frame (34 Hz, 10 s).
-  EXPECT_GT(link.TxPackets("imaging") - sent_before, 340) << link.Run("stats").second;
+  auto run = [&](const std::string& name, double imaging_clock_ahead_ms) -> nlohmann::json {
+    testing::CleanSharedMemory();
+    const auto shm_before = ShmSegments();
+    const std::string out = dir.substr(0, dir.rfind('/')) + "/" + name;
+    const std::string json_path = out + "/summary.json";
+    const long sent_before = link.TxPackets("imaging");
+    std::vector<std::string> args = {"--manifest", testing::SourceDir() + "/deploy/manifests/imaging-cart.yaml",
+                                     "--manifest", testing::SourceDir() + "/deploy/manifests/robot-cart.yaml",
+                                     "--scenario", "bowthorpe2016-us", "--duration", "10", "--output-dir", out,
+                                     "--json", json_path, "--no-plots"};
+    if (imaging_clock_ahead_ms != 0) {
+      args.push_back("--clock-offset");
+      args.push_back("imaging-cart=" + std::to_string(imaging_clock_ahead_ms));
+    }
+    for (const auto& a : link.RoleCommandArgs()) args.push_back(a);
+    NodeProcess live("beatsync-live", args, {{"BEATSYNC_DOMAIN", "176"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}, link.Env()});
+    auto st = live.WaitExit(180s);
+    EXPECT_TRUE(st.has_value()) << live.AllOutput();
+    if (!st) return {};
+    EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
+    ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput());
+    // The imaging cart's streams crossed the link: at least a packet per frame (34 Hz, 10 s).
+    EXPECT_GT(link.TxPackets("imaging") - sent_before, 340) << link.Run("stats").second;
+    std::ifstream in(json_path);
+    return in.good() ? nlohmann::json::parse(in) : nlohmann::json{};
+  };
+  const nlohmann::json same = run("carts", 0);
+  const nlohmann::json apart = run("carts-clock-apart", 40);
+  ASSERT_FALSE(same.empty());
+  ASSERT_FALSE(apart.empty());
+  // The recorder's estimate of the imaging cart's clock (the run report corrects by it).
+  ASSERT_TRUE(same["clock_offsets_ms"].contains("imaging-cart")) << same["clock_offsets_ms"].dump();
+  ASSERT_TRUE(apart["clock_offsets_ms"].contains("imaging-cart")) << apart["clock_offsets_ms"].dump();
+  EXPECT_NEAR(same["clock_offsets_ms"]["imaging-cart"].get<double>(), 0.0, 1.0);
+  EXPECT_NEAR(apart["clock_offsets_ms"]["imaging-cart"].get<double>(), 40.0, 1.0);
+  // Within 10 % of the run without the offset: over the whole window when neither run was
+  // retracted by a host stall (such a run is judged against the bench above, and reported).
+  const bool stalled = same["safety_retractions"].get<long>() > 0 || apart["safety_retractions"].get<long>() > 0;
+  const double mae_same = same["tracking"]["mae_mm"].get<double>(), mae_apart = apart["tracking"]["mae_mm"].get<double>();
+  if (!stalled)
+    EXPECT_LT(mae_apart, 1.1 * mae_same) << "clocks 40 ms apart " << mae_apart << " mm vs together " << mae_same << " mm";
+  else
+    std::cerr << "a host stall retracted the robot in a run; MAE clocks apart " << mae_apart << " mm, together " << mae_same
+              << " mm, not compared\n";
 }
 
 // A system-identification experiment over DDS (deploy/manifests/sysid.yaml): the real-time

@@ -14,7 +14,6 @@
 
 #include "beatsync/common/dds/reader.hpp"
 #include "beatsync/common/error.hpp"
-#include "beatsync/common/node.hpp"
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/common/pi_mutex.hpp"
 #include "beatsync/idl/DiagnosticsPubSubTypes.h"
@@ -125,8 +124,9 @@ ClockSync::ClockSync(Participant& participant, const std::string& node_name, con
   rr.on_sample = [impl](const idl::ClockReply& r, const ReceiveInfo&) { impl->OnReply(r); };
   impl->reply_reader = std::make_unique<Reader<idl::ClockReplyPubSubType>>(participant, topics::kClockReply, rr);
   impl->thread = std::thread([impl] {
-    // Not real-time: a late request is a slow exchange, which the estimator leaves out.
-    UseNormalScheduling();
+    // At the node's (inherited) priority, not normal scheduling: a write takes the readers'
+    // shared-memory port locks, and a normal thread preempted while holding one would hold
+    // up every real-time writer to that port (docs/results.md: two carts, clock offsets).
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / impl->options.request_rate_hz));
     std::unique_lock<std::mutex> lock(impl->stop_mutex);
     while (!impl->stop) {
