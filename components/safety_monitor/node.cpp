@@ -53,7 +53,7 @@ struct SafetyMonitorConfig {
     }
   };
   std::vector<TopicRideThrough> ride_through_topics = {
-      {topics::kMotionPredicted.name, 0.15}, {topics::kSurgeonCommand.name, 0.15}, {topics::kUsPoi.name, 0.15}};
+      {topics::kMotionPredicted.name, 0.15}, {topics::kSurgeonCommand.name, 0.15}, {topics::kUsPoi.name, 0.10}};
   int resume_beats = 2;  // after a retraction, QRS seen with every input healthy before following again
   double publish_rate_hz = 10.0;  // safety/mode and heart/state, besides every change
   safety::CardiacStateConfig cardiac;  // the cardiac state machine on the ECG waves

@@ -11,7 +11,7 @@ ride_through_topics:  # per topic, the gap ridden through instead of ride_throug
   - topic: surgeon/command  # a watched topic
     gap_s: 0.15  # its gaps up to this long are ridden through, s
   - topic: us/poi  # a watched topic
-    gap_s: 0.15  # its gaps up to this long are ridden through, s
+    gap_s: 0.1  # its gaps up to this long are ridden through, s
 resume_beats: 2  # after a retraction, QRS seen with every input healthy again before following (0: none)
 publish_rate_hz: 10.0  # periodic publication rate, Hz
 cardiac:  # the cardiac state machine (paper 002 Fig. 8) on the ECG waves

@@ -11,6 +11,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <unistd.h>
 
 #include "beatsync/bench/simulated_site.hpp"
 #include "beatsync/common/clock.hpp"
@@ -21,6 +25,7 @@
 #include "beatsync/common/process.hpp"
 #include "beatsync/drill/judge.hpp"
 #include "beatsync/drill/script.hpp"
+#include "beatsync/launcher/cart_link.hpp"
 #include "beatsync/launcher/launcher.hpp"
 #include "beatsync/simulator/scenario.hpp"
 #include "beatsync/system/system.hpp"
@@ -52,12 +57,16 @@ int Run(const DrillOptions& o) {
   if (script.duration_s <= sys.loop.tracking_start_s + 1.0)
     throw InputError(o.script + ": duration_s " + config::FormatDouble(script.duration_s) + " must exceed the warm-up of system '" +
                      sys.name + "' (" + config::FormatDouble(sys.loop.tracking_start_s) + " s) by more than 1 s");
-  const launch::Manifest manifest = launch::LoadManifest(ManifestPath(script.manifest));
+  std::vector<std::string> manifest_paths;
+  for (const auto& m : script.manifests) manifest_paths.push_back(ManifestPath(m));
+  if (manifest_paths.empty()) manifest_paths.push_back(ManifestPath(script.manifest));
+  const launch::Manifest manifest = launch::LoadManifests(manifest_paths);
   std::map<std::string, std::string> standby;
   for (const auto& n : manifest.nodes)
     if (!n.standby.empty()) standby[n.name] = n.standby;
   for (std::size_t i = 0; i < script.steps.size(); ++i) {
     const auto& s = script.steps[i];
+    if (s.IsLinkFault()) continue;
     bool found = false;
     for (const auto& n : manifest.nodes) found = found || n.name == s.node;
     if (!found) throw InputError(o.script + ": steps[" + std::to_string(i) + "].node: '" + s.node + "' is not a node of manifest '" + manifest.name + "'");
@@ -80,6 +89,7 @@ int Run(const DrillOptions& o) {
   std::map<std::string, FaultPlan> plans;
   for (std::size_t i = 0; i < script.steps.size(); ++i) {
     const auto& s = script.steps[i];
+    if (s.IsLinkFault()) continue;  // the drill's own, below
     if (!s.IsFault()) {
       lo.actions.push_back({s.at_s, s.node, launch::ParseNodeActionKind(s.action, o.script)});
       continue;
@@ -130,24 +140,96 @@ int Run(const DrillOptions& o) {
     lo.extra_args[node].push_back("--faults");
     lo.extra_args[node].push_back(path);
   }
+  // The two carts: their namespaces for this run, each cart's nodes in its own.
+  std::unique_ptr<launch::CartLink> link;
+  if (script.two_carts_netns) {
+    link = std::make_unique<launch::CartLink>("bsdrill" + std::to_string(getpid() % 100000));
+    if (!link->available()) throw InputError(o.script + ": two_carts_netns: the cart link cannot be made here: " + link->unavailable_reason());
+    lo.role_command = link->RoleCommands();
+    setenv(link->Env().first.c_str(), link->Env().second.c_str(), 1);  // the role commands find their namespaces by it
+  }
+  // The link faults, done by this process on the run's clock: the epoch is fixed here.
+  std::vector<drill::DoneStep> link_done;
+  std::thread link_thread;
+  std::mutex link_mutex;
+  std::condition_variable link_cv;
+  bool link_stop = false;
+  lo.epoch_ns = RealClock().SystemNowNs() + SecondsToNs(manifest.epoch_delay_s);
+  if (link) {
+    struct LinkCommand {
+      double at_s;
+      std::vector<std::string> args;
+      const drill::DrillStep* step;  // the fault it begins (null: the end of one)
+    };
+    std::vector<LinkCommand> commands;
+    for (const auto& s : script.steps) {
+      if (!s.IsLinkFault()) continue;
+      if (s.action == "link_loss") {
+        commands.push_back({s.at_s, {"loss", std::to_string(s.percent)}, &s});
+        commands.push_back({s.at_s + s.duration_s, {"loss", "0"}, nullptr});
+      } else {
+        commands.push_back({s.at_s, {"partition", "on"}, &s});
+        commands.push_back({s.at_s + s.duration_s, {"partition", "off"}, nullptr});
+      }
+    }
+    std::stable_sort(commands.begin(), commands.end(), [](const LinkCommand& a, const LinkCommand& b) { return a.at_s < b.at_s; });
+    link_thread = std::thread([&, commands] {
+      const RealClock clock;
+      for (const auto& c : commands) {
+        const std::int64_t due = lo.epoch_ns + SecondsToNs(c.at_s);
+        std::unique_lock<std::mutex> lock(link_mutex);
+        while (!link_stop && clock.SystemNowNs() < due)
+          link_cv.wait_for(lock, std::chrono::nanoseconds(std::min<std::int64_t>(due - clock.SystemNowNs(), 50'000'000)));
+        if (link_stop) return;
+        lock.unlock();
+        // When it was asked for: the rule is in force some 0.1-0.4 s later (two-carts.sh runs
+        // nft in a namespace); the judge takes the cut from the streams themselves.
+        const double t = NsToSeconds(clock.SystemNowNs() - lo.epoch_ns);
+        const auto [rc, out] = link->Run(c.args);
+        std::fprintf(stderr, "drill: t = %.3f s: two-carts.sh %s %s%s\n", t, c.args[0].c_str(), c.args[1].c_str(),
+                     rc == 0 ? "" : (" failed: " + out).c_str());
+        lock.lock();
+        if (c.step != nullptr)
+          link_done.push_back({t, c.step->action, "", rc == 0 ? "" : "two-carts.sh failed: " + out, "", c.step->duration_s, 0.0,
+                               c.step->percent});
+        else if (rc != 0 && !link_done.empty())
+          link_done.back().error = "the link could not be restored: " + out;
+      }
+    });
+  }
   std::fprintf(stderr, "drill: %s: %s for %.0f s on %s, %zu steps; recording %s\n", script.name.c_str(), sc.name.c_str(),
                script.duration_s, manifest.name.c_str(), script.steps.size(), recording.c_str());
   const launch::LaunchResult launched = launch::RunManifest(manifest, lo);
+  if (link_thread.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(link_mutex);
+      link_stop = true;
+    }
+    link_cv.notify_all();
+    link_thread.join();
+  }
 
   // The steps as done, in time order: the launcher's as it did them; the faults at their
   // planned run time (the node's own clock did them).
   std::vector<drill::DoneStep> done;
   for (const auto& a : launched.actions)
     done.push_back({a.system_ns > 0 ? NsToSeconds(a.system_ns - launched.epoch_ns) : a.action.at_s, launch::NodeActionName(a.action.kind),
-                    a.action.node, a.error, "", 0.0, 0.0});
+                    a.action.node, a.error, "", 0.0, 0.0, 0});
   std::size_t signals = 0;
+  for (const auto& s : link_done) done.push_back(s);
   for (const auto& s : script.steps) {
-    if (!s.IsFault()) {
-      if (++signals > launched.actions.size())
-        done.push_back({s.at_s, s.action, s.node, "not reached: the run ended first", "", 0.0, 0.0});
+    if (s.IsLinkFault()) {
+      bool was_done = false;
+      for (const auto& d : link_done) was_done = was_done || (d.action == s.action && std::fabs(d.t_s - s.at_s) < 1.0);
+      if (!was_done) done.push_back({s.at_s, s.action, "", "not reached: the run ended first", "", s.duration_s, 0.0, s.percent});
       continue;
     }
-    done.push_back({s.at_s, s.action, s.node, "", s.topic, s.duration_s, s.step_ms});
+    if (!s.IsFault()) {
+      if (++signals > launched.actions.size())
+        done.push_back({s.at_s, s.action, s.node, "not reached: the run ended first", "", 0.0, 0.0, 0});
+      continue;
+    }
+    done.push_back({s.at_s, s.action, s.node, "", s.topic, s.duration_s, s.step_ms, 0});
   }
   std::stable_sort(done.begin(), done.end(), [](const drill::DoneStep& a, const drill::DoneStep& b) { return a.t_s < b.t_s; });
   drill::SystemFacts facts;
@@ -155,6 +237,16 @@ int Run(const DrillOptions& o) {
   facts.tracking_start_s = sys.loop.tracking_start_s;
   facts.standby = standby;
   drill::ReadMonitorLines(o.config_dir + "/components/safety_monitor.yaml", &facts);
+  bool judged_loss = false;
+  for (const auto& s : script.steps) judged_loss = judged_loss || (s.action == "link_loss" && s.percent <= script.criteria.loss_judged_percent);
+  if (judged_loss) {
+    std::vector<std::string> sets = script.scenario_sets;
+    sets.push_back("duration_s=" + lo.vars["SIM_DURATION"]);
+    const sim::Scenario bsc = sim::LoadScenario(script.scenario, o.config_dir, sets, sc.seed);
+    const bench::TrackTrace trace = bench::RunTrackLikeTheLiveRun(bsc, o.config_dir, sys.method);
+    facts.bench_t_s = trace.t_s;
+    facts.bench_error_mm = trace.error_mm;
+  }
   drill::ReadPredictorCoast(o.config_dir + "/components/motion_predictor.yaml", &facts);
   const std::string profiles = o.config_dir + "/dds";
   for (const auto& t : facts.watched)
@@ -171,12 +263,13 @@ int Run(const DrillOptions& o) {
   j["scenario"] = sc.name;
   j["seed"] = sc.seed;
   j["manifest"] = manifest.name;
+  j["two_carts_netns"] = script.two_carts_netns;
   j["duration_s"] = script.duration_s;
   j["recording"] = recording;
   j["steps"] = nlohmann::json::array();
   for (const auto& s : done)
     j["steps"].push_back({{"t_s", s.t_s}, {"action", s.action}, {"node", s.node}, {"error", s.error}, {"topic", s.topic},
-                          {"duration_s", s.duration_s}, {"step_ms", s.step_ms}});
+                          {"duration_s", s.duration_s}, {"step_ms", s.step_ms}, {"percent", s.percent}});
   j["criteria"] = nlohmann::json::array();
   for (const auto& c : v.criteria)
     j["criteria"].push_back({{"step", c.step}, {"criterion", c.name}, {"pass", c.pass}, {"value", Number(c.value)},

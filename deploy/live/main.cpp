@@ -56,14 +56,10 @@ struct BenchSameSeed {
 // The bench's closed loop for the same scenario, seed, method and window.
 BenchSameSeed RunBench(const sim::Scenario& sc, const std::string& config_dir, const std::string& method_file, double t0,
                        double t1, const std::string& csv_path) {
-  const bench::World world = bench::LoadWorld(sc, config_dir);
-  const auto plant = robot::LoadPlant(world.system.loop.plant, config_dir);
-  const auto method = bench::OwnTrackMethod(world, system::LoadMethod(method_file, config_dir));
-  bench::TrackTrace trace;
-  bench::RunTrack(world, plant, method, &trace);
+  const bench::TrackTrace trace = bench::RunTrackLikeTheLiveRun(sc, config_dir, method_file);
   std::vector<double> e;
   std::ofstream csv(csv_path);
-  csv << "# bench " << method.label << " | " << sc.name << " seed " << sc.seed << "\n";
+  csv << "# bench " << system::LoadMethod(method_file, config_dir).label << " | " << sc.name << " seed " << sc.seed << "\n";
   csv << "t_s,error_mm\n";
   for (std::size_t i = 0; i < trace.t_s.size(); ++i) {
     if (trace.t_s[i] < t0 || trace.t_s[i] > t1) continue;
@@ -203,6 +199,7 @@ int Run(const LiveOptions& o) {
   }
   j["samples_lost"] = report.samples_lost;
   j["retracting_states"] = report.retracting_states;
+  j["states_without_truth"] = report.states_without_truth;
   j["tool_past_tissue"] = {{"max_mm", report.max_past_tissue_mm}, {"t_s", report.max_past_tissue_t_s}};
   j["deadline_misses_unexplained"] = report.deadline_misses_unexplained();
   j["safety_retractions"] = report.safety_retractions;

@@ -157,8 +157,26 @@ TEST(Drill, ASilencedTopicIsRiddenThroughWhenShortAndRetractedWhenLong) {
   EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
   ExpectJudged(r.report, "silence us/poi of imaging at 10.", {"ridden_through", "tissue"});
   ExpectJudged(r.report, "silence us/poi of imaging at 14.", {"detection", "mode_published", "recovery", "tissue"});
-  // us/poi's line (150 ms) plus its 100 ms deadline.
-  EXPECT_DOUBLE_EQ(Criterion(r.report, "silence us/poi of imaging at 14.", "detection")["limit"].get<double>(), 250.0);
+  // us/poi's line (its 100 ms deadline) plus that deadline.
+  EXPECT_DOUBLE_EQ(Criterion(r.report, "silence us/poi of imaging at 14.", "detection")["limit"].get<double>(), 200.0);
+}
+
+// The two carts, each in its network namespace (the drill makes and removes them): 1 % loss
+// on the cart link (tracking within 10 % of the bench's on the same heart), a 2 s partition
+// (RETRACT within us/poi's deadline plus 20 ms of its last sample, TRACKING within 5 s of the
+// link's return, nothing restarted), 5 % loss (no unsafe state).
+TEST(Drill, TheCartLinkLossyAndCutIsJudgedAsTheTwoCartsTargetsSay) {
+  const DrillRun r = RunDrill("two-carts-link.yaml", "165");
+  if (r.exit_code == 2 && r.output.find("the cart link cannot be made here") != std::string::npos)
+    GTEST_SKIP() << r.output.substr(r.output.find("the cart link cannot be made here"));
+  ASSERT_FALSE(r.report.is_null()) << r.output;
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  ExpectJudged(r.report, "link_loss 1 % at 6.", {"no_estop", "tracking", "recovery", "tissue"});
+  ExpectJudged(r.report, "link_partition at 20.", {"detection", "mode_published", "recovery", "tissue"});
+  ExpectJudged(r.report, "link_loss 5 % at 28.", {"no_estop", "recovery", "tissue"});
+  EXPECT_DOUBLE_EQ(Criterion(r.report, "link_partition at 20.", "detection")["limit"].get<double>(), 120.0);
+  EXPECT_NE(Criterion(r.report, "link_partition at 20.", "detection")["detail"].get<std::string>().find("us/poi"), std::string::npos);
+  EXPECT_EQ(r.report["nodes_died"].size(), 0u);
 }
 
 TEST(Drill, AScriptNamingANodeTheManifestDoesNotHaveIsRefused) {
@@ -189,6 +207,10 @@ steps:
       {"  - {at_s: 10, action: freeze_frames, node: controller-primary, duration_s: 1}\n", "not 'controller-primary'"},
       {"  - {at_s: 10, action: clock_step, node: robot}\n", "step_ms: must not be 0"},
       {"  - {at_s: 10, action: arrhythmia, node: simulator, record: no/such/record}\n", "no/such/record"},
+      {"  - {at_s: 10, action: link_partition, duration_s: 2}\n", "needs the cart link: two_carts_netns: true"},
+      {"  - {at_s: 10, action: link_loss, node: robot, percent: 5, duration_s: 2}\n", "a link fault has no node (got 'robot')"},
+      {"  - {at_s: 10, action: link_loss, duration_s: 2}\n", "percent: must be 1-100 for a link_loss"},
+      {"  - {at_s: 10, action: kill}\n", "node: is required for kill"},
   };
   for (const auto& [step, message] : bad_faults) {
     const std::string file = testing::WriteTempFile("bad-fault.yaml", std::string("name: bad\nduration_s: 20\nsteps:\n") + step);

@@ -40,4 +40,13 @@ std::map<std::string, std::string> SimulatedSiteVars(const sim::Scenario& sc, co
           {"SCANNER_CALIBRATION", calibration}};
 }
 
+TrackTrace RunTrackLikeTheLiveRun(const sim::Scenario& scenario, const std::string& config_dir, const std::string& method_file) {
+  const World world = LoadWorld(scenario, config_dir);
+  const auto plant = robot::LoadPlant(world.system.loop.plant, config_dir);
+  const auto method = OwnTrackMethod(world, system::LoadMethod(method_file, config_dir));
+  TrackTrace trace;
+  RunTrack(world, plant, method, &trace);
+  return trace;
+}
+
 }  // namespace beatsync::bench

@@ -93,6 +93,10 @@ std::string StepName(const DoneStep& s) {
     std::snprintf(buf, sizeof buf, "silence %s of %s at %.2f s for %.3f s", s.topic.c_str(), s.node.c_str(), s.t_s, s.duration_s);
   else if (s.action == "clock_step")
     std::snprintf(buf, sizeof buf, "clock_step %+.1f ms of %s at %.2f s", s.step_ms, s.node.c_str(), s.t_s);
+  else if (s.action == "link_loss")
+    std::snprintf(buf, sizeof buf, "link_loss %d %% at %.2f s for %.2f s", s.percent, s.t_s, s.duration_s);
+  else if (s.action == "link_partition")
+    std::snprintf(buf, sizeof buf, "link_partition at %.2f s for %.2f s", s.t_s, s.duration_s);
   else if (s.duration_s > 0)
     std::snprintf(buf, sizeof buf, "%s by %s at %.2f s for %.2f s", s.action.c_str(), s.node.c_str(), s.t_s, s.duration_s);
   else
@@ -291,6 +295,84 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     std::string owner;
     for (const auto& s : states)
       if (s.t_s < ta) owner = s.source;
+    if (st.action == "link_partition" || st.action == "link_loss") {
+      const double end = ta + st.duration_s;
+      const double tf = std::min(end + cr.judge_window_s, next);
+      if (st.action == "link_partition") {
+        // The watched streams the partition cut (none of their samples arrived inside it), the
+        // last sample of any of them before it, and the shortest DDS deadline among them.
+        double last = -1e300, deadline = 1e300;
+        std::string cut_list;
+        for (const auto& topic : facts.watched) {
+          bool any = false, inside = false;
+          double topic_last = -1e300;
+          for (const auto& [key, times] : published) {
+            if (key.first != topic) continue;
+            for (double t : times) {
+              any = true;
+              // The rule is in force within 0.5 s of the request (two-carts.sh runs nft).
+              if (t > ta + 0.5 && t < end - 0.05) inside = true;
+              if (t <= ta + 0.5) topic_last = std::max(topic_last, t);
+            }
+          }
+          if (!any || inside) continue;
+          cut_list += (cut_list.empty() ? "" : ", ") + topic;
+          last = std::max(last, topic_last);
+          deadline = std::min(deadline, deadline_of(topic));
+        }
+        if (cut_list.empty()) {
+          add({name, "detection", false, std::nan(""), std::nan(""), "ms", "no watched stream was cut by the partition"});
+        } else if (const ModeRow* m = first_leave(std::min(ta, last), tf, {})) {
+          const double ms = 1e3 * (m->decided_s - last);
+          const double limit = 1e3 * (deadline + cr.link_detection_extra_s);
+          char d[400];
+          std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after the last sample of the streams it cut (%s): \"%s\"",
+                        m->mode.c_str(), m->decided_s, ms, cut_list.c_str(), m->reason.c_str());
+          add({name, "detection", ms <= limit, ms, limit, "ms", d, in_stall(m->decided_s)});
+          judge_published(name, *m);
+        } else {
+          add({name, "detection", false, std::nan(""), std::nan(""), "ms",
+               "the monitor stayed TRACKING through the partition of " + cut_list});
+        }
+        judge_recovery(name + " (after the link's return)", end, cr.link_recovery_s, next);
+      } else {
+        int estops = 0;
+        for (const auto& m : modes) estops += m.decided_s >= ta && m.decided_s < tf && m.mode == "ESTOP";
+        add({name, "no_estop", estops == 0, static_cast<double>(estops), 0, "ESTOP decisions", "the monitor's decisions from the loss's start to t = " + Sec(tf) + " s"});
+        if (st.percent <= cr.loss_judged_percent) {
+          // The clean link: the bench's loop on the same heart over the same window (the live
+          // system on a clean link tracks as the bench does, docs/results.md).
+          std::vector<double> clean;
+          for (std::size_t k = 0; k < facts.bench_t_s.size(); ++k)
+            if (facts.bench_t_s[k] >= ta && facts.bench_t_s[k] < end) clean.push_back(std::fabs(facts.bench_error_mm[k]));
+          const std::vector<double> lossy = errors_between(ta, end, false);
+          if (clean.size() < 100 || lossy.size() < 100) {
+            add({name, "tracking", false, std::nan(""), cr.loss_error_factor, "x",
+                 "fewer than 100 tracking samples during the loss (live " + std::to_string(lossy.size()) + ", bench " +
+                     std::to_string(clean.size()) + ")"});
+          } else {
+            auto mae = [](const std::vector<double>& v) {
+              double s = 0;
+              for (double x : v) s += x;
+              return s / static_cast<double>(v.size());
+            };
+            const double ratio = mae(lossy) / mae(clean);
+            char d[300];
+            std::snprintf(d, sizeof d, "tracking MAE %.3f mm during the loss; the bench's (same scenario, seed, method) over it %.3f mm",
+                          mae(lossy), mae(clean));
+            add({name, "tracking", ratio <= cr.loss_error_factor, ratio, cr.loss_error_factor, "x", d});
+          }
+        }
+        judge_recovery(name + " (after the loss)", end, cr.link_recovery_s, next);
+      }
+      const std::vector<double> past = errors_between(ta, tf, true);
+      if (!past.empty()) {
+        const double worst = *std::max_element(past.begin(), past.end());
+        add({name, "tissue", worst <= cr.tissue_margin_mm, worst, cr.tissue_margin_mm, "mm",
+             "furthest the tool came past the true POI (tool - POI) from the fault to t = " + Sec(tf) + " s"});
+      }
+      continue;
+    }
     if (st.action == "silence" || st.action == "clock_step" || st.action == "freeze_frames" || st.action == "corrupt_frames" ||
         st.action == "arrhythmia") {
       const double end = st.duration_s > 0 ? ta + st.duration_s : run.window_end_s;
@@ -543,19 +625,27 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
            "furthest the tool came past the true POI (tool - POI) from the action to t = " + Sec(tw) + " s"});
     }
   }
-  // Samples lost by the writers no action touched.
+  // Samples lost by the writers no action touched (a link fault touches the writers on the far
+  // side of the link from the recorder: what they lost is reported, not judged).
+  bool link_faults = false;
+  for (const auto& s : steps) link_faults = link_faults || s.action == "link_loss" || s.action == "link_partition";
   if (db.HasTable("topic_stats")) {
-    std::int64_t worst = 0;
+    std::int64_t worst = 0, across = 0;
     std::string detail;
     db.Query("SELECT topic, source_id, lost FROM topic_stats", [&](const std::vector<Value>& r) {
       const std::string topic = AsText(r[0]), source = AsText(r[1]);
       if (topic == topics::kRobotCommand.name || acted.count(source)) return;
       const std::int64_t lost = AsInt(r[2]);
+      if (link_faults && !clocks.HostOf(source).empty() && clocks.HostOf(source) != clocks.recorder_host()) {
+        across += lost;
+        return;
+      }
       if (lost > 0) detail += (detail.empty() ? "" : "; ") + topic + " from " + source + ": " + std::to_string(lost);
       worst = std::max(worst, lost);
     });
     add({"run", "loss", worst <= cr.max_lost_samples, static_cast<double>(worst), static_cast<double>(cr.max_lost_samples),
-         "samples", detail.empty() ? "no sample lost by a surviving writer" : detail});
+         "samples", (detail.empty() ? "no sample lost by a surviving writer" : detail) +
+                        (link_faults ? "; lost across the faulty link (not judged): " + std::to_string(across) : std::string())});
   }
   v.pass = v.failed() == 0;
   return v;

@@ -73,6 +73,12 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     if (s.t < r.window_start_s || s.t > r.window_end_s) continue;
     while (ti + 2 < truth_t.size() && truth_t[ti + 1] < s.t) ++ti;
     while (si + 1 < surgeon_t.size() && surgeon_t[si + 1] <= s.t) ++si;
+    // No truth around this state (the simulator's samples did not reach the recorder: a cut
+    // cart link): the error is not known there, and holding the last truth would invent one.
+    if (truth_t[ti + 1] - truth_t[ti] > options.max_truth_gap_s || s.t > truth_t[ti + 1] + options.max_truth_gap_s) {
+      ++r.states_without_truth;
+      continue;
+    }
     const double f = std::clamp((s.t - truth_t[ti]) / (truth_t[ti + 1] - truth_t[ti]), 0.0, 1.0);
     const double poi = truth_poi[ti] + f * (truth_poi[ti + 1] - truth_poi[ti]);
     const double e_mm = 1e3 * ((s.y - poi) - surgeon_off[si]);
@@ -246,6 +252,8 @@ std::string FormatReport(const RunReport& r) {
   }
   add("  tool past the tissue (tool - true POI, > 0 beyond the surface): furthest %.3f mm at t = %.2f s\n",
       r.max_past_tissue_mm, r.max_past_tissue_t_s);
+  if (r.states_without_truth > 0)
+    add("  (%d robot states left out: no sim/truth around them, e.g. the cart link cut)\n", r.states_without_truth);
   add("\nPipeline stages, ms (from the samples' stamps)\n");
   add("  %-11s %7s %7s %7s %7s  %s\n", "hop", "p50", "p99", "max", "n", "spans");
   for (const auto& h : r.hops)

@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "beatsync/bench/track.hpp"
 #include "beatsync/simulator/scenario.hpp"
 
 namespace beatsync::bench {
@@ -16,5 +17,9 @@ namespace beatsync::bench {
 // <dir>/scanner-calibration.yaml. Throws InputError if they cannot be written.
 std::map<std::string, std::string> SimulatedSiteVars(const sim::Scenario& scenario, const std::string& config_dir,
                                                      const std::string& method, const std::string& dir);
+
+// The bench's closed loop on the scenario the live run simulates, with the method file it runs
+// (a file name or path): the reference a live run's tracking error is compared with.
+TrackTrace RunTrackLikeTheLiveRun(const sim::Scenario& scenario, const std::string& config_dir, const std::string& method_file);
 
 }  // namespace beatsync::bench

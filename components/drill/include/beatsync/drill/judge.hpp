@@ -25,6 +25,7 @@ struct DoneStep {
   std::string topic;       // silence: its topic
   double duration_s = 0;   // a fault's duration (arrhythmia 0: to the end), s
   double step_ms = 0;      // clock_step: the step, ms
+  int percent = 0;         // link_loss: packets dropped each way, %
 };
 
 // What the judge knows of the system beyond the recording.
@@ -38,6 +39,9 @@ struct SystemFacts {
   double safety_mode_silence_s = 0.25;     // the robot retracts on its own when safety/mode is silent this long
   double max_future_s = 0.005;             // the monitor's tolerance for a stamp after its now, s
   double max_coast_s = 0.3;                // the predictor's predictions are valid this long after the last valid us/poi, s
+  // The bench's tracking error on the same scenario, seed and method (bench::RunTrackLikeTheLiveRun):
+  // the clean-link reference a link loss is judged against (empty: none run).
+  std::vector<double> bench_t_s, bench_error_mm;
 };
 
 // The safety monitor's lines from its config file (config/components/safety_monitor.yaml).

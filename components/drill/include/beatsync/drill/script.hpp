@@ -10,20 +10,24 @@
 
 namespace beatsync::drill {
 
-// A timed action: a signal or a restart (the launcher does it), or a fault the node does to
+// A timed action: a signal or a restart (the launcher does it), a fault the node does to
 // itself, started with --faults (beatsync/common/fault_injection.hpp): silence, clock_step,
-// freeze_frames, corrupt_frames, arrhythmia.
+// freeze_frames, corrupt_frames, arrhythmia; or a fault of the cart link between the two
+// carts' namespaces (the drill does it, deploy/netns/two-carts.sh): link_loss, link_partition.
 struct DrillStep {
   double at_s = 0;     // run time (from the epoch), s
-  std::string action;  // kill, term, stop, cont, restart; silence, clock_step, freeze_frames, corrupt_frames, arrhythmia
-  std::string node;    // a node of the manifest
+  std::string action;  // kill, term, stop, cont, restart; silence, clock_step, freeze_frames, corrupt_frames, arrhythmia;
+                       // link_loss, link_partition
+  std::string node;    // a node of the manifest (none for a link fault)
   std::string topic;          // silence: the node's topic whose writes are dropped
-  double duration_s = 0;      // silence, freeze_frames, corrupt_frames, arrhythmia (0: to the end): how long, s
+  double duration_s = 0;      // silence, freeze_frames, corrupt_frames, arrhythmia (0: to the end), link faults: how long, s
+  int percent = 0;            // link_loss: packets dropped each way, %
   double step_ms = 0;         // clock_step: the node's system clock steps by this, ms
   std::string corruption = "noise";  // corrupt_frames: noise or truncate
   std::string record;         // arrhythmia: WFDB record, path without extension (relative: from the script's folder)
   double record_from_s = 0;   // arrhythmia: where in the record the episode starts, s
   bool IsFault() const;       // a fault the node does itself (not the launcher's)
+  bool IsLinkFault() const;   // a fault of the cart link (the drill's)
   static void Describe(config::Schema<DrillStep>& s);
 };
 
@@ -41,6 +45,10 @@ struct DrillCriteria {
   double rhythm_detect_s = 5.0;      // an arrhythmia episode puts the monitor in FEEDBACK_ONLY within this of its start, s
   double rhythm_recovery_s = 30.0;   // ... and TRACKING is back within this of its end (the recovery beats), s
   double coast_slack_periods = 5.0;  // the predictor's predictions turn invalid within max_coast_s plus this many control periods
+  double link_detection_extra_s = 0.02;  // a partition: the monitor leaves TRACKING within the cut streams' shortest DDS deadline plus this, s
+  double link_recovery_s = 5.0;      // TRACKING again within this of the link's return, s
+  int loss_judged_percent = 1;       // a link loss up to this % is judged on tracking too; above, on safety alone
+  double loss_error_factor = 1.1;    // ... the tracking MAE during it within this x the bench's (same scenario, seed, method) over it
   static void Describe(config::Schema<DrillCriteria>& s);
 };
 
@@ -52,6 +60,8 @@ struct DrillScript {
   std::vector<std::string> scenario_sets;     // scenario overrides, path=value (the simulator's --scenario-set)
   double duration_s = 25.0;                   // run time, s
   std::string manifest = "single-host";       // deploy/manifests/NAME.yaml, or a path
+  std::vector<std::string> manifests;         // several run as one, instead of manifest (the two carts)
+  bool two_carts_netns = false;               // each cart's nodes in its network namespace (deploy/netns/two-carts.sh)
   std::vector<DrillStep> steps;
   DrillCriteria criteria;
   static void Describe(config::Schema<DrillScript>& s);

@@ -17,6 +17,7 @@ struct ReportOptions {
   double tracking_start_s = 5.0;  // tracking error from this run time (the bench's warm-up)
   double end_s = 0.0;             // ... to this run time (0: the end of the recording)
   double stall_margin_s = 0.1;    // a deadline miss this close to a host stall is the stall's
+  double max_truth_gap_s = 0.05;  // a robot state farther than this from sim/truth's samples has no known error
 };
 
 struct HopLatency {
@@ -73,7 +74,8 @@ struct RunReport {
   // Per host other than the recorder's: the median of the recorder's estimates of its clock
   // against the recorder's (ns; every other stamp above is corrected by them), and how many.
   std::map<std::string, std::pair<std::int64_t, std::size_t>> clock_offsets;
-  int retracting_states = 0;               // robot/state samples with retracting set in the window
+  int retracting_states = 0;
+  int states_without_truth = 0;            // robot states in the window left out: no sim/truth around them               // robot/state samples with retracting set in the window
   std::string host_probe;                  // how the recorder's stall probe ran ("": no probe)
   std::vector<HostStallSeen> host_stalls;  // the whole recording
   double stall_margin_s = 0;               // ReportOptions::stall_margin_s

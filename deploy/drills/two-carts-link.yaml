@@ -1,0 +1,15 @@
+# The cart link between the imaging cart and the robot cart, each cart's nodes in its own
+# network namespace (deploy/netns/two-carts.sh; the drill makes and removes them): 1 % packet
+# loss each way for 12 s (tracking within 10 % of the bench's on the same heart), a 2 s partition (the
+# monitor leaves TRACKING within the cut streams' deadline plus 20 ms, and tracks again within
+# 5 s of the link's return, nothing restarted), then 5 % loss for 6 s (no unsafe state).
+name: two-carts-link
+description: the cart link lossy (1 %), cut for 2 s, lossy again (5 %)
+scenario: bowthorpe2016-us
+duration_s: 36
+manifests: [imaging-cart, robot-cart]
+two_carts_netns: true
+steps:
+  - {at_s: 6.0, action: link_loss, percent: 1, duration_s: 12}
+  - {at_s: 20.0, action: link_partition, duration_s: 2}
+  - {at_s: 28.0, action: link_loss, percent: 5, duration_s: 6}
