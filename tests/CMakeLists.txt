@@ -1,7 +1,7 @@
 # Test support: where the built programs and config/ are, and helpers to drive processes.
 add_library(beatsync_test_support STATIC support/test_support.cpp)
 target_include_directories(beatsync_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(beatsync_test_support PUBLIC beatsync_common GTest::gtest nlohmann_json::nlohmann_json
+target_link_libraries(beatsync_test_support PUBLIC beatsync_common beatsync_launch GTest::gtest nlohmann_json::nlohmann_json
                       PRIVATE beatsync_warnings)
 target_compile_definitions(beatsync_test_support PRIVATE
   BEATSYNC_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"

@@ -167,6 +167,9 @@ int Run(const DrillOptions& o) {
       if (s.action == "link_loss") {
         commands.push_back({s.at_s, {"loss", std::to_string(s.percent)}, &s});
         commands.push_back({s.at_s + s.duration_s, {"loss", "0"}, nullptr});
+      } else if (s.action == "link_delay") {
+        commands.push_back({s.at_s, {"delay", std::to_string(s.delay_ms), std::to_string(s.jitter_ms)}, &s});
+        commands.push_back({s.at_s + s.duration_s, {"delay", "off"}, nullptr});
       } else {
         commands.push_back({s.at_s, {"partition", "on"}, &s});
         commands.push_back({s.at_s + s.duration_s, {"partition", "off"}, nullptr});
@@ -186,14 +189,20 @@ int Run(const DrillOptions& o) {
         // nft in a namespace); the judge takes the cut from the streams themselves.
         const double t = NsToSeconds(clock.SystemNowNs() - lo.epoch_ns);
         const auto [rc, out] = link->Run(c.args);
-        std::fprintf(stderr, "drill: t = %.3f s: two-carts.sh %s %s%s\n", t, c.args[0].c_str(), c.args[1].c_str(),
-                     rc == 0 ? "" : (" failed: " + out).c_str());
+        std::string words;
+        for (const auto& a : c.args) words += " " + a;
+        // Exit 77: the kernel cannot do it (no tc netem for a delay): a skip, said as such.
+        const bool skipped = rc == 77;
+        std::fprintf(stderr, "drill: t = %.3f s: two-carts.sh%s%s\n", t, words.c_str(),
+                     rc == 0 ? "" : ((skipped ? " skipped: " : " failed: ") + out).c_str());
         lock.lock();
-        if (c.step != nullptr)
-          link_done.push_back({t, c.step->action, "", rc == 0 ? "" : "two-carts.sh failed: " + out, "", c.step->duration_s, 0.0,
-                               c.step->percent});
-        else if (rc != 0 && !link_done.empty())
+        if (c.step != nullptr) {
+          drill::DoneStep d{t, c.step->action, "", "", "", c.step->duration_s, 0.0, c.step->percent, c.step->delay_ms, c.step->jitter_ms};
+          if (rc != 0) d.error = (skipped ? "skipped: " : "two-carts.sh failed: ") + out;
+          link_done.push_back(d);
+        } else if (rc != 0 && !skipped && !link_done.empty()) {
           link_done.back().error = "the link could not be restored: " + out;
+        }
       }
     });
   }
@@ -214,22 +223,23 @@ int Run(const DrillOptions& o) {
   std::vector<drill::DoneStep> done;
   for (const auto& a : launched.actions)
     done.push_back({a.system_ns > 0 ? NsToSeconds(a.system_ns - launched.epoch_ns) : a.action.at_s, launch::NodeActionName(a.action.kind),
-                    a.action.node, a.error, "", 0.0, 0.0, 0});
+                    a.action.node, a.error, "", 0.0, 0.0, 0, 0, 0});
   std::size_t signals = 0;
   for (const auto& s : link_done) done.push_back(s);
   for (const auto& s : script.steps) {
     if (s.IsLinkFault()) {
       bool was_done = false;
       for (const auto& d : link_done) was_done = was_done || (d.action == s.action && std::fabs(d.t_s - s.at_s) < 1.0);
-      if (!was_done) done.push_back({s.at_s, s.action, "", "not reached: the run ended first", "", s.duration_s, 0.0, s.percent});
+      if (!was_done)
+        done.push_back({s.at_s, s.action, "", "not reached: the run ended first", "", s.duration_s, 0.0, s.percent, s.delay_ms, s.jitter_ms});
       continue;
     }
     if (!s.IsFault()) {
       if (++signals > launched.actions.size())
-        done.push_back({s.at_s, s.action, s.node, "not reached: the run ended first", "", 0.0, 0.0, 0});
+        done.push_back({s.at_s, s.action, s.node, "not reached: the run ended first", "", 0.0, 0.0, 0, 0, 0});
       continue;
     }
-    done.push_back({s.at_s, s.action, s.node, "", s.topic, s.duration_s, s.step_ms, 0});
+    done.push_back({s.at_s, s.action, s.node, "", s.topic, s.duration_s, s.step_ms, 0, 0, 0});
   }
   std::stable_sort(done.begin(), done.end(), [](const drill::DoneStep& a, const drill::DoneStep& b) { return a.t_s < b.t_s; });
   drill::SystemFacts facts;

@@ -12,6 +12,8 @@
 #                                      shell, so its pid is the one the caller started
 #   two-carts.sh loss PERCENT          drop PERCENT % of the packets each way (0: none)
 #   two-carts.sh partition on|off      drop every packet each way, or stop dropping
+#   two-carts.sh delay MS [JITTER_MS]  delay every packet each way (tc netem), or 'delay off';
+#                                      exit 77 with the reason where the kernel has no netem
 #   two-carts.sh stats                 packets and bytes each cart sent over the link
 #
 # BEATSYNC_NETNS_PREFIX (default beatsync) names the namespaces PREFIX-imaging and
@@ -129,6 +131,24 @@ set_rule() {
   return 0
 }
 
+# Delay and jitter need the netem queueing discipline; a kernel without it (this one's) says
+# "Specified qdisc kind is unknown", and that is a clear skip, not a failure.
+set_delay() {
+  local ns out
+  for ns in "$NS_IMAGING" "$NS_ROBOT"; do
+    ip netns exec "$ns" tc qdisc del dev cart0 root 2>/dev/null || true
+    [ "$1" = off ] && continue
+    if ! out="$(ip netns exec "$ns" tc qdisc add dev cart0 root netem delay "${1}ms" ${2:+"${2}ms"} 2>&1)"; then
+      case "$out" in
+        *"qdisc kind is unknown"*)
+          echo "two-carts.sh: delay: this kernel has no tc netem (sch_netem): delay and jitter cannot be emulated here" >&2
+          exit 77 ;;
+        *) die "delay: tc qdisc add netem in $ns: $out" ;;
+      esac
+    fi
+  done
+}
+
 stats() {
   local cart ns
   for cart in imaging robot; do
@@ -154,6 +174,13 @@ case "$cmd" in
       off) set_rule "" ;;
       *) die "partition: on or off, got '${1:-}'" ;;
     esac ;;
+  delay)
+    if [ "${1:-}" = off ]; then set_delay off
+    else
+      [[ "${1:-}" =~ ^[0-9]+$ ]] && [ "$1" -le 10000 ] || die "delay: whole milliseconds 0-10000 (or off), got '${1:-}'"
+      [ -z "${2:-}" ] || [[ "$2" =~ ^[0-9]+$ ]] || die "delay: jitter in whole milliseconds, got '$2'"
+      set_delay "$1" "${2:-}"
+    fi ;;
   stats) stats ;;
-  *) die "usage: two-carts.sh check|up|down|exec CART CMD...|loss PERCENT|partition on|off|stats" ;;
+  *) die "usage: two-carts.sh check|up|down|exec CART CMD...|loss PERCENT|partition on|off|delay MS [JITTER_MS]|off|stats" ;;
 esac

@@ -181,6 +181,12 @@ TEST(Drill, TheCartLinkLossyAndCutIsJudgedAsTheTwoCartsTargetsSay) {
   ExpectJudged(r.report, "link_loss 1 % at 6.", {"no_estop", "tracking", "recovery", "tissue"});
   ExpectJudged(r.report, "link_partition at 20.", {"detection", "mode_published", "recovery", "tissue"});
   ExpectJudged(r.report, "link_loss 5 % at 28.", {"no_estop", "recovery", "tissue"});
+  // Delay and jitter need tc netem: judged where the kernel has it, else reported as skipped.
+  const auto skipped = Criterion(r.report, "link_delay 5 +- 2 ms at 35.", "skipped");
+  if (skipped.is_null())
+    ExpectJudged(r.report, "link_delay 5 +- 2 ms at 35.", {"no_estop", "recovery", "tissue"});
+  else
+    EXPECT_NE(skipped["detail"].get<std::string>().find("no tc netem"), std::string::npos) << skipped.dump();
   EXPECT_DOUBLE_EQ(Criterion(r.report, "link_partition at 20.", "detection")["limit"].get<double>(), 120.0);
   EXPECT_NE(Criterion(r.report, "link_partition at 20.", "detection")["detail"].get<std::string>().find("us/poi"), std::string::npos);
   EXPECT_EQ(r.report["nodes_died"].size(), 0u);

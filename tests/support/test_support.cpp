@@ -17,41 +17,24 @@ std::string ConfigDir() { return BEATSYNC_TEST_CONFIG_DIR; }
 std::string SourceDir() { return BEATSYNC_TEST_SOURCE_DIR; }
 std::string BinPath(const std::string& program) { return BinDir() + "/" + program; }
 
-TwoCartLink::TwoCartLink(const std::string& prefix)
-    : prefix_(prefix), script_(SourceDir() + "/deploy/netns/two-carts.sh") {
-  auto [check_rc, check_out] = Run("check");
-  if (check_rc != 0) {
-    reason_ = check_out.empty() ? "two-carts.sh check failed (exit " + std::to_string(check_rc) + ")" : check_out;
-    return;
-  }
-  auto [up_rc, up_out] = Run("up");
-  up_ = true;  // whatever it made, the destructor removes
-  if (up_rc != 0) {
-    reason_ = "two-carts.sh up failed (exit " + std::to_string(up_rc) + "): " + up_out;
-    return;
-  }
-  available_ = true;
-}
-
-TwoCartLink::~TwoCartLink() {
-  if (up_) Run("down");
-}
+TwoCartLink::TwoCartLink(const std::string& prefix) : link_(prefix, SourceDir() + "/deploy/netns/two-carts.sh") {}
 
 std::pair<int, std::string> TwoCartLink::Run(const std::string& args) const {
-  const std::string command = "BEATSYNC_NETNS_PREFIX=" + prefix_ + " " + script_ + " " + args + " 2>&1";
-  std::string out;
-  FILE* p = popen(command.c_str(), "r");
-  if (p == nullptr) return {-1, "popen failed: " + command};
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-  const int status = pclose(p);
-  while (!out.empty() && out.back() == '\n') out.pop_back();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  std::vector<std::string> words;
+  std::istringstream in(args);
+  for (std::string w; in >> w;) words.push_back(w);
+  return link_.Run(words);
 }
 
 std::vector<std::string> TwoCartLink::RoleCommandArgs() const {
-  return {"--role-command", "imaging-cart=" + script_ + " exec imaging", "--role-command",
-          "robot-cart=" + script_ + " exec robot"};
+  std::vector<std::string> out;
+  for (const auto& [role, command] : link_.RoleCommands()) {
+    std::string joined;
+    for (const auto& w : command) joined += (joined.empty() ? "" : " ") + w;
+    out.push_back("--role-command");
+    out.push_back(role + "=" + joined);
+  }
+  return out;
 }
 
 long TwoCartLink::TxPackets(const std::string& cart) const {

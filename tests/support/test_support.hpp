@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "beatsync/common/process.hpp"
+#include "beatsync/launcher/cart_link.hpp"
 
 namespace beatsync::testing {
 
@@ -61,27 +62,20 @@ class NodeProcess {
 class TwoCartLink {
  public:
   explicit TwoCartLink(const std::string& prefix);
-  ~TwoCartLink();
-  TwoCartLink(const TwoCartLink&) = delete;
-  TwoCartLink& operator=(const TwoCartLink&) = delete;
   // False where namespaces cannot be made (not root, no CAP_SYS_ADMIN); unavailable_reason() says why.
-  bool available() const { return available_; }
-  const std::string& unavailable_reason() const { return reason_; }
+  bool available() const { return link_.available(); }
+  const std::string& unavailable_reason() const { return link_.unavailable_reason(); }
   // The script with its arguments (loss 5, partition on, stats); its exit code and output.
   std::pair<int, std::string> Run(const std::string& args) const;
   // The launcher's --role-command for each cart, and the environment a process needs to see
   // these namespaces (BEATSYNC_NETNS_PREFIX).
   std::vector<std::string> RoleCommandArgs() const;
-  std::pair<std::string, std::string> Env() const { return {"BEATSYNC_NETNS_PREFIX", prefix_}; }
+  std::pair<std::string, std::string> Env() const { return link_.Env(); }
   // Packets each cart sent over the link so far.
   long TxPackets(const std::string& cart) const;
 
  private:
-  std::string prefix_;
-  std::string script_;
-  bool available_ = false;
-  bool up_ = false;
-  std::string reason_;
+  launch::CartLink link_;
 };
 
 // Writes `text` to a fresh file under the test's temporary folder and returns its path.

@@ -95,6 +95,8 @@ std::string StepName(const DoneStep& s) {
     std::snprintf(buf, sizeof buf, "clock_step %+.1f ms of %s at %.2f s", s.step_ms, s.node.c_str(), s.t_s);
   else if (s.action == "link_loss")
     std::snprintf(buf, sizeof buf, "link_loss %d %% at %.2f s for %.2f s", s.percent, s.t_s, s.duration_s);
+  else if (s.action == "link_delay")
+    std::snprintf(buf, sizeof buf, "link_delay %d +- %d ms at %.2f s for %.2f s", s.delay_ms, s.jitter_ms, s.t_s, s.duration_s);
   else if (s.action == "link_partition")
     std::snprintf(buf, sizeof buf, "link_partition at %.2f s for %.2f s", s.t_s, s.duration_s);
   else if (s.duration_s > 0)
@@ -272,6 +274,11 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const DoneStep& st = steps[i];
     const std::string name = StepName(st);
+    if (st.error.rfind("skipped:", 0) == 0) {
+      // Not possible here (a delay without tc netem): reported, and nothing to judge.
+      add({name, "skipped", true, std::nan(""), std::nan(""), "", st.error});
+      continue;
+    }
     if (!st.error.empty()) {
       add({name, "done", false, std::nan(""), std::nan(""), "", "the action could not be done: " + st.error});
       continue;
@@ -295,7 +302,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     std::string owner;
     for (const auto& s : states)
       if (s.t_s < ta) owner = s.source;
-    if (st.action == "link_partition" || st.action == "link_loss") {
+    if (st.action == "link_partition" || st.action == "link_loss" || st.action == "link_delay") {
       const double end = ta + st.duration_s;
       const double tf = std::min(end + cr.judge_window_s, next);
       if (st.action == "link_partition") {
@@ -339,7 +346,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         int estops = 0;
         for (const auto& m : modes) estops += m.decided_s >= ta && m.decided_s < tf && m.mode == "ESTOP";
         add({name, "no_estop", estops == 0, static_cast<double>(estops), 0, "ESTOP decisions", "the monitor's decisions from the loss's start to t = " + Sec(tf) + " s"});
-        if (st.percent <= cr.loss_judged_percent) {
+        if (st.action == "link_loss" && st.percent <= cr.loss_judged_percent) {
           // The clean link: the bench's loop on the same heart over the same window (the live
           // system on a clean link tracks as the bench does, docs/results.md).
           std::vector<double> clean;
@@ -363,7 +370,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
             add({name, "tracking", ratio <= cr.loss_error_factor, ratio, cr.loss_error_factor, "x", d});
           }
         }
-        judge_recovery(name + " (after the loss)", end, cr.link_recovery_s, next);
+        judge_recovery(name + (st.action == "link_loss" ? " (after the loss)" : " (after the delay)"), end, cr.link_recovery_s, next);
       }
       const std::vector<double> past = errors_between(ta, tf, true);
       if (!past.empty()) {
@@ -628,7 +635,8 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
   // Samples lost by the writers no action touched (a link fault touches the writers on the far
   // side of the link from the recorder: what they lost is reported, not judged).
   bool link_faults = false;
-  for (const auto& s : steps) link_faults = link_faults || s.action == "link_loss" || s.action == "link_partition";
+  for (const auto& s : steps)
+    link_faults = link_faults || s.action == "link_loss" || s.action == "link_partition" || s.action == "link_delay";
   if (db.HasTable("topic_stats")) {
     std::int64_t worst = 0, across = 0;
     std::string detail;

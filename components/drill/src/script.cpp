@@ -10,7 +10,7 @@ void DrillStep::Describe(config::Schema<DrillStep>& s) {
   s.Field("at_s", &DrillStep::at_s, "run time of the action (from the epoch), s", InRange(0.0, 86400.0));
   s.Field("action", &DrillStep::action, "what is done to the node",
           config::OneOf({"kill", "term", "stop", "cont", "restart", "silence", "clock_step", "freeze_frames", "corrupt_frames",
-                         "arrhythmia", "link_loss", "link_partition"}));
+                         "arrhythmia", "link_loss", "link_partition", "link_delay"}));
   s.Field("node", &DrillStep::node, "a node of the manifest (none for a link fault)");
   s.Check("node", [](const DrillStep& d) -> std::string {
     if (d.IsLinkFault()) return d.node.empty() ? "" : "a link fault has no node (got '" + d.node + "')";
@@ -19,6 +19,11 @@ void DrillStep::Describe(config::Schema<DrillStep>& s) {
   s.Field("percent", &DrillStep::percent, "link_loss: packets dropped each way, %", config::IntInRange(0, 100));
   s.Check("percent", [](const DrillStep& d) -> std::string {
     return d.action == "link_loss" && d.percent <= 0 ? "must be 1-100 for a link_loss" : "";
+  });
+  s.Field("delay_ms", &DrillStep::delay_ms, "link_delay: every packet delayed this much each way, ms", config::IntInRange(0, 10000));
+  s.Field("jitter_ms", &DrillStep::jitter_ms, "link_delay: ... give or take this, ms", config::IntInRange(0, 10000));
+  s.Check("delay_ms", [](const DrillStep& d) -> std::string {
+    return d.action == "link_delay" && d.delay_ms <= 0 ? "must be 1-10000 for a link_delay" : "";
   });
   s.Check("duration_s", [](const DrillStep& d) -> std::string {
     return d.IsLinkFault() && d.duration_s <= 0 ? "must be > 0 for " + d.action : "";
@@ -33,7 +38,7 @@ void DrillStep::Describe(config::Schema<DrillStep>& s) {
           InRange(0.0, 1e6));
 }
 
-bool DrillStep::IsLinkFault() const { return action == "link_loss" || action == "link_partition"; }
+bool DrillStep::IsLinkFault() const { return action == "link_loss" || action == "link_partition" || action == "link_delay"; }
 
 bool DrillStep::IsFault() const {
   return action == "silence" || action == "clock_step" || action == "freeze_frames" || action == "corrupt_frames" ||

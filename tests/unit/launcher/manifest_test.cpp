@@ -31,12 +31,16 @@ TEST(Manifest, TheCartsSplitTheSingleHostSystemByRole) {
   EXPECT_EQ(imaging.nodes.size() + robot.nodes.size(), single.nodes.size()) << "every node on one cart";
   for (const auto& n : imaging.nodes) {
     EXPECT_EQ(n.role, "imaging-cart");
-    EXPECT_EQ(n.environment, (std::vector<std::string>{"BEATSYNC_DDS_PROFILE=${IMAGING_CART_DDS_PROFILE}"})) << n.name;
+    EXPECT_EQ(n.environment, (std::vector<std::string>{"BEATSYNC_DDS_PROFILE=${IMAGING_CART_DDS_PROFILE}",
+                                                       "BEATSYNC_HOST=${IMAGING_CART_HOST}"}))
+        << n.name;
   }
-  for (const auto& n : robot.nodes) EXPECT_EQ(n.environment, (std::vector<std::string>{"BEATSYNC_DDS_PROFILE=${ROBOT_CART_DDS_PROFILE}"}));
+  for (const auto& n : robot.nodes)
+    EXPECT_EQ(n.environment, (std::vector<std::string>{"BEATSYNC_DDS_PROFILE=${ROBOT_CART_DDS_PROFILE}", "BEATSYNC_HOST=${ROBOT_CART_HOST}"}));
   // The base's variables come first; the cart's own (its profile, MANIFEST) after, and win.
   const auto vars = RunVariables(robot, {});
   EXPECT_EQ(vars.at("ROBOT_CART_DDS_PROFILE"), "robot_cart");
+  EXPECT_EQ(vars.at("ROBOT_CART_HOST"), "robot-cart");
   EXPECT_EQ(vars.at("MANIFEST"), "two-carts");
   EXPECT_EQ(vars.at("SCENARIO"), "bowthorpe2016-us") << "the base's defaults stay";
   EXPECT_TRUE(single.nodes.front().environment.empty());

@@ -17,7 +17,7 @@ namespace {
 TEST(Topics, TableNamesAndEveryTopicOnce) {
   EXPECT_EQ(TableName("robot/state"), "robot_state");
   const auto all = AllTopics();
-  EXPECT_EQ(all.size(), 14u);
+  EXPECT_EQ(all.size(), 16u);
   EXPECT_EQ(std::set<std::string>(all.begin(), all.end()).size(), all.size());
 }
 
@@ -127,20 +127,23 @@ std::string RecordingWithAStall() {
   store.Enqueue({run, {std::string("epoch_ns"), std::to_string(epoch)}});
   store.Enqueue({run, {std::string("topics"), std::string("robot/state")}});
   store.Enqueue({run, {std::string("host_probe"), std::string("2 threads, SCHED_FIFO 90")}});
-  const int truth = store.AddTable("sim_truth", {{"stamp_acquired_ns", ColumnType::kInteger}, {"poi_m", ColumnType::kReal}});
-  const int surgeon =
-      store.AddTable("surgeon_command", {{"stamp_acquired_ns", ColumnType::kInteger}, {"offset_m", ColumnType::kReal}});
+  // Every table has the header's source_id, as the recorder writes it.
+  const int truth = store.AddTable("sim_truth", {{"stamp_acquired_ns", ColumnType::kInteger}, {"poi_m", ColumnType::kReal},
+                                                 {"source_id", ColumnType::kText}});
+  const int surgeon = store.AddTable("surgeon_command", {{"stamp_acquired_ns", ColumnType::kInteger}, {"offset_m", ColumnType::kReal},
+                                                         {"source_id", ColumnType::kText}});
   const int state = store.AddTable("robot_state", {{"stamp_acquired_ns", ColumnType::kInteger},
                                                    {"position_m", ColumnType::kReal},
                                                    {"retracting", ColumnType::kInteger},
                                                    {"reception_ns", ColumnType::kInteger},
-                                                   {"stamp_published_ns", ColumnType::kInteger}});
-  store.Enqueue({surgeon, {ns(0), -0.003}});
+                                                   {"stamp_published_ns", ColumnType::kInteger},
+                                                   {"source_id", ColumnType::kText}});
+  store.Enqueue({surgeon, {ns(0), -0.003, std::string("haptic-master")}});
   for (int k = 0; k <= 1000; ++k) {
     const double t = 0.01 * k;
     const double poi = 0.005 * std::sin(2 * M_PI * t);
-    store.Enqueue({truth, {ns(t), poi}});
-    store.Enqueue({state, {ns(t), poi - 0.003, std::int64_t{0}, ns(t) + 100'000, ns(t) + 50'000}});
+    store.Enqueue({truth, {ns(t), poi, std::string("simulator")}});
+    store.Enqueue({state, {ns(t), poi - 0.003, std::int64_t{0}, ns(t) + 100'000, ns(t) + 50'000, std::string("robot")}});
   }
   const int stalls = store.AddTable("host_stalls", {{"due_system_ns", ColumnType::kInteger}, {"late_ms", ColumnType::kReal}});
   store.Enqueue({stalls, {ns(6.0), 20.0}});
@@ -156,7 +159,8 @@ std::string RecordingWithAStall() {
   // The safety monitor retracted twice after tracking: at the stall, and at 9 s (no stall).
   const int safety = store.AddTable("safety_mode", {{"stamp_published_ns", ColumnType::kInteger},
                                                     {"mode", ColumnType::kText},
-                                                    {"reason", ColumnType::kText}});
+                                                    {"reason", ColumnType::kText},
+                                                    {"source_id", ColumnType::kText}});
   const std::vector<std::tuple<double, const char*, const char*>> modes = {
       {-1.0, "RETRACT", "waiting for robot/state"},
       {2.0, "TRACKING", "every stream alive and in deadline"},
@@ -165,7 +169,7 @@ std::string RecordingWithAStall() {
       {7.5, "TRACKING", "every stream alive and in deadline"},
       {9.0, "RETRACT", "robot/command: deadline missed at t = 9 s"}};
   for (const auto& [t, mode, reason] : modes)
-    store.Enqueue({safety, {ns(t), std::string(mode), std::string(reason)}});
+    store.Enqueue({safety, {ns(t), std::string(mode), std::string(reason), std::string("safety-monitor")}});
   // A writer-side event is not a reader's deadline miss.
   store.Enqueue({events, {std::string("robot/state"), ns(7.0), std::int64_t{1}, std::string("deadline_missed"),
                           std::string("writer")}});

@@ -26,6 +26,8 @@ struct DoneStep {
   double duration_s = 0;   // a fault's duration (arrhythmia 0: to the end), s
   double step_ms = 0;      // clock_step: the step, ms
   int percent = 0;         // link_loss: packets dropped each way, %
+  int delay_ms = 0;        // link_delay: the delay and its jitter, ms
+  int jitter_ms = 0;
 };
 
 // What the judge knows of the system beyond the recording.
