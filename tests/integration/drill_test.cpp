@@ -10,6 +10,8 @@
 
 #include <fstream>
 
+#include <unistd.h>
+
 #include "test_support.hpp"
 
 namespace beatsync {
@@ -173,10 +175,13 @@ TEST(Drill, ASilencedTopicIsRiddenThroughWhenShortAndRetractedWhenLong) {
 // was 1.08-1.10 in the runs of docs/results.md ("Two carts"), too close to 1.1 to hold on every
 // run of this machine; the figure itself is reported and checked for a real degradation.
 TEST(Drill, TheCartLinkLossyAndCutIsJudgedAsTheTwoCartsTargetsSay) {
+  {
+    // Skipped only where namespaces cannot be made at all (the drill then refuses the script).
+    testing::TwoCartLink probe("bsprobe" + std::to_string(getpid() % 100000));
+    if (!probe.available()) GTEST_SKIP() << probe.unavailable_reason();
+  }
   const DrillRun r = RunDrill("two-carts-link.yaml", "165", {"criteria.loss_error_factor=1.25"});
-  if (r.exit_code == 2 && r.output.find("the cart link cannot be made here") != std::string::npos)
-    GTEST_SKIP() << r.output.substr(r.output.find("the cart link cannot be made here"));
-  ASSERT_FALSE(r.report.is_null()) << r.output;
+  ASSERT_FALSE(r.report.is_null()) << "exit " << r.exit_code << "\n" << r.output;
   EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
   ExpectJudged(r.report, "link_loss 1 % at 6.", {"no_estop", "tracking", "recovery", "tissue"});
   ExpectJudged(r.report, "link_partition at 20.", {"detection", "mode_published", "recovery", "tissue"});
