@@ -260,6 +260,14 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     add({step, "mode_published", pub_ms <= cr.mode_publish_ms, pub_ms, cr.mode_publish_ms, "ms",
          "the recorder received the new mode this long after the monitor decided it", in_stall(m.received_s)});
   };
+  // The tool against the tissue from `a` (`what`) to `b`.
+  auto judge_tissue = [&](const std::string& step, double a, double b, const std::string& what) {
+    const std::vector<double> past = errors_between(a, b, true);
+    if (past.empty()) return;
+    const double worst = *std::max_element(past.begin(), past.end());
+    add({step, "tissue", worst <= cr.tissue_margin_mm, worst, cr.tissue_margin_mm, "mm",
+         "furthest the tool came past the true POI (tool - POI) from " + what + " to t = " + Sec(b) + " s"});
+  };
   auto deadline_of = [&](const std::string& topic) { return facts.deadline_s.count(topic) ? facts.deadline_s.at(topic) : 0.0; };
   auto line_of = [&](const std::string& topic) { return facts.line_s.count(topic) ? facts.line_s.at(topic) : 0.0; };
 
@@ -372,12 +380,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         }
         judge_recovery(name + (st.action == "link_loss" ? " (after the loss)" : " (after the delay)"), end, cr.link_recovery_s, next);
       }
-      const std::vector<double> past = errors_between(ta, tf, true);
-      if (!past.empty()) {
-        const double worst = *std::max_element(past.begin(), past.end());
-        add({name, "tissue", worst <= cr.tissue_margin_mm, worst, cr.tissue_margin_mm, "mm",
-             "furthest the tool came past the true POI (tool - POI) from the fault to t = " + Sec(tf) + " s"});
-      }
+      judge_tissue(name, ta, tf, "the fault");
       continue;
     }
     if (st.action == "silence" || st.action == "clock_step" || st.action == "freeze_frames" || st.action == "corrupt_frames" ||
@@ -522,12 +525,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         }
         if (st.duration_s > 0 && end < next) judge_recovery(name + " (after the episode)", end, cr.rhythm_recovery_s, next);
       }
-      const std::vector<double> past = errors_between(ta, tf, true);
-      if (!past.empty()) {
-        const double worst = *std::max_element(past.begin(), past.end());
-        add({name, "tissue", worst <= cr.tissue_margin_mm, worst, cr.tissue_margin_mm, "mm",
-             "furthest the tool came past the true POI (tool - POI) from the fault to t = " + Sec(tf) + " s"});
-      }
+      judge_tissue(name, ta, tf, "the fault");
       continue;
     }
     if (st.action == "kill" || st.action == "term" || st.action == "stop") {
@@ -625,12 +623,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         judge_handover(name + " (ownership back)", standby, st.node, ta, tw, false);
     }
     // The tool against the tissue, over the action's window.
-    const std::vector<double> past = errors_between(ta, tw, true);
-    if (!past.empty()) {
-      const double worst = *std::max_element(past.begin(), past.end());
-      add({name, "tissue", worst <= cr.tissue_margin_mm, worst, cr.tissue_margin_mm, "mm",
-           "furthest the tool came past the true POI (tool - POI) from the action to t = " + Sec(tw) + " s"});
-    }
+    judge_tissue(name, ta, tw, "the action");
   }
   // Samples lost by the writers no action touched (a link fault touches the writers on the far
   // side of the link from the recorder: what they lost is reported, not judged).
