@@ -43,6 +43,7 @@ check() {
   [ "$(id -u)" -eq 0 ] || { echo "two-carts.sh: network namespaces need root (running as uid $(id -u))" >&2; return 77; }
   command -v ip >/dev/null || { echo "two-carts.sh: 'ip' (iproute2) is not installed" >&2; return 77; }
   command -v nft >/dev/null || { echo "two-carts.sh: 'nft' (nftables) is not installed" >&2; return 77; }
+  command -v nsenter >/dev/null || { echo "two-carts.sh: 'nsenter' (util-linux) is not installed" >&2; return 77; }
   local probe="${PREFIX}-probe$$"
   if ! ip netns add "$probe" 2>/dev/null; then
     echo "two-carts.sh: cannot create a network namespace here (no CAP_SYS_ADMIN in this container?)" >&2
@@ -122,11 +123,16 @@ run_on() {
   exec ip netns exec "$ns" /bin/sh -c 'mount --bind "$0" /dev/shm && exec "$@"' "$SHM_ROOT/$cart" "$@"
 }
 
+# Link faults change rules while the carts run: enter only the network namespace (nsenter),
+# not a new mount namespace as 'ip netns exec' makes, whose set-up stalled the robot cart's
+# nodes for some 60 ms in a drill.
+in_net() { local ns="$1"; shift; nsenter --net="/run/netns/$ns" "$@"; }
+
 set_rule() {
   local rule="$1" ns
   for ns in "$NS_IMAGING" "$NS_ROBOT"; do
-    ip netns exec "$ns" nft flush chain inet beatsync link_faults
-    [ -n "$rule" ] && ip netns exec "$ns" nft add rule inet beatsync link_faults iifname cart0 $rule
+    in_net "$ns" nft flush chain inet beatsync link_faults
+    [ -n "$rule" ] && in_net "$ns" nft add rule inet beatsync link_faults iifname cart0 $rule
   done
   return 0
 }
@@ -136,9 +142,9 @@ set_rule() {
 set_delay() {
   local ns out
   for ns in "$NS_IMAGING" "$NS_ROBOT"; do
-    ip netns exec "$ns" tc qdisc del dev cart0 root 2>/dev/null || true
+    in_net "$ns" tc qdisc del dev cart0 root 2>/dev/null || true
     [ "$1" = off ] && continue
-    if ! out="$(ip netns exec "$ns" tc qdisc add dev cart0 root netem delay "${1}ms" ${2:+"${2}ms"} 2>&1)"; then
+    if ! out="$(in_net "$ns" tc qdisc add dev cart0 root netem delay "${1}ms" ${2:+"${2}ms"} 2>&1)"; then
       case "$out" in
         *"qdisc kind is unknown"*)
           echo "two-carts.sh: delay: this kernel has no tc netem (sch_netem): delay and jitter cannot be emulated here" >&2

@@ -314,25 +314,26 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
       const double end = ta + st.duration_s;
       const double tf = std::min(end + cr.judge_window_s, next);
       if (st.action == "link_partition") {
-        // The watched streams the partition cut (none of their samples arrived inside it), the
-        // last sample of any of them before it, and the shortest DDS deadline among them.
+        // The watched streams the partition cut, found in the streams themselves (the rule is
+        // in force some 0.1-0.6 s after the request, as the machine's load allows): a topic
+        // is cut if a gap of at least half the partition begins in it; the last sample before
+        // that gap, and the shortest DDS deadline among the cut topics.
         double last = -1e300, deadline = 1e300;
         std::string cut_list;
         for (const auto& topic : facts.watched) {
-          bool any = false, inside = false;
-          double topic_last = -1e300;
-          for (const auto& [key, times] : published) {
-            if (key.first != topic) continue;
-            for (double t : times) {
-              any = true;
-              // The rule is in force within 0.5 s of the request (two-carts.sh runs nft).
-              if (t > ta + 0.5 && t < end - 0.05) inside = true;
-              if (t <= ta + 0.5) topic_last = std::max(topic_last, t);
+          std::vector<double> times;
+          for (const auto& [key, t] : published)
+            if (key.first == topic) times.insert(times.end(), t.begin(), t.end());
+          std::sort(times.begin(), times.end());
+          double gap_start = std::nan("");
+          for (std::size_t k = 0; k + 1 < times.size(); ++k)
+            if (times[k] >= ta - 0.1 && times[k] < end && times[k + 1] - times[k] >= 0.5 * st.duration_s) {
+              gap_start = times[k];
+              break;
             }
-          }
-          if (!any || inside) continue;
+          if (!std::isfinite(gap_start)) continue;
           cut_list += (cut_list.empty() ? "" : ", ") + topic;
-          last = std::max(last, topic_last);
+          last = std::max(last, gap_start);
           deadline = std::min(deadline, deadline_of(topic));
         }
         if (cut_list.empty()) {
@@ -357,10 +358,17 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         if (st.action == "link_loss" && st.percent <= cr.loss_judged_percent) {
           // The clean link: the bench's loop on the same heart over the same window (the live
           // system on a clean link tracks as the bench does, docs/results.md).
-          std::vector<double> clean;
+          // The live error while the robot followed: a retraction in the window is the monitor's
+          // answer to something it saw, judged by the criteria of safety, not of tracking.
+          std::vector<double> clean, lossy;
           for (std::size_t k = 0; k < facts.bench_t_s.size(); ++k)
             if (facts.bench_t_s[k] >= ta && facts.bench_t_s[k] < end) clean.push_back(std::fabs(facts.bench_error_mm[k]));
-          const std::vector<double> lossy = errors_between(ta, end, false);
+          int retracting = 0;
+          for (std::size_t k = 0; k < run.error_t_s.size(); ++k) {
+            if (run.error_t_s[k] < ta || run.error_t_s[k] >= end) continue;
+            if (run.error_retracting[k]) ++retracting;
+            else lossy.push_back(std::fabs(run.error_mm[k]));
+          }
           if (clean.size() < 100 || lossy.size() < 100) {
             add({name, "tracking", false, std::nan(""), cr.loss_error_factor, "x",
                  "fewer than 100 tracking samples during the loss (live " + std::to_string(lossy.size()) + ", bench " +
@@ -373,8 +381,10 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
             };
             const double ratio = mae(lossy) / mae(clean);
             char d[300];
-            std::snprintf(d, sizeof d, "tracking MAE %.3f mm during the loss; the bench's (same scenario, seed, method) over it %.3f mm",
-                          mae(lossy), mae(clean));
+            std::snprintf(d, sizeof d,
+                          "tracking MAE %.3f mm during the loss while following (%d retracting states left out); the bench's "
+                          "(same scenario, seed, method) over it %.3f mm",
+                          mae(lossy), retracting, mae(clean));
             add({name, "tracking", ratio <= cr.loss_error_factor, ratio, cr.loss_error_factor, "x", d});
           }
         }
