@@ -20,6 +20,8 @@ PACKAGES=(
   python3 python3-matplotlib python3-numpy
   # network-namespace test hosts and link faults
   iproute2 nftables procps
+  # DDS-Security keystores (deploy/security/make-keystore.sh)
+  openssl
 )
 
 missing=()

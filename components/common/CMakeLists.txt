@@ -1,6 +1,6 @@
 # beatsync_common: clock, config, logging, command line, processes, statistics (no DDS).
 beatsync_add_library(beatsync_common
-  SOURCES src/clock.cpp src/clock_offset.cpp src/config.cpp src/fault_injection.cpp src/host_stall_probe.cpp src/logging.cpp src/node.cpp src/process.cpp src/shm_ports.cpp src/stats.cpp
+  SOURCES src/clock.cpp src/clock_offset.cpp src/config.cpp src/fault_injection.cpp src/host_stall_probe.cpp src/logging.cpp src/node.cpp src/process.cpp src/shm_ports.cpp src/stats.cpp src/writer_authority.cpp
   DEPS yaml-cpp spdlog::spdlog CLI11::CLI11 Threads::Threads)
 target_compile_definitions(beatsync_common PRIVATE
   BEATSYNC_DEFAULT_CONFIG_DIR="${BEATSYNC_DEFAULT_CONFIG_DIR}")

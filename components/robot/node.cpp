@@ -6,9 +6,11 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <optional>
 
 #include "beatsync/common/clock.hpp"
+#include "beatsync/common/dds/authorised_writers.hpp"
 #include "beatsync/common/dds/health.hpp"
 #include "beatsync/common/dds/participant.hpp"
 #include "beatsync/common/dds/reader.hpp"
@@ -42,6 +44,8 @@ struct RobotConfig {
   double initial_position_m = 0.0;   // sim backend: where the simulated tool starts, m
   std::uint64_t seed = 1;            // sim backend: the encoder noise's random seed
   robot::ExcitationConfig excitation;  // mode excitation
+  // The only writers of robot/command it follows (participant names, the nodes' --name).
+  std::vector<std::string> command_writers = topics::kRobotCommandWriters;
 
   static void Describe(config::Schema<RobotConfig>& s) {
     s.Field("plant", &RobotConfig::plant, "plant file (empty: the system's loop.plant)");
@@ -58,6 +62,11 @@ struct RobotConfig {
             config::InRange(-1.0, 1.0));
     s.Field("seed", &RobotConfig::seed, "sim backend: encoder noise seed");
     s.Group("excitation", &RobotConfig::excitation, "system-identification experiment (mode excitation)");
+    s.Field("command_writers", &RobotConfig::command_writers,
+            "the participants (node names) whose robot/command it follows; any other writer's are dropped");
+    s.Check("command_writers", [](const RobotConfig& c) -> std::string {
+      return c.command_writers.empty() ? "must name at least one controller" : "";
+    });
   }
 };
 
@@ -98,10 +107,18 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
   robot::Supervisor robot(SupervisorConfigOf(cfg), plant, backend);
   std::vector<double> tick_late_us, command_latency_us;
 
+  dds::AuthorisedWriters command_writers(*participant, WriterAuthority(cfg.command_writers));
+  std::set<std::string> refusals_logged;
+  long refused_commands = 0;
   dds::ReaderOptions<idl::RobotCommandPubSubType> cmd_options;
-  cmd_options.on_sample = [&](const idl::RobotCommand& c, const dds::ReceiveInfo&) {
+  cmd_options.on_sample = [&](const idl::RobotCommand& c, const dds::ReceiveInfo& info) {
     const std::int64_t now = clock.SystemNowNs();
     std::lock_guard<std::mutex> lock(mutex);
+    if (auto refusal = command_writers.Refusal(info, c.header().source_id())) {
+      ++refused_commands;
+      if (refusals_logged.insert(*refusal).second) spdlog::error("robot/command refused: {}", *refusal);
+      return;
+    }
     command_latency_us.push_back(1e-3 * static_cast<double>(now - c.header().stamp_published_ns()));
     robot.OnCommand(run.ToSeconds(now), {c.current_a(), c.header().seq(), now, c.header().source_id()});
   };
@@ -166,6 +183,9 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
   const Summary late = Summarize(tick_late_us), lat = Summarize(command_latency_us);
   spdlog::info("{} states, {} commands (latency p50 {:.0f} us p99 {:.0f} us), {} retractions; tick lateness p50 {:.0f} us p99 {:.0f} us",
                writer.next_seq(), robot.commands(), lat.p50, lat.p99, robot.retractions(), late.p50, late.p99);
+  if (refused_commands > 0)
+    spdlog::error("{} robot/command samples refused from writers other than {}", refused_commands,
+                  command_writers.authority().AllowedList());
   return 0;
 }
 

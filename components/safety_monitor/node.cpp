@@ -20,6 +20,7 @@
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/idl/convert.hpp"
 #include "beatsync/idl/topics.hpp"
+#include "beatsync/common/dds/authorised_writers.hpp"
 #include "beatsync/safety_monitor/mode_arbiter.hpp"
 #include "sample_limits.hpp"
 
@@ -58,6 +59,9 @@ struct SafetyMonitorConfig {
   double publish_rate_hz = 10.0;  // safety/mode and heart/state, besides every change
   safety::CardiacStateConfig cardiac;  // the cardiac state machine on the ECG waves
   safety::LimitsConfig limits;         // the limits checked on every sample
+  // The only writers of robot/command it accepts (participant names, the nodes' --name): a
+  // command from any other is a security event that retracts.
+  std::vector<std::string> command_writers = topics::kRobotCommandWriters;
 
   static void Describe(config::Schema<SafetyMonitorConfig>& s) {
     s.Field("watch", &SafetyMonitorConfig::watch, "topics that must be alive and in deadline to track");
@@ -101,6 +105,11 @@ struct SafetyMonitorConfig {
             config::InRange(4.0, 1000.0));
     s.Group("cardiac", &SafetyMonitorConfig::cardiac, "the cardiac state machine (paper 002 Fig. 8) on the ECG waves");
     s.Group("limits", &SafetyMonitorConfig::limits, "the limits checked on every sample received");
+    s.Field("command_writers", &SafetyMonitorConfig::command_writers,
+            "the participants (node names) whose robot/command it accepts; any other writer retracts");
+    s.Check("command_writers", [](const SafetyMonitorConfig& c) -> std::string {
+      return c.command_writers.empty() ? "must name at least one controller" : "";
+    });
   }
 };
 
@@ -121,6 +130,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   dds::HealthPublisher health(*participant, node.name);
   dds::Writer<idl::SafetyModePubSubType> mode_writer(*participant, topics::kSafetyMode, clock, {node.name, "", {}});
   dds::Writer<idl::HeartStatePubSubType> heart_writer(*participant, topics::kHeartState, clock, {node.name, "", {}});
+  dds::Writer<idl::SecurityEventPubSubType> security_writer(*participant, topics::kSecurityEvent, clock, {node.name, "", {}});
   std::mutex mutex;
   safety::ModeArbiter arbiter(cfg.watch, {.latch = cfg.latch, .recovery_s = cfg.recovery_s, .ride_through_s = cfg.ride_through_s},
                               cfg.cardiac, cfg.limits, cfg.resume_beats);
@@ -164,6 +174,24 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     heart_writer.Write(h);
   };
 
+  // Each distinct refusal once on security/event (a stranger writes at the control rate).
+  std::set<std::string> security_reported;
+  auto publish_security = [&](const std::string& kind, const std::string& topic, const std::string& detail) {
+    if (!security_reported.insert(kind + topic + detail).second) return;
+    spdlog::error("security event: {}{}{}", kind, topic.empty() ? "" : " on " + topic, ": " + detail);
+    idl::SecurityEvent e;
+    e.header().stamp_acquired_ns(clock.SystemNowNs());
+    e.kind(kind);
+    e.topic(topic);
+    e.detail(detail);
+    security_writer.Write(e);
+  };
+  participant->OnSecurityEvent([&](const dds::SecurityEvent& e) {
+    std::lock_guard<std::mutex> lock(mutex);
+    publish_security("authentication_refused", "", e.what);
+  });
+  dds::AuthorisedWriters command_writers(*participant, WriterAuthority(cfg.command_writers));
+
   SampleLimits sample_limits(limits, run);
   std::vector<std::shared_ptr<void>> readers;
   const std::set<std::string> watched(cfg.watch.begin(), cfg.watch.end());
@@ -172,13 +200,24 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     using Sample = typename PubSub::type;
     const std::string topic = entry.name;
     const bool is_wave = topic == topics::kEcgWave.name;
-    if (!watched.count(topic) && !is_wave) return;
+    // robot/command is read even unwatched: its writers are checked (command_writers).
+    const bool is_command = topic == topics::kRobotCommand.name;
+    if (!watched.count(topic) && !is_wave && !is_command) return;
     const bool watch_it = watched.count(topic) > 0;
     const bool check_valid = std::count(cfg.require_valid.begin(), cfg.require_valid.end(), topic) > 0;
     dds::ReaderOptions<PubSub> options;
-    options.on_sample = [&, topic, watch_it, check_valid](const Sample& s, const dds::ReceiveInfo&) {
+    options.on_sample = [&, topic, watch_it, check_valid](const Sample& s, const dds::ReceiveInfo& info) {
       std::lock_guard<std::mutex> lock(mutex);
       const double now = run.NowS();
+      if constexpr (std::is_same_v<Sample, idl::RobotCommand>) {
+        // Not a command of the loop: it says nothing of the loop's health, and it retracts.
+        if (auto refusal = command_writers.Refusal(info, s.header().source_id())) {
+          publish_security("unauthorised_writer", topic, *refusal);
+          arbiter.OnViolation({safety::LimitFault::kUnauthorisedWriter, topic, "security: " + *refusal, now});
+          publish_mode(false);
+          return;
+        }
+      }
       // Another cart's stamps on this node's clock.
       const std::int64_t source_offset_ns = health.clocks().SourceOffsetNs(s.header().source_id());
       if (auto v = sample_limits.Check(s, topic, now, source_offset_ns)) arbiter.OnViolation(*v);

@@ -124,6 +124,14 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>600000000</nanosec></lease_duration></liveliness>
       </qos>
     </data_reader>
+    <data_reader profile_name="recorder/security/event">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration></liveliness>
+      </qos>
+    </data_reader>
     <data_reader profile_name="recorder/robot/command">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
       <qos>

@@ -7,6 +7,12 @@ beatsync_add_test(dds_integration_tests
 add_dependencies(dds_integration_tests beatsync-ping beatsync-launch beatsync-recorder beatsync-replay
   beatsync-ecg-source beatsync-ecg-detector beatsync-safety-monitor)
 
+# DDS-Security: identities of a keystore deploy/security/make-keystore.sh makes (openssl).
+# The robot's and the safety monitor's command_writers, on an open system.
+beatsync_add_test(security_integration_tests SOURCES security_test.cpp command_writers_test.cpp
+  DEPS beatsync_dds beatsync_idl LABELS integration)
+add_dependencies(security_integration_tests beatsync-robot beatsync-safety-monitor)
+
 # The whole system live for 10 s (beatsync-live), alone on the machine.
 beatsync_add_test(live_integration_tests SOURCES live_test.cpp DEPS beatsync_common nlohmann_json::nlohmann_json
   LABELS integration SERIAL)

@@ -107,6 +107,19 @@ void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& defa
   app.add_option("--faults", options.faults_file,
                  "A drill's fault plan for this node (YAML; beatsync-drill writes it). Never in a normal run")
       ->check(CLI::ExistingFile);
+  // Set but empty is a manifest whose keystore variable nobody filled in: never open silently.
+  if (const char* keystore = std::getenv("BEATSYNC_SECURITY_DIR"); keystore != nullptr) {
+    if (*keystore == '\0')
+      throw CLI::ValidationError("BEATSYNC_SECURITY_DIR",
+                                 "is set but empty: name a keystore (deploy/security/make-keystore.sh), or unset it for "
+                                 "a system without DDS-Security");
+    options.security_dir = keystore;
+  }
+  app.add_option("--security", options.security_dir,
+                 "Keystore of DDS-Security identities and permissions (deploy/security/make-keystore.sh); the node "
+                 "joins as identity --name")
+      ->check(CLI::ExistingDirectory)
+      ->capture_default_str();
   app.add_flag("--print-config", options.print_config, "Print the resolved parameters (YAML, with descriptions) and exit");
   app.add_option("--rt-priority", options.rt_priority, "SCHED_FIFO priority 1-99 for every thread (0: normal)")
       ->check(CLI::Range(0, 99))

@@ -193,6 +193,15 @@ TopicBinding<idl::SafetyModePubSubType> SafetyModeTopic() {
   return b;
 }
 
+TopicBinding<idl::SecurityEventPubSubType> SecurityEventTopic() {
+  using S = idl::SecurityEvent;
+  TopicBinding<idl::SecurityEventPubSubType> b{topics::kSecurityEvent.name, {}, {}};
+  b.fields.Text("kind", [](const S& s) { return s.kind(); })
+      .Text("topic", [](const S& s) { return s.topic(); })
+      .Text("detail", [](const S& s) { return s.detail(); });
+  return b;
+}
+
 TopicBinding<idl::SimTruthPubSubType> SimTruthTopic() {
   using S = idl::SimTruth;
   TopicBinding<idl::SimTruthPubSubType> b{topics::kSimTruth.name, {}, {}};

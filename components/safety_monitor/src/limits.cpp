@@ -17,6 +17,7 @@ const char* ToString(LimitFault f) {
     case LimitFault::kTrackingError: return "tracking error";
     case LimitFault::kCommandMagnitude: return "command magnitude";
     case LimitFault::kCommandSlew: return "command slew";
+    case LimitFault::kUnauthorisedWriter: return "unauthorised writer";
   }
   return "?";
 }

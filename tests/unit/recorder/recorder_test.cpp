@@ -17,7 +17,7 @@ namespace {
 TEST(Topics, TableNamesAndEveryTopicOnce) {
   EXPECT_EQ(TableName("robot/state"), "robot_state");
   const auto all = AllTopics();
-  EXPECT_EQ(all.size(), 16u);
+  EXPECT_EQ(all.size(), 17u);
   EXPECT_EQ(std::set<std::string>(all.begin(), all.end()).size(), all.size());
 }
 

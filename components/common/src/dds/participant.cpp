@@ -4,12 +4,17 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
+#include <sstream>
+
+#include "beatsync/common/clock.hpp"
 
 namespace beatsync::dds {
 
@@ -22,6 +27,8 @@ ParticipantOptions ParticipantOptionsFor(const NodeOptions& node) {
   p.profile = node.dds_profile;
   p.domain = node.domain;
   p.name = node.name;
+  p.security_dir = node.security_dir;
+  p.identity = node.name;
   return p;
 }
 
@@ -62,6 +69,114 @@ std::optional<double> ReaderProfileDeadlineS(const std::string& dir, const std::
   return static_cast<double>(d.seconds) + 1e-9 * static_cast<double>(d.nanosec);
 }
 
+// Refused authentications and the names of discovered participants, from Fast DDS's thread.
+class Participant::Events : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  explicit Events(std::string self) : self_(std::move(self)) {}
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+    std::ostringstream guid;
+    guid << info.guid;
+    SecurityEvent e;
+    e.system_ns = RealClock().SystemNowNs();
+    e.what = "authentication of participant " + guid.str() + " refused";
+    std::function<void(const SecurityEvent&)> cb;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++count_;
+      // A refused participant retries its handshake every second: it is one event.
+      if (!refused_.insert(guid.str()).second) return;
+      cb = callback_;
+    }
+    spdlog::warn("DDS-Security ({}): {}", self_, e.what);
+    if (cb) cb(e);
+  }
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    std::array<std::uint8_t, 12> prefix{};
+    std::copy(std::begin(info.info.m_guid.guidPrefix.value), std::end(info.info.m_guid.guidPrefix.value), prefix.begin());
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT)
+      names_[prefix] = info.info.m_participantName.to_string();
+    else
+      names_.erase(prefix);
+  }
+  void SetCallback(std::function<void(const SecurityEvent&)> cb) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    callback_ = std::move(cb);
+  }
+  int count() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return count_;
+  }
+  std::string Name(const std::array<std::uint8_t, 12>& prefix) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = names_.find(prefix);
+    return it == names_.end() ? std::string() : it->second;
+  }
+
+ private:
+  const std::string self_;
+  mutable std::mutex mutex_;
+  std::function<void(const SecurityEvent&)> callback_;
+  int count_ = 0;
+  std::set<std::string> refused_;
+  std::map<std::array<std::uint8_t, 12>, std::string> names_;
+};
+
+namespace {
+// Adds the DDS-Security properties of `identity` in keystore `dir` (its security.xml, made by
+// deploy/security/make-keystore.sh) to `qos`.
+void AddSecurity(const std::string& dir, const std::string& identity,
+                 eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  namespace fs = std::filesystem;
+  const fs::path file = fs::path(dir) / "nodes" / identity / "security.xml";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw DdsError("keystore '" + dir + "' does not exist (make one with deploy/security/make-keystore.sh init " + dir + ")");
+  if (!fs::is_regular_file(file, ec))
+    throw DdsError("keystore '" + dir + "' has no identity '" + identity + "' (no " + file.string() +
+                   "; make one with deploy/security/make-keystore.sh node " + dir + " " + identity + ")");
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  auto* factory = DomainParticipantFactory::get_instance();
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    const std::string canonical = fs::weakly_canonical(file).string();
+    if (!loaded.count(canonical)) {
+      if (factory->load_XML_profiles_file(canonical) != ReturnCode_t::RETCODE_OK)
+        throw DdsError("security profile '" + canonical + "' does not parse (Fast DDS's log above says where)");
+      loaded.insert(canonical);
+    }
+  }
+  eprosima::fastdds::dds::DomainParticipantQos secure;
+  const std::string profile = "security:" + identity;
+  if (factory->get_participant_qos_from_profile(profile, secure) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("'" + file.string() + "' has no participant profile '" + profile + "'");
+  int added = 0;
+  for (const auto& property : secure.properties().properties()) {
+    if (property.name().rfind("dds.sec.", 0) != 0) continue;
+    qos.properties().properties().emplace_back(property.name(), property.value());
+    ++added;
+  }
+  if (added == 0) throw DdsError("'" + file.string() + "': profile '" + profile + "' sets no dds.sec.* property");
+}
+}  // namespace
+
+Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {}
+
+void Participant::OnSecurityEvent(std::function<void(const SecurityEvent&)> callback) {
+  events_->SetCallback(std::move(callback));
+}
+
+int Participant::security_events() const { return events_->count(); }
+
+std::string Participant::ParticipantName(const std::array<std::uint8_t, 12>& guid_prefix) const {
+  return events_->Name(guid_prefix);
+}
+
 std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& options) {
   if (options.domain < 0 || options.domain > 232)
     throw DdsError("DDS domain " + std::to_string(options.domain) + " is outside 0..232");
@@ -72,6 +187,8 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("no participant profile '" + options.profile + "' in " + options.profiles_dir);
   if (!options.name.empty()) qos.name(options.name);
+  if (!options.security_dir.empty())
+    AddSecurity(options.security_dir, options.identity.empty() ? options.name : options.identity, qos);
   // A restarted node (beatsync-launch): participant ids from BEATSYNC_PARTICIPANT_ID_BASE on,
   // not the first free one, which is the dead process's. Its shared-memory port (numbered from
   // the id) is still mapped by the writers that served the dead one, and a writer whose port
@@ -86,10 +203,19 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
     static std::atomic<int> created{0};  // a node's second participant (a bulk one) takes the next id
     qos.wire_protocol().participant_id = static_cast<std::int32_t>(id) + created.fetch_add(1);
   }
-  p->participant_ = factory->create_participant(options.domain, qos);
+  p->events_ = std::make_unique<Events>(options.name);
+  // No status of its entities goes to this listener (they have their own): only discovery and
+  // authentication, which no mask filters.
+  p->participant_ = factory->create_participant(options.domain, qos, p->events_.get(),
+                                                eprosima::fastdds::dds::StatusMask::none());
   if (p->participant_ == nullptr)
-    throw DdsError("Fast DDS could not create a participant with profile '" + options.profile +
-                   "' on domain " + std::to_string(options.domain));
+    throw DdsError("Fast DDS could not create a participant with profile '" + options.profile + "' on domain " +
+                   std::to_string(options.domain) +
+                   (options.security_dir.empty()
+                        ? std::string()
+                        : " with identity '" + (options.identity.empty() ? options.name : options.identity) +
+                              "' of keystore '" + options.security_dir +
+                              "' (its certificate, key or permissions were refused: Fast DDS's log above says which)"));
   p->publisher_ = p->participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
   p->subscriber_ = p->participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
   if (p->publisher_ == nullptr || p->subscriber_ == nullptr) throw DdsError("could not create publisher/subscriber");

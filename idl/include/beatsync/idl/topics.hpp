@@ -4,6 +4,9 @@
 // checked against it (tests/unit/idl/topics_test.cpp).
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "beatsync/common/dds/topic.hpp"
 #include "beatsync/idl/DiagnosticsPubSubTypes.h"
 #include "beatsync/idl/EcgPubSubTypes.h"
@@ -40,6 +43,8 @@ inline constexpr Topic<idl::RobotCommandPubSubType> kRobotCommand{
     "robot/command", "RobotCommand", "controller (primary, backup)", "robot, safety_monitor, recorder"};
 inline constexpr Topic<idl::SafetyModePubSubType> kSafetyMode{
     "safety/mode", "SafetyMode", "safety_monitor", "every node, recorder"};
+inline constexpr Topic<idl::SecurityEventPubSubType> kSecurityEvent{
+    "security/event", "SecurityEvent", "safety_monitor", "recorder"};
 inline constexpr Topic<idl::SimTruthPubSubType> kSimTruth{
     "sim/truth", "SimTruth", "simulator", "recorder (evaluation only)"};
 inline constexpr Topic<idl::HealthPubSubType> kHealth{
@@ -57,6 +62,9 @@ inline constexpr Topic<idl::PingPubSubType> kPingEcho{
 // (config/dds/control.xml). The profile names of each role.
 inline constexpr const char* kRobotCommandPrimaryProfile = "robot/command.primary";
 inline constexpr const char* kRobotCommandBackupProfile = "robot/command.backup";
+// The names the manifests give the controllers: the only writers of robot/command the robot
+// and the safety monitor accept by default (their command_writers parameter).
+inline const std::vector<std::string> kRobotCommandWriters = {"controller-primary", "controller-backup"};
 
 // Calls f(topic) for every topic of the system, in the order above.
 template <typename F>
@@ -72,6 +80,7 @@ void ForEachTopic(F&& f) {
   f(kRobotState);
   f(kRobotCommand);
   f(kSafetyMode);
+  f(kSecurityEvent);
   f(kSimTruth);
   f(kHealth);
   f(kClockRequest);

@@ -29,14 +29,15 @@ struct NodeOptions {
   int rt_priority = 0;             // --rt-priority: SCHED_FIFO priority (0: normal scheduling)
   bool print_config = false;       // --print-config: print the resolved parameters as YAML and exit
   std::string faults_file;         // --faults: a drill's fault plan for this node (beatsync/common/fault_injection.hpp)
+  std::string security_dir;        // --security: a keystore (deploy/security/make-keystore.sh); empty: no DDS-Security
 
   std::string DdsProfilesDir() const { return config_dir + "/dds"; }
 };
 
 // Adds --name, --config, --set, --config-dir, --dds-profile, --domain, --log-level, --rt-priority,
-// --faults.
+// --faults, --security.
 // Defaults come from BEATSYNC_CONFIG_DIR, BEATSYNC_DDS_PROFILE ("single_host") and
-// BEATSYNC_DOMAIN (0), so a launcher or test can move a whole system with the environment.
+// BEATSYNC_DOMAIN (0), BEATSYNC_SECURITY_DIR (none), so a launcher or test can move a whole system with the environment.
 void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& default_name);
 
 // BEATSYNC_DOMAIN (0 when unset); throws CLI::ValidationError naming it when it is not an integer.

@@ -150,6 +150,7 @@ TopicBinding<idl::HapticFeedbackPubSubType> HapticFeedbackTopic();
 TopicBinding<idl::RobotStatePubSubType> RobotStateTopic();
 TopicBinding<idl::RobotCommandPubSubType> RobotCommandTopic();
 TopicBinding<idl::SafetyModePubSubType> SafetyModeTopic();
+TopicBinding<idl::SecurityEventPubSubType> SecurityEventTopic();
 TopicBinding<idl::SimTruthPubSubType> SimTruthTopic();
 TopicBinding<idl::HealthPubSubType> HealthTopic();
 TopicBinding<idl::ClockRequestPubSubType> ClockRequestTopic();
@@ -170,6 +171,7 @@ void ForEachTopic(Visitor&& visit) {
   visit(RobotStateTopic());
   visit(RobotCommandTopic());
   visit(SafetyModeTopic());
+  visit(SecurityEventTopic());
   visit(SimTruthTopic());
   visit(HealthTopic());
   visit(ClockRequestTopic());

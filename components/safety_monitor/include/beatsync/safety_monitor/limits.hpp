@@ -32,6 +32,7 @@ enum class LimitFault {
   kTrackingError,      // the tool too far from where it should be
   kCommandMagnitude,   // |current| above the limit
   kCommandSlew,        // the current changing too fast
+  kUnauthorisedWriter, // a command from a writer the system does not name (beatsync/common/writer_authority.hpp)
 };
 const char* ToString(LimitFault f);
 

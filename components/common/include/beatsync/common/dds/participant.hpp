@@ -8,6 +8,9 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <array>
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -36,6 +39,19 @@ struct ParticipantOptions {
   int domain = 0;
   // Participant name as other participants see it, e.g. "controller.primary".
   std::string name;
+  // A keystore (deploy/security/make-keystore.sh): the participant authenticates as `identity`
+  // and its access, encryption and signing follow the keystore's permissions and governance.
+  // Empty: an open participant.
+  std::string security_dir;
+  // Its identity in the keystore (empty: `name`); a node's second participant keeps the node's.
+  std::string identity;
+};
+
+// What the DDS-Security plugins refused: a participant whose authentication failed (no or an
+// invalid, expired or revoked certificate, or permissions not signed by the permissions CA).
+struct SecurityEvent {
+  std::int64_t system_ns = 0;  // when the refusal was reported (system clock)
+  std::string what;            // e.g. "authentication of participant 01.0f....: refused"
 };
 
 // The participant a node's command line asks for (--config-dir, --dds-profile, --domain, --name).
@@ -52,6 +68,14 @@ class Participant {
  public:
   static std::unique_ptr<Participant> Create(const ParticipantOptions& options);
   ~Participant();
+  // Called (on Fast DDS's thread) for every refusal from now on; each is also logged.
+  void OnSecurityEvent(std::function<void(const SecurityEvent&)> callback);
+  // Refused authentications reported since the participant was created (a refused participant
+  // retries every second; each participant is logged and called back once).
+  int security_events() const;
+  bool secure() const { return !options_.security_dir.empty(); }
+  // The name of the discovered participant with this GUID prefix (12 bytes), empty if unknown.
+  std::string ParticipantName(const std::array<std::uint8_t, 12>& guid_prefix) const;
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
@@ -69,11 +93,13 @@ class Participant {
   }
 
  private:
-  explicit Participant(ParticipantOptions options) : options_(std::move(options)) {}
+  explicit Participant(ParticipantOptions options);
   eprosima::fastdds::dds::Topic* GetTopicImpl(const std::string& name,
                                               eprosima::fastdds::dds::TypeSupport type);
 
+  class Events;
   ParticipantOptions options_;
+  std::unique_ptr<Events> events_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

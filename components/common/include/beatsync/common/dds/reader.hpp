@@ -7,6 +7,8 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -56,6 +58,8 @@ std::int64_t ToNs(const eprosima::fastrtps::rtps::Time_t& t);
 struct ReceiveInfo {
   std::int64_t reception_ns = 0;  // Fast DDS's reception timestamp (system clock)
   std::int64_t source_ns = 0;     // the writer's source timestamp (system clock)
+  // The GUID prefix of the writer's participant (Participant::ParticipantName tells its name).
+  std::array<std::uint8_t, 12> writer_participant{};
 };
 
 template <typename PubSubT>
@@ -109,6 +113,8 @@ class Reader {
       if (info != nullptr) {
         info->reception_ns = detail::ToNs(si.reception_timestamp);
         info->source_ns = detail::ToNs(si.source_timestamp);
+        const auto& prefix = si.sample_identity.writer_guid().guidPrefix.value;
+        std::copy(std::begin(prefix), std::end(prefix), info->writer_participant.begin());
       }
       return true;
     }
