@@ -5,6 +5,9 @@
 name: imaging-cart-secure
 description: beatsync's imaging cart with DDS-Security
 base: imaging-cart.yaml
+# Normal scheduling: with DDS-Security, nodes at SCHED_FIFO lost whole streams on this 2-core
+# host (imaging, the ECG detector and the recorder stalled; docs/results.md, "Security").
+real_time: false
 environment:
   - BEATSYNC_SECURITY_DIR=${KEYSTORE}
 variables:

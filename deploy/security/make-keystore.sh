@@ -2,9 +2,11 @@
 # The keys and policies of a secure beatsync deployment (DDS-Security: PKI-DH authentication,
 # Access-Permissions, AES-GCM-GMAC), made with openssl.
 #
-#   make-keystore.sh init DIR [--frames SIGN|ENCRYPT] [--days N]
+#   make-keystore.sh init DIR [--frames KIND] [--others KIND] [--days N]
 #       two certificate authorities (identities, permissions), the signed governance, an empty
-#       revocation list and one identity for every node of the manifests in deploy/manifests/
+#       revocation list and one identity for every node of the manifests in deploy/manifests/;
+#       KIND (NONE, SIGN or ENCRYPT) protects the submessages of us/frame (default NONE) and of
+#       the topics off the command path (default SIGN); the command path is always ENCRYPT
 #   make-keystore.sh node DIR NAME [--publish "TOPIC ..."] [--days N] [--expired]
 #       one more identity (a site's own bridge, a test's); NAME's topics are those below unless
 #       --publish names them; --expired makes a certificate that ended in 2020
@@ -40,7 +42,7 @@ topics_of() {
     controller-primary | controller-backup) echo "robot/command haptic/feedback" ;;
     haptic-master) echo "surgeon/command" ;;
     robot) echo "robot/state" ;;
-    safety-monitor) echo "safety/mode heart/state" ;;
+    safety-monitor) echo "safety/mode heart/state security/event" ;;
     recorder) echo "" ;;
     ping-pub | ping-sub | ping-echo | ping-pingpong) echo "ping ping/echo" ;;
     *) return 1 ;;
@@ -82,13 +84,21 @@ sign_document() {  # sign_document DIR IN OUT: S/MIME signature by the permissio
     die "could not sign $2"
 }
 
-write_governance() {  # write_governance DIR FRAMES_KIND
-  local dir="$1" frames="$2" rules="" t
+write_governance() {  # write_governance DIR FRAMES_KIND OTHERS_KIND
+  local dir="$1" frames="$2" others="$3" rules="" t
+  # Every RTPS message between two participants is signed with their pair's keys
+  # (rtps_protection_kind SIGN, below); the command path's submessages are also encrypted, with
+  # keys of each writer and reader (metadata ENCRYPT covers the whole DATA submessage, its
+  # payload included). Payload protection on top (data_protection_kind) would only matter
+  # through a relay that forwards submessages; with it, Fast DDS 2.9's readers in other
+  # processes failed to decode most samples. Submessage SIGN on every other topic lost the
+  # samples of some writers (us/poi, haptic/feedback) to every reader for whole runs:
+  # docs/results.md, "Security".
   for t in $PROTECTED_TOPICS; do
-    rules+="$(topic_rule "$t" ENCRYPT ENCRYPT)"$'\n'
+    rules+="$(topic_rule "$t" ENCRYPT NONE)"$'\n'
   done
-  rules+="$(topic_rule us/frame SIGN "$frames")"$'\n'
-  rules+="$(topic_rule '*' SIGN SIGN)"
+  rules+="$(topic_rule us/frame "$frames" NONE)"$'\n'
+  rules+="$(topic_rule '*' "$others" NONE)"
   cat >"$dir/governance.xml" <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- beatsync's governance: made by deploy/security/make-keystore.sh; change it there. -->
@@ -219,21 +229,23 @@ write_crl() {
 }
 
 command -v openssl >/dev/null || die "openssl is not installed (scripts/install-deps.sh installs it)"
-[ $# -ge 2 ] || die "usage: make-keystore.sh init DIR [--frames SIGN|ENCRYPT] [--days N] | node DIR NAME [--publish \"TOPIC ...\"] [--days N] [--expired] | revoke DIR NAME"
+[ $# -ge 2 ] || die "usage: make-keystore.sh init DIR [--frames KIND] [--others KIND] [--days N] | node DIR NAME [--publish \"TOPIC ...\"] [--days N] [--expired] | revoke DIR NAME"
 cmd="$1"
 dir="$2"
 shift 2
 case "$cmd" in
   init)
-    frames=SIGN days=3650
+    frames=NONE others=SIGN days=3650
     while [ $# -gt 0 ]; do
       case "$1" in
         --frames) frames="${2:-}"; shift 2 ;;
+        --others) others="${2:-}"; shift 2 ;;
         --days) days="${2:-}"; shift 2 ;;
         *) die "init: unknown option '$1'" ;;
       esac
     done
     [[ "$frames" =~ ^(SIGN|ENCRYPT|NONE)$ ]] || die "--frames '$frames' is not SIGN, ENCRYPT or NONE"
+    [[ "$others" =~ ^(SIGN|ENCRYPT|NONE)$ ]] || die "--others '$others' is not SIGN, ENCRYPT or NONE"
     [[ "$days" =~ ^[0-9]+$ ]] || die "--days '$days' is not a number of days"
     [ ! -e "$dir/private" ] || die "'$dir' already holds a keystore (remove it to start again)"
     mkdir -p "$dir/nodes"
@@ -246,10 +258,10 @@ case "$cmd" in
     echo 1000 >"$dir/private/identity_ca/serial"
     echo 1000 >"$dir/private/identity_ca/crlnumber"
     ca_config "$dir" >"$dir/private/identity_ca/openssl.cnf"
-    write_governance "$dir" "$frames"
+    write_governance "$dir" "$frames" "$others"
     write_crl "$dir"
     for n in $DEFAULT_NODES; do make_node "$dir" "$n" "$(topics_of "$n")" "$days" 0; done
-    echo "make-keystore.sh: keystore in $dir (frames $frames; nodes: $(echo $DEFAULT_NODES))"
+    echo "make-keystore.sh: keystore in $dir (us/frame $frames, other topics $others; nodes: $(echo $DEFAULT_NODES))"
     ;;
   node)
     [ $# -ge 1 ] || die "node: which node? (make-keystore.sh node DIR NAME)"

@@ -60,6 +60,8 @@ void Manifest::Describe(config::Schema<Manifest>& s) {
   });
   s.Field("environment", &Manifest::environment, "environment variables for every node, NAME=value");
   s.Check("environment", [](const Manifest& m) { return AssignmentsProblem(m.environment, "environment"); });
+  s.Field("real_time", &Manifest::real_time,
+          "false: every node, its base's too, at normal scheduling (rt_priority unused)");
   s.Field("stop_grace_s", &Manifest::stop_grace_s, "SIGTERM-to-SIGKILL grace, s", config::InRange(0.1, 60.0));
   s.Field("epoch_delay_s", &Manifest::epoch_delay_s, "run time origin after the launch, s",
           config::InRange(0.0, 60.0));
@@ -112,6 +114,7 @@ Manifest LoadManifest(const std::string& path) {
     m.roles.clear();
   }
   for (auto& n : m.nodes) {
+    if (!m.real_time) n.rt_priority = 0;
     std::vector<std::string> env = m.environment;
     env.insert(env.end(), n.environment.begin(), n.environment.end());
     n.environment = std::move(env);

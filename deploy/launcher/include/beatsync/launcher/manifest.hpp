@@ -38,6 +38,8 @@ struct Manifest {
   std::vector<std::string> roles;        // only the nodes of these host roles (empty: all)
   std::vector<std::string> environment;  // NAME=value set for every node (${NAME} expanded)
   double stop_grace_s = 5.0;       // SIGTERM, then SIGKILL after this long (per node)
+  // false: every node (its base's too) at normal scheduling, whatever its rt_priority.
+  bool real_time = true;
   // The run's time origin (BEATSYNC_RUN_EPOCH_NS, ${RUN_EPOCH_NS}) is this long after the
   // launch: time for every node to start and discover the others before the streams begin.
   double epoch_delay_s = 0.0;
