@@ -2,11 +2,12 @@
 # The keys and policies of a secure beatsync deployment (DDS-Security: PKI-DH authentication,
 # Access-Permissions, AES-GCM-GMAC), made with openssl.
 #
-#   make-keystore.sh init DIR [--frames KIND] [--others KIND] [--days N]
+#   make-keystore.sh init DIR [--rtps KIND] [--command KIND] [--frames KIND] [--others KIND] [--days N]
 #       two certificate authorities (identities, permissions), the signed governance, an empty
 #       revocation list and one identity for every node of the manifests in deploy/manifests/;
-#       KIND (NONE, SIGN or ENCRYPT) protects the submessages of us/frame (default NONE) and of
-#       the topics off the command path (default SIGN); the command path is always ENCRYPT
+#       --rtps KIND (NONE, SIGN or ENCRYPT; default ENCRYPT) protects every message between two
+#       participants; --command, --frames and --others KIND (default NONE) add per-endpoint
+#       submessage protection to the command path, us/frame and the other topics
 #   make-keystore.sh node DIR NAME [--publish "TOPIC ..."] [--days N] [--expired]
 #       one more identity (a site's own bridge, a test's); NAME's topics are those below unless
 #       --publish names them; --expired makes a certificate that ended in 2020
@@ -15,7 +16,7 @@
 #
 # The keystore:
 #   DIR/identity_ca.pem, permissions_ca.pem    the two authorities' certificates (public)
-#   DIR/governance.p7s                         what each topic's protection is, signed
+#   DIR/governance.p7s                         who may join and how messages are protected, signed
 #   DIR/crl.pem                                the identity authority's revocation list
 #   DIR/nodes/NAME/{cert,key}.pem              a node's identity (its key readable by the node only)
 #   DIR/nodes/NAME/permissions.p7s             what it may publish, signed by the permissions CA
@@ -84,18 +85,16 @@ sign_document() {  # sign_document DIR IN OUT: S/MIME signature by the permissio
     die "could not sign $2"
 }
 
-write_governance() {  # write_governance DIR FRAMES_KIND OTHERS_KIND
-  local dir="$1" frames="$2" others="$3" rules="" t
-  # Every RTPS message between two participants is signed with their pair's keys
-  # (rtps_protection_kind SIGN, below); the command path's submessages are also encrypted, with
-  # keys of each writer and reader (metadata ENCRYPT covers the whole DATA submessage, its
-  # payload included). Payload protection on top (data_protection_kind) would only matter
-  # through a relay that forwards submessages; with it, Fast DDS 2.9's readers in other
-  # processes failed to decode most samples. Submessage SIGN on every other topic lost the
-  # samples of some writers (us/poi, haptic/feedback) to every reader for whole runs:
-  # docs/results.md, "Security".
+write_governance() {  # write_governance DIR FRAMES_KIND OTHERS_KIND COMMAND_KIND RTPS_KIND
+  local dir="$1" frames="$2" others="$3" command="$4" rtps="$5" rules="" t
+  # Every RTPS message between two participants is encrypted and authenticated with the keys
+  # of that pair (rtps_protection_kind, --rtps ENCRYPT by default): the command path and all else.
+  # Per-endpoint submessage protection (metadata_protection_kind, here NONE unless asked for)
+  # lost every sample of a writer to its readers for whole runs in 1 of 5 runs on this host
+  # with Fast DDS 2.9.1, and payload protection (data_protection_kind) failed to decode most
+  # samples; docs/results.md, "Security". Access control applies to every topic either way.
   for t in $PROTECTED_TOPICS; do
-    rules+="$(topic_rule "$t" ENCRYPT NONE)"$'\n'
+    rules+="$(topic_rule "$t" "$command" NONE)"$'\n'
   done
   rules+="$(topic_rule us/frame "$frames" NONE)"$'\n'
   rules+="$(topic_rule '*' "$others" NONE)"
@@ -111,7 +110,7 @@ write_governance() {  # write_governance DIR FRAMES_KIND OTHERS_KIND
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>NONE</rtps_protection_kind>
+      <rtps_protection_kind>$rtps</rtps_protection_kind>
       <topic_access_rules>
 $rules
       </topic_access_rules>
@@ -229,23 +228,27 @@ write_crl() {
 }
 
 command -v openssl >/dev/null || die "openssl is not installed (scripts/install-deps.sh installs it)"
-[ $# -ge 2 ] || die "usage: make-keystore.sh init DIR [--frames KIND] [--others KIND] [--days N] | node DIR NAME [--publish \"TOPIC ...\"] [--days N] [--expired] | revoke DIR NAME"
+[ $# -ge 2 ] || die "usage: make-keystore.sh init DIR [--rtps KIND] [--command KIND] [--frames KIND] [--others KIND] [--days N] | node DIR NAME [--publish \"TOPIC ...\"] [--days N] [--expired] | revoke DIR NAME"
 cmd="$1"
 dir="$2"
 shift 2
 case "$cmd" in
   init)
-    frames=NONE others=SIGN days=3650
+    frames=NONE others=NONE command=NONE rtps=ENCRYPT days=3650
     while [ $# -gt 0 ]; do
       case "$1" in
         --frames) frames="${2:-}"; shift 2 ;;
         --others) others="${2:-}"; shift 2 ;;
+        --command) command="${2:-}"; shift 2 ;;
+        --rtps) rtps="${2:-}"; shift 2 ;;
         --days) days="${2:-}"; shift 2 ;;
         *) die "init: unknown option '$1'" ;;
       esac
     done
     [[ "$frames" =~ ^(SIGN|ENCRYPT|NONE)$ ]] || die "--frames '$frames' is not SIGN, ENCRYPT or NONE"
-    [[ "$others" =~ ^(SIGN|ENCRYPT|NONE)$ ]] || die "--others '$others' is not SIGN, ENCRYPT or NONE"
+    for kind in "$frames" "$others" "$command" "$rtps"; do
+      [[ "$kind" =~ ^(SIGN|ENCRYPT|NONE)$ ]] || die "protection kind '$kind' is not NONE, SIGN or ENCRYPT"
+    done
     [[ "$days" =~ ^[0-9]+$ ]] || die "--days '$days' is not a number of days"
     [ ! -e "$dir/private" ] || die "'$dir' already holds a keystore (remove it to start again)"
     mkdir -p "$dir/nodes"
@@ -258,10 +261,10 @@ case "$cmd" in
     echo 1000 >"$dir/private/identity_ca/serial"
     echo 1000 >"$dir/private/identity_ca/crlnumber"
     ca_config "$dir" >"$dir/private/identity_ca/openssl.cnf"
-    write_governance "$dir" "$frames" "$others"
+    write_governance "$dir" "$frames" "$others" "$command" "$rtps"
     write_crl "$dir"
     for n in $DEFAULT_NODES; do make_node "$dir" "$n" "$(topics_of "$n")" "$days" 0; done
-    echo "make-keystore.sh: keystore in $dir (us/frame $frames, other topics $others; nodes: $(echo $DEFAULT_NODES))"
+    echo "make-keystore.sh: keystore in $dir (messages $rtps; submessages: command path $command, us/frame $frames, other topics $others; nodes: $(echo $DEFAULT_NODES))"
     ;;
   node)
     [ $# -ge 1 ] || die "node: which node? (make-keystore.sh node DIR NAME)"

@@ -158,11 +158,12 @@ fs::path Security::root_;
 std::string Security::keystore_;
 std::string Security::stale_;
 
-TEST_F(Security, TheOwnersOfTheProtectedTopicsTalkEncrypted) {
+TEST_F(Security, TheOwnersOfTheProtectedTopicsTalkOverEncryptedMessages) {
   StartAuthorisedPair();
   EXPECT_EQ(robot_->from_others.load(), 0);
   EXPECT_TRUE(robot_->participant->secure());
-  // The governance encrypts robot/command, safety/mode and surgeon/command.
+  // The governance: only authenticated participants, every message encrypted, access control
+  // on robot/command, safety/mode and surgeon/command (and every other topic).
   std::ifstream governance(keystore_ + "/governance.xml");
   std::stringstream text;
   text << governance.rdbuf();
@@ -172,6 +173,8 @@ TEST_F(Security, TheOwnersOfTheProtectedTopicsTalkEncrypted) {
               std::string::npos)
         << topic;
   EXPECT_NE(text.str().find("<allow_unauthenticated_participants>false"), std::string::npos);
+  EXPECT_NE(text.str().find("<rtps_protection_kind>ENCRYPT"), std::string::npos);
+  EXPECT_NE(text.str().find("<enable_write_access_control>true"), std::string::npos);
 }
 
 TEST_F(Security, AParticipantWithoutCertificateCannotDiscoverReadOrWriteAProtectedTopic) {

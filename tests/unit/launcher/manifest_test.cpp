@@ -57,6 +57,21 @@ TEST(Manifest, ADiscoveryServerCartStartsItsServerFirstOnItsOwnProfile) {
   EXPECT_EQ(robot.nodes.size(), LoadManifest(Manifests() + "robot-cart.yaml").nodes.size() + 1);
 }
 
+TEST(Manifest, TheSecureManifestsGiveEveryNodeTheKeystoreAtNormalScheduling) {
+  const Manifest single = LoadManifest(Manifests() + "single-host.yaml");
+  for (const char* file : {"single-host-secure.yaml", "imaging-cart-secure.yaml", "robot-cart-secure.yaml"}) {
+    const Manifest m = LoadManifest(Manifests() + file);
+    ASSERT_FALSE(m.nodes.empty()) << file;
+    for (const auto& n : m.nodes) {
+      EXPECT_EQ(n.environment.front(), "BEATSYNC_SECURITY_DIR=${KEYSTORE}") << file << ": " << n.name;
+      EXPECT_EQ(n.rt_priority, 0) << file << ": " << n.name << " (real_time: false)";
+    }
+    EXPECT_EQ(RunVariables(m, {}).at("KEYSTORE"), "/etc/beatsync/keystore") << file;
+  }
+  EXPECT_EQ(LoadManifest(Manifests() + "single-host-secure.yaml").nodes.size(), single.nodes.size());
+  EXPECT_GT(single.nodes.front().rt_priority, 0) << "the base itself keeps its priorities";
+}
+
 TEST(Manifest, SeveralRunAsOneAndANodeTwiceIsRefused) {
   const Manifest both = CombineManifests(
       {LoadManifest(Manifests() + "imaging-cart.yaml"), LoadManifest(Manifests() + "robot-cart.yaml")});
