@@ -5,6 +5,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -177,7 +178,26 @@ std::string Participant::ParticipantName(const std::array<std::uint8_t, 12>& gui
   return events_->Name(guid_prefix);
 }
 
+namespace {
+// BEATSYNC_FASTDDS_LOG=error|warning|info: how much of Fast DDS's own log reaches stderr
+// (its default: errors only). For finding what the library did not say at error level.
+void SetFastDdsVerbosity() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const char* v = std::getenv("BEATSYNC_FASTDDS_LOG");
+    if (v == nullptr || *v == '\0') return;
+    using eprosima::fastdds::dds::Log;
+    const std::string level = v;
+    if (level == "error") Log::SetVerbosity(Log::Error);
+    else if (level == "warning") Log::SetVerbosity(Log::Warning);
+    else if (level == "info") Log::SetVerbosity(Log::Info);
+    else throw DdsError("BEATSYNC_FASTDDS_LOG: '" + level + "' is not error, warning or info");
+  });
+}
+}  // namespace
+
 std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& options) {
+  SetFastDdsVerbosity();
   if (options.domain < 0 || options.domain > 232)
     throw DdsError("DDS domain " + std::to_string(options.domain) + " is outside 0..232");
   LoadProfiles(options.profiles_dir);
