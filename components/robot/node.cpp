@@ -99,7 +99,9 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
 
   RealClock clock;
   RunClock run(clock);
-  auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
+  auto participant_options = dds::ParticipantOptionsFor(node);
+  participant_options.track_participant_names = true;  // robot/command's writers are checked by name
+  auto participant = dds::Participant::Create(participant_options);
   dds::HealthPublisher health(*participant, node.name);
   dds::Writer<idl::RobotStatePubSubType> writer(*participant, topics::kRobotState, clock, {node.name, "", {}});
   std::mutex mutex;

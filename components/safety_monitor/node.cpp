@@ -126,7 +126,9 @@ idl::SafetyModeKind ToIdl(safety::Mode m) {
 int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   RealClock clock;
   RunClock run(clock);
-  auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
+  auto participant_options = dds::ParticipantOptionsFor(node);
+  participant_options.track_participant_names = true;  // robot/command's writers are checked by name
+  auto participant = dds::Participant::Create(participant_options);
   dds::HealthPublisher health(*participant, node.name);
   dds::Writer<idl::SafetyModePubSubType> mode_writer(*participant, topics::kSafetyMode, clock, {node.name, "", {}});
   dds::Writer<idl::HeartStatePubSubType> heart_writer(*participant, topics::kHeartState, clock, {node.name, "", {}});

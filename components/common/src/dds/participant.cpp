@@ -225,8 +225,11 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   }
   p->events_ = std::make_unique<Events>(options.name);
   // No status of its entities goes to this listener (they have their own): only discovery and
-  // authentication, which no mask filters.
-  p->participant_ = factory->create_participant(options.domain, qos, p->events_.get(),
+  // authentication, which no mask filters. Only where something needs it: in one fresh-clone
+  // run with a listener on every participant, controller-primary hung at its stop (not proven
+  // to be the listener's doing).
+  const bool listen = options.track_participant_names || !options.security_dir.empty();
+  p->participant_ = factory->create_participant(options.domain, qos, listen ? p->events_.get() : nullptr,
                                                 eprosima::fastdds::dds::StatusMask::none());
   if (p->participant_ == nullptr)
     throw DdsError("Fast DDS could not create a participant with profile '" + options.profile + "' on domain " +

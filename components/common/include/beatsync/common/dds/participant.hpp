@@ -45,6 +45,11 @@ struct ParticipantOptions {
   std::string security_dir;
   // Its identity in the keystore (empty: `name`); a node's second participant keeps the node's.
   std::string identity;
+  // Keep the names of the participants it discovers (ParticipantName; the robot and the safety
+  // monitor check robot/command's writers by them). With this or security_dir the participant
+  // has a listener of its own; without either, none (as before either existed: a node whose
+  // participant has none has never hung at stop).
+  bool track_participant_names = false;
 };
 
 // What the DDS-Security plugins refused: a participant whose authentication failed (no or an
@@ -74,7 +79,8 @@ class Participant {
   // retries every second; each participant is logged and called back once).
   int security_events() const;
   bool secure() const { return !options_.security_dir.empty(); }
-  // The name of the discovered participant with this GUID prefix (12 bytes), empty if unknown.
+  // The name of the discovered participant with this GUID prefix (12 bytes), empty if unknown
+  // (always, unless track_participant_names).
   std::string ParticipantName(const std::array<std::uint8_t, 12>& guid_prefix) const;
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
