@@ -201,6 +201,14 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   if (options.domain < 0 || options.domain > 232)
     throw DdsError("DDS domain " + std::to_string(options.domain) + " is outside 0..232");
   LoadProfiles(options.profiles_dir);
+  // No intraprocess delivery between the participants of one process (the recorder's bulk one,
+  // the tests'): they talk over the transports, as the nodes of a system do. With it, Fast DDS
+  // 2.9 deadlocked two participants' event threads: each one's liveliness writer delivering into
+  // the other's liveliness reader under the reader's lock (seen hung in a fresh-clone run of
+  // clock_sync_test). It also meant in-process security tests bypassed encryption.
+  eprosima::fastrtps::LibrarySettingsAttributes library;
+  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   std::unique_ptr<Participant> p(new Participant(options));
   auto* factory = DomainParticipantFactory::get_instance();
   eprosima::fastdds::dds::DomainParticipantQos qos;
