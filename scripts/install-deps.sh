@@ -22,6 +22,8 @@ PACKAGES=(
   iproute2 nftables procps
   # DDS-Security keystores (deploy/security/make-keystore.sh)
   openssl
+  # the console (beatsync-console): HTTP and WebSocket server; its page tested in headless Chromium
+  libwebsocketpp-dev libasio-dev chromium
 )
 
 missing=()

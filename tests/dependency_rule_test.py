@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The dependency rule (docs/architecture.md): no node of the live loop links the simulator,
-the bench or OpenCV (the imaging node aside, which needs OpenCV and not the simulator).
+the bench or OpenCV (the imaging node aside, which needs OpenCV and not the simulator, and the
+console, an observer outside the loop that encodes frames).
 
 Reads the link closure CMake wrote at configure time (cmake/BeatsyncLinkClosure.cmake: every
 library each target links, directly or through others) and fails naming the node and the
@@ -11,7 +12,9 @@ import sys
 
 NODES = ["beatsync-robot", "beatsync-controller", "beatsync-motion-predictor", "beatsync-haptic-master",
          "beatsync-imaging", "beatsync-ecg-detector", "beatsync-ecg-source", "beatsync-safety-monitor",
-         "beatsync-recorder", "beatsync-replay"]
+         "beatsync-recorder", "beatsync-replay", "beatsync-console"]
+# Besides the imaging node, the console (outside the loop) encodes frames for the browser.
+OPENCV_ALLOWED = ["beatsync-imaging", "beatsync-console"]
 FORBIDDEN = ["beatsync_simulator", "beatsync_bench"]
 
 
@@ -33,8 +36,8 @@ def main(path):
         for lib in libs:
             if lib in FORBIDDEN:
                 failures.append(f"{node} links {lib}")
-            if lib.startswith("opencv_") and node != "beatsync-imaging":
-                failures.append(f"{node} links {lib} (only the imaging node may link OpenCV)")
+            if lib.startswith("opencv_") and node not in OPENCV_ALLOWED:
+                failures.append(f"{node} links {lib} (only {', '.join(OPENCV_ALLOWED)} may link OpenCV)")
     # The closure must be the real one: the offline tools link what the nodes must not.
     for tool in ["beatsync-bench", "beatsync-live"]:
         for lib in FORBIDDEN:

@@ -38,7 +38,8 @@ set(node_configs
   "haptic-master|haptic_master|"
   "robot|robot|"
   "safety-monitor|safety_monitor|"
-  "recorder|recorder|--output,unused.db")
+  "recorder|recorder|--output,unused.db"
+  "console|console|")
 foreach(entry IN LISTS node_configs)
   string(REPLACE "," ";" entry "${entry}")
   string(REPLACE "|" ";" fields "${entry}")

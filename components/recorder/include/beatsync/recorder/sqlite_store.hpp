@@ -25,10 +25,13 @@
 namespace beatsync::recorder {
 
 enum class ColumnType { kInteger, kReal, kText, kBlob };
+// What a kBlob column holds: bytes, or a sequence of little-endian numbers.
+enum class BlobElement { kBytes, kFloat32, kFloat64 };
 
 struct Column {
   std::string name;
   ColumnType type;
+  BlobElement element = BlobElement::kBytes;  // kBlob only: how its bytes read as values
 };
 
 using Blob = std::vector<std::uint8_t>;

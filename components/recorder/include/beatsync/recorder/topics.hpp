@@ -13,6 +13,7 @@
 #include <cstring>
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "beatsync/common/error.hpp"
@@ -54,12 +55,15 @@ class Fields {
   }
   template <typename Number>
   Fields& Numbers(std::string name, std::function<const std::vector<Number>&(const Sample&)> get) {
-    return Add(std::move(name), ColumnType::kBlob, [get](const Sample& s) {
+    static_assert(std::is_same_v<Number, float> || std::is_same_v<Number, double>, "float32 or float64 sequences");
+    Add(std::move(name), ColumnType::kBlob, [get](const Sample& s) {
       const auto& v = get(s);
       Blob b(v.size() * sizeof(Number));
       if (!v.empty()) std::memcpy(b.data(), v.data(), b.size());
       return Value(std::move(b));
     });
+    columns_.back().element = std::is_same_v<Number, float> ? BlobElement::kFloat32 : BlobElement::kFloat64;
+    return *this;
   }
   const std::vector<Column>& columns() const { return columns_; }
   const std::vector<std::function<Value(const Sample&)>>& getters() const { return getters_; }
@@ -102,7 +106,8 @@ struct TopicBinding {
     return c;
   }
 
-  std::vector<Value> Values(const Sample& s, std::int64_t reception_ns) const {
+  // The row of a sample: every column of Columns(), the cdr last unless `with_cdr` is false.
+  std::vector<Value> Values(const Sample& s, std::int64_t reception_ns, bool with_cdr = true) const {
     std::vector<Value> v;
     v.reserve(fields.getters().size() + 6);
     v.emplace_back(reception_ns);
@@ -111,7 +116,7 @@ struct TopicBinding {
     v.emplace_back(static_cast<std::int64_t>(s.header().seq()));
     v.emplace_back(s.header().source_id());
     for (const auto& g : fields.getters()) v.push_back(g(s));
-    v.emplace_back(Serialize(s));
+    if (with_cdr) v.emplace_back(Serialize(s));
     return v;
   }
 
