@@ -18,6 +18,7 @@ void NodeHealthTable::OnHealth(const std::string& node, const std::string& statu
   n.rss_kb = rss_kb;
   n.host = host;
   n.last_health_ns = now_ns;
+  n.has_health = true;
 }
 
 void NodeHealthTable::Trim(Stream& s, std::int64_t now_ns) const {
@@ -29,9 +30,10 @@ void NodeHealthTable::OnSample(const std::string& topic, const std::string& sour
                                std::int64_t received_ns, std::int64_t now_ns) {
   Stream& s = nodes_[source].topics[topic];
   const auto d = deadlines_s_.find(topic);
-  if (d != deadlines_s_.end() && s.last_ns != 0 && now_ns - s.last_ns > static_cast<std::int64_t>(d->second * 1e9))
+  if (d != deadlines_s_.end() && s.seen && now_ns - s.last_ns > static_cast<std::int64_t>(d->second * 1e9))
     ++s.misses;
   s.last_ns = now_ns;
+  s.seen = true;
   s.recent.emplace_back(now_ns, static_cast<double>(received_ns - published_ns) * 1e-6);
   Trim(s, now_ns);
 }
@@ -62,7 +64,7 @@ json NodeHealthTable::Summary(std::int64_t now_ns) const {
                         {"deadline_misses", s.misses + (stale ? 1 : 0)},
                         {"stale", stale}});
     }
-    const bool has_health = n.last_health_ns != 0;
+    const bool has_health = n.has_health;
     const double age_s = has_health ? static_cast<double>(now_ns - n.last_health_ns) * 1e-9 : -1.0;
     nodes.push_back({{"node", name},
                      {"status", n.status},

@@ -39,6 +39,7 @@ class NodeHealthTable {
 
  private:
   struct Stream {
+    bool seen = false;
     std::int64_t last_ns = 0;            // steady, of its last sample
     std::uint64_t misses = 0;
     std::deque<std::pair<std::int64_t, double>> recent;  // (steady ns, latency ms) within the window
@@ -48,7 +49,8 @@ class NodeHealthTable {
     double cpu_percent = 0.0;
     std::uint64_t rss_kb = 0;
     std::string host;
-    std::int64_t last_health_ns = 0;     // 0: none yet
+    bool has_health = false;
+    std::int64_t last_health_ns = 0;
     std::map<std::string, Stream> topics;
   };
   void Trim(Stream& s, std::int64_t now_ns) const;
