@@ -8,6 +8,16 @@ target_compile_definitions(beatsync_test_support PRIVATE
   BEATSYNC_TEST_CONFIG_DIR="${BEATSYNC_DEFAULT_CONFIG_DIR}"
   BEATSYNC_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# A WebSocket client for the console's tests (C++17: websocketpp 0.8 does not compile as C++20).
+add_library(beatsync_ws_test_client STATIC support/ws_client.cpp)
+target_include_directories(beatsync_ws_test_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(beatsync_ws_test_client PUBLIC Threads::Threads PRIVATE beatsync_warnings)
+set_target_properties(beatsync_ws_test_client PROPERTIES CXX_STANDARD 17)
+# Headless Chromium over the DevTools protocol, for the console's page.
+add_library(beatsync_browser_test_support STATIC support/headless_chromium.cpp)
+target_link_libraries(beatsync_browser_test_support PUBLIC beatsync_ws_test_client beatsync_test_support nlohmann_json::nlohmann_json
+                      PRIVATE beatsync_warnings)
+
 # beatsync_add_test(NAME SOURCES... DEPS... [LABELS ...]): a GoogleTest program, one ctest per TEST.
 function(beatsync_add_test name)
   cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;DEPS;LABELS" ${ARGN})

@@ -288,6 +288,14 @@ struct Feed {
 
 int RunLive(const NodeOptions& node, const ConsoleConfig& cfg) {
   RealClock clock;
+  // The address first: a port in use or a bad address ends the node before it joins DDS.
+  Serving serving(node, {{"mode", "live"}, {"node", node.name}, {"domain", std::to_string(node.domain)}});
+  const auto channels = AddChannels(*serving.hub, cfg);
+  serving.Listen(cfg, [&](const std::string& resource) {
+    if (resource.rfind("/api/info", 0) == 0) return ApiReply({{"mode", "live"}, {"node", node.name}, {"console", serving.Stats()}});
+    return ApiReply({{"error", "no " + resource + " here"}}, 404);
+  });
+  Feed feed(*serving.hub, cfg, TopicDeadlines(node));
   auto participant = dds::Participant::Create(dds::ParticipantOptionsFor(node));
   std::unique_ptr<dds::Participant> bulk_participant;
   const auto all = recorder::AllTopics();
@@ -299,9 +307,6 @@ int RunLive(const NodeOptions& node, const ConsoleConfig& cfg) {
     bulk_participant = dds::Participant::Create(options);
   }
   dds::HealthPublisher health(*participant, node.name);
-  Serving serving(node, {{"mode", "live"}, {"node", node.name}, {"domain", std::to_string(node.domain)}});
-  const auto channels = AddChannels(*serving.hub, cfg);
-  Feed feed(*serving.hub, cfg, TopicDeadlines(node));
 
   std::vector<std::shared_ptr<void>> readers;
   recorder::ForEachTopic([&](auto binding) {
@@ -317,10 +322,6 @@ int RunLive(const NodeOptions& node, const ConsoleConfig& cfg) {
     const bool bulk = bulk_participant && std::count(cfg.bulk_topics.begin(), cfg.bulk_topics.end(), binding.topic);
     readers.push_back(std::make_shared<dds::Reader<typename Binding::PubSub>>(bulk ? *bulk_participant : *participant,
                                                                               binding.topic, options));
-  });
-  serving.Listen(cfg, [&](const std::string& resource) {
-    if (resource.rfind("/api/info", 0) == 0) return ApiReply({{"mode", "live"}, {"node", node.name}, {"console", serving.Stats()}});
-    return ApiReply({{"error", "no " + resource + " here"}}, 404);
   });
   health.Set(dds::NodeStatus::kOk, "serving " + cfg.address + ":" + std::to_string(serving.web->port()));
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / cfg.nodes_rate_hz));
@@ -547,6 +548,7 @@ int RunReplay(const NodeOptions& node, const ConsoleConfig& cfg, const std::stri
   std::mutex feed_mutex;
   auto feed = std::make_unique<Feed>(*serving.hub, cfg, deadlines);
   Hub& hub = *serving.hub;
+  RealClock clock;
   auto play = [&](const ReplayItem& it) {
     const TopicChannel& tc = channels[it.topic];
     std::lock_guard<std::mutex> lock(feed_mutex);
@@ -557,7 +559,8 @@ int RunReplay(const NodeOptions& node, const ConsoleConfig& cfg, const std::stri
         feed->table.OnHealth(it.health->node(), recorder::ToString(it.health->status()), it.health->cpu_percent(),
                              it.health->rss_kb(), it.health->host(), it.reception_ns);
     }
-    if (!hub.Admit(tc.channel, it.reception_ns)) return;
+    // The rate limit in wall time (what the viewer sees), whatever the speed or a seek back.
+    if (!hub.Admit(tc.channel, clock.SteadyNowNs())) return;
     if (it.frame_rowid >= 0) {
       try {
         idl::UsFrame frame;
@@ -575,7 +578,6 @@ int RunReplay(const NodeOptions& node, const ConsoleConfig& cfg, const std::stri
     hub.Publish(tc.channel, static_cast<std::uint64_t>(it.reception_ns), it.payload);
   };
   std::int64_t last_tick_steady = 0;
-  RealClock clock;
   auto tick = [&](std::int64_t pos) {
     const std::int64_t now = clock.SteadyNowNs();
     if (now - last_tick_steady < static_cast<std::int64_t>(1e9 / cfg.nodes_rate_hz)) return;

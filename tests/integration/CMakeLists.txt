@@ -13,6 +13,11 @@ beatsync_add_test(security_integration_tests SOURCES security_test.cpp command_w
   DEPS beatsync_dds beatsync_idl LABELS integration)
 add_dependencies(security_integration_tests beatsync-robot beatsync-safety-monitor)
 
+# The console over DDS and sockets: its page, a Foxglove client, a stalled client, replay.
+beatsync_add_test(console_integration_tests SOURCES console_test.cpp
+  DEPS beatsync_console beatsync_ws_test_client LABELS integration)
+add_dependencies(console_integration_tests beatsync-console beatsync-simulator beatsync-recorder)
+
 # The whole system live for 10 s (beatsync-live), alone on the machine.
 beatsync_add_test(live_integration_tests SOURCES live_test.cpp DEPS beatsync_common nlohmann_json::nlohmann_json
   LABELS integration SERIAL)

@@ -1,5 +1,14 @@
 #include "test_support.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cstdlib>
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -81,6 +90,18 @@ std::optional<std::string> NodeProcess::WaitForLine(const std::function<bool(con
   }
 }
 
+std::optional<std::string> NodeProcess::WaitForLogLine(const std::function<bool(const std::string&)>& match,
+                                                       std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    for (; scanned_err_ < stderr_.size(); ++scanned_err_)
+      if (match(stderr_[scanned_err_])) return stderr_[scanned_err_++];
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= until || process_->OutputClosed()) return std::nullopt;
+    Pump(std::min(std::chrono::duration_cast<std::chrono::milliseconds>(until - now), std::chrono::milliseconds(50)));
+  }
+}
+
 std::optional<nlohmann::json> NodeProcess::WaitForJson(const std::function<bool(const nlohmann::json&)>& match,
                                                        std::chrono::milliseconds timeout) {
   std::optional<nlohmann::json> found;
@@ -129,6 +150,71 @@ std::string WriteTempFile(const std::string& name, const std::string& text) {
   fs::path p = dir / name;
   std::ofstream(p, std::ios::binary) << text;
   return p.string();
+}
+
+std::string DecodeBase64(const std::string& text) {
+  static const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::uint32_t v = 0;
+  int bits = 0;
+  for (char c : text) {
+    if (c == '=') break;
+    const auto at = alphabet.find(c);
+    if (at == std::string::npos) continue;  // line breaks
+    v = (v << 6) | static_cast<std::uint32_t>(at);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<char>((v >> bits) & 0xFF));
+    }
+  }
+  return out;
+}
+
+HttpReply HttpGet(int port, const std::string& path, std::chrono::milliseconds timeout) {
+  HttpReply reply;
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return reply;
+  timeval tv{};
+  tv.tv_sec = static_cast<time_t>(timeout.count() / 1000);
+  tv.tv_usec = static_cast<suseconds_t>((timeout.count() % 1000) * 1000);
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return reply;
+  }
+  const std::string request = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+  if (::send(fd, request.data(), request.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(request.size())) {
+    ::close(fd);
+    return reply;
+  }
+  std::string raw;
+  char buf[65536];
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) raw.append(buf, static_cast<std::size_t>(n));
+  ::close(fd);
+  const auto space = raw.find(' ');
+  const auto body = raw.find("\r\n\r\n");
+  if (raw.rfind("HTTP/1.", 0) != 0 || space == std::string::npos || body == std::string::npos) return reply;
+  reply.status = std::atoi(raw.c_str() + space + 1);
+  const std::string head = raw.substr(0, body);
+  reply.body = raw.substr(body + 4);
+  for (std::size_t at = 0; (at = head.find("\r\n", at)) != std::string::npos;) {
+    at += 2;
+    const auto colon = head.find(':', at);
+    const auto end = head.find("\r\n", at);
+    if (colon == std::string::npos || (end != std::string::npos && colon > end)) continue;
+    std::string key = head.substr(at, colon - at);
+    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    std::string value = head.substr(colon + 1, end == std::string::npos ? std::string::npos : end - colon - 1);
+    value.erase(0, value.find_first_not_of(' '));
+    reply.headers[key] = value;
+  }
+  return reply;
 }
 
 }  // namespace beatsync::testing

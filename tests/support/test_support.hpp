@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -36,6 +37,9 @@ class NodeProcess {
   // Reads output until `match` accepts a stdout line or the timeout passes.
   std::optional<std::string> WaitForLine(const std::function<bool(const std::string&)>& match,
                                          std::chrono::milliseconds timeout);
+  // Like WaitForLine over stderr, where a node's log goes when its output is not a terminal.
+  std::optional<std::string> WaitForLogLine(const std::function<bool(const std::string&)>& match,
+                                            std::chrono::milliseconds timeout);
   // Like WaitForLine over stdout lines that parse as JSON objects.
   std::optional<nlohmann::json> WaitForJson(const std::function<bool(const nlohmann::json&)>& match,
                                             std::chrono::milliseconds timeout);
@@ -54,6 +58,7 @@ class NodeProcess {
   std::vector<std::string> stdout_;
   std::vector<std::string> stderr_;
   std::size_t scanned_ = 0;
+  std::size_t scanned_err_ = 0;
 };
 
 // The two carts on this machine (deploy/netns/two-carts.sh): two network namespaces joined by
@@ -80,5 +85,17 @@ class TwoCartLink {
 
 // Writes `text` to a fresh file under the test's temporary folder and returns its path.
 std::string WriteTempFile(const std::string& name, const std::string& text);
+
+// Standard base64 (RFC 4648) to bytes: images in JSON (the console's frames, DevTools' screenshots).
+std::string DecodeBase64(const std::string& text);
+
+// One HTTP GET to 127.0.0.1:port (status 0: no answer within `timeout`): the console's page
+// and its /api/ paths.
+struct HttpReply {
+  int status = 0;
+  std::map<std::string, std::string> headers;  // names in lower case
+  std::string body;
+};
+HttpReply HttpGet(int port, const std::string& path, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
 
 }  // namespace beatsync::testing

@@ -6,25 +6,14 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "beatsync/common/error.hpp"
+#include "test_support.hpp"
 
 namespace beatsync::console {
 namespace {
 
 std::vector<std::uint8_t> FromBase64(const std::string& s) {
-  static const std::string a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::vector<std::uint8_t> out;
-  std::uint32_t v = 0;
-  int bits = 0;
-  for (char c : s) {
-    if (c == '=') break;
-    v = (v << 6) | static_cast<std::uint32_t>(a.find(c));
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out.push_back(static_cast<std::uint8_t>((v >> bits) & 0xFF));
-    }
-  }
-  return out;
+  const std::string bytes = testing::DecodeBase64(s);
+  return {bytes.begin(), bytes.end()};
 }
 
 idl::UsFrame Frame(int w, int h) {

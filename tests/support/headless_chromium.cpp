@@ -1,0 +1,102 @@
+#include "headless_chromium.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+namespace beatsync::testing {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+std::optional<std::string> HeadlessChromium::Find() {
+  if (const char* env = std::getenv("BEATSYNC_CHROMIUM"); env != nullptr && *env != '\0') return std::string(env);
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  for (const char* name : {"chromium", "chromium-browser"}) {
+    std::size_t at = 0;
+    while (at <= dirs.size()) {
+      const auto colon = dirs.find(':', at);
+      const std::string dir = dirs.substr(at, colon == std::string::npos ? std::string::npos : colon - at);
+      const std::string candidate = dir + "/" + name;
+      if (!dir.empty() && ::access(candidate.c_str(), X_OK) == 0) return candidate;
+      if (colon == std::string::npos) break;
+      at = colon + 1;
+    }
+  }
+  return std::nullopt;
+}
+
+HeadlessChromium::HeadlessChromium(const std::string& executable, const std::string& profile_dir, int width, int height) {
+  std::filesystem::create_directories(profile_dir);
+  SpawnOptions o;
+  o.executable = executable;
+  o.args = {"--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
+            "--no-default-browser-check", "--disable-extensions", "--disable-background-networking",
+            "--disable-background-timer-throttling", "--disable-renderer-backgrounding",
+            "--remote-debugging-address=127.0.0.1", "--remote-debugging-port=0", "--user-data-dir=" + profile_dir,
+            "--window-size=" + std::to_string(width) + "," + std::to_string(height), "about:blank"};
+  process_ = ChildProcess::Spawn(o);
+  std::string url, output;
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  while (url.empty() && std::chrono::steady_clock::now() < until && !process_->Poll()) {
+    for (const auto& [is_err, line] : process_->ReadLines(200ms)) {
+      output += line + "\n";
+      const auto at = line.find("DevTools listening on ");
+      if (at != std::string::npos) url = line.substr(at + 22);
+    }
+  }
+  if (url.empty()) throw std::runtime_error("headless Chromium (" + executable + ") gave no DevTools address in 30 s:\n" + output);
+  devtools_ = std::make_unique<WsClient>(url, "", 10s);
+}
+
+HeadlessChromium::~HeadlessChromium() {
+  devtools_.reset();
+  if (process_) process_->Stop(3000ms);
+}
+
+json HeadlessChromium::Call(const std::string& method, const json& params, bool in_tab) {
+  const int id = next_id_++;
+  json request = {{"id", id}, {"method", method}, {"params", params}};
+  if (in_tab) request["sessionId"] = session_;
+  devtools_->SendText(request.dump());
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  while (std::chrono::steady_clock::now() < until) {
+    auto m = devtools_->Receive(1000ms);
+    if (!m) {
+      if (!devtools_->open()) throw std::runtime_error("DevTools closed during " + method);
+      continue;
+    }
+    const json reply = json::parse(m->data, nullptr, false);
+    if (!reply.is_object() || !reply.contains("id") || reply["id"] != id) continue;  // an event, or another reply
+    if (reply.contains("error")) throw std::runtime_error("DevTools " + method + ": " + reply["error"].dump());
+    return reply["result"];
+  }
+  throw std::runtime_error("DevTools " + method + ": no reply in 30 s");
+}
+
+void HeadlessChromium::Open(const std::string& url) {
+  const json target = Call("Target.createTarget", {{"url", url}}, false);
+  const json attached = Call("Target.attachToTarget", {{"targetId", target["targetId"]}, {"flatten", true}}, false);
+  session_ = attached["sessionId"];
+  Call("Page.enable", json::object(), true);
+  Call("Runtime.enable", json::object(), true);
+}
+
+json HeadlessChromium::Evaluate(const std::string& expression) {
+  const json r = Call("Runtime.evaluate", {{"expression", expression}, {"returnByValue", true}, {"awaitPromise", true}}, true);
+  if (r.contains("exceptionDetails"))
+    throw std::runtime_error("page: " + expression + ": " + r["exceptionDetails"].dump());
+  return r["result"].value("value", json());
+}
+
+std::string HeadlessChromium::ScreenshotPng() {
+  const json r = Call("Page.captureScreenshot", {{"format", "png"}, {"captureBeyondViewport", true}}, true);
+  return DecodeBase64(r["data"]);
+}
+
+}  // namespace beatsync::testing
