@@ -268,21 +268,22 @@ struct Feed {
     } else {
       payload = console::SampleToJson(binding, s, reception_ns, tc.columns).dump();
     }
-    hub.Publish(tc.channel, static_cast<std::uint64_t>(reception_ns), payload);
+    hub.Publish(tc.channel, static_cast<std::uint64_t>(reception_ns), payload, steady_ns);
   }
 
-  void PublishNodes(std::int64_t steady_ns, std::uint64_t time_ns, json console_stats) {
+  // `table_ns`: the node table's time (steady live; the recording's in replay).
+  void PublishNodes(std::int64_t table_ns, std::int64_t steady_ns, std::uint64_t time_ns, json console_stats) {
     const auto ch = hub.ChannelOf(kNodesChannel);
     if (!hub.Admit(ch, steady_ns)) return;
     json j;
     {
       std::lock_guard<std::mutex> lock(table_mutex);
-      j = table.Summary(steady_ns);
+      j = table.Summary(table_ns);
     }
     console_stats["bad_frames"] = bad_frames.load();
     j["console"] = std::move(console_stats);
     j["time_ns"] = time_ns;
-    hub.Publish(ch, time_ns, j.dump());
+    hub.Publish(ch, time_ns, j.dump(), steady_ns);
   }
 };
 
@@ -327,7 +328,8 @@ int RunLive(const NodeOptions& node, const ConsoleConfig& cfg) {
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / cfg.nodes_rate_hz));
   while (!Shutdown::Requested()) {
     Shutdown::WaitFor(period);
-    feed.PublishNodes(clock.SteadyNowNs(), static_cast<std::uint64_t>(clock.SystemNowNs()), serving.Stats());
+    const std::int64_t now = clock.SteadyNowNs();
+    feed.PublishNodes(now, now, static_cast<std::uint64_t>(clock.SystemNowNs()), serving.Stats());
   }
   const auto stats = serving.Stats();
   readers.clear();  // nothing sends any more; then the server goes
@@ -560,7 +562,8 @@ int RunReplay(const NodeOptions& node, const ConsoleConfig& cfg, const std::stri
                              it.health->rss_kb(), it.health->host(), it.reception_ns);
     }
     // The rate limit in wall time (what the viewer sees), whatever the speed or a seek back.
-    if (!hub.Admit(tc.channel, clock.SteadyNowNs())) return;
+    const std::int64_t steady_ns = clock.SteadyNowNs();
+    if (!hub.Admit(tc.channel, steady_ns)) return;
     if (it.frame_rowid >= 0) {
       try {
         idl::UsFrame frame;
@@ -569,13 +572,14 @@ int RunReplay(const NodeOptions& node, const ConsoleConfig& cfg, const std::stri
                                                                      path + ": us_frame row " + std::to_string(it.frame_rowid));
         });
         hub.Publish(tc.channel, static_cast<std::uint64_t>(it.reception_ns),
-                    console::FrameToCompressedImage(frame, it.reception_ns, {cfg.frame_max_width, cfg.jpeg_quality}).dump());
+                    console::FrameToCompressedImage(frame, it.reception_ns, {cfg.frame_max_width, cfg.jpeg_quality}).dump(),
+                    steady_ns);
       } catch (const InputError& e) {
         if (feed->bad_frames.fetch_add(1) == 0) spdlog::warn("console: {} (not shown; further ones counted)", e.what());
       }
       return;
     }
-    hub.Publish(tc.channel, static_cast<std::uint64_t>(it.reception_ns), it.payload);
+    hub.Publish(tc.channel, static_cast<std::uint64_t>(it.reception_ns), it.payload, steady_ns);
   };
   std::int64_t last_tick_steady = 0;
   auto tick = [&](std::int64_t pos) {
@@ -584,7 +588,7 @@ int RunReplay(const NodeOptions& node, const ConsoleConfig& cfg, const std::stri
     last_tick_steady = now;
     hub.PublishTime(static_cast<std::uint64_t>(pos));
     std::lock_guard<std::mutex> lock(feed_mutex);
-    feed->PublishNodes(pos, static_cast<std::uint64_t>(pos), serving.Stats());
+    feed->PublishNodes(pos, now, static_cast<std::uint64_t>(pos), serving.Stats());
   };
   auto reset = [&] {
     std::lock_guard<std::mutex> lock(feed_mutex);

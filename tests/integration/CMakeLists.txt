@@ -18,6 +18,13 @@ beatsync_add_test(console_integration_tests SOURCES console_test.cpp
   DEPS beatsync_console beatsync_ws_test_client LABELS integration)
 add_dependencies(console_integration_tests beatsync-console beatsync-simulator beatsync-recorder)
 
+# The console's page in headless Chromium over a drill of the whole system, alone on the machine.
+beatsync_add_test(console_browser_tests SOURCES console_page_test.cpp DEPS beatsync_browser_test_support
+  LABELS integration SERIAL)
+add_dependencies(console_browser_tests beatsync-console beatsync-drill beatsync-robot beatsync-simulator beatsync-imaging
+  beatsync-ecg-detector beatsync-motion-predictor beatsync-controller beatsync-haptic-master beatsync-safety-monitor
+  beatsync-recorder)
+
 # The whole system live for 10 s (beatsync-live), alone on the machine.
 beatsync_add_test(live_integration_tests SOURCES live_test.cpp DEPS beatsync_common nlohmann_json::nlohmann_json
   LABELS integration SERIAL)

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -40,6 +41,11 @@ HeadlessChromium::HeadlessChromium(const std::string& executable, const std::str
             "--disable-background-timer-throttling", "--disable-renderer-backgrounding",
             "--remote-debugging-address=127.0.0.1", "--remote-debugging-port=0", "--user-data-dir=" + profile_dir,
             "--window-size=" + std::to_string(width) + "," + std::to_string(height), "about:blank"};
+  // More flags for a site's Chromium (space-separated), e.g. a GPU it should use.
+  if (const char* extra = std::getenv("BEATSYNC_CHROMIUM_FLAGS"); extra != nullptr) {
+    std::istringstream words(extra);
+    for (std::string w; words >> w;) o.args.insert(o.args.end() - 1, w);
+  }
   process_ = ChildProcess::Spawn(o);
   std::string url, output;
   const auto until = std::chrono::steady_clock::now() + 30s;

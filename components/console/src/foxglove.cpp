@@ -107,6 +107,13 @@ std::optional<ClientMessage> ParseClientMessage(std::string_view text, std::stri
       Subscription sub;
       if (!GetId(s, "id", where, &sub.id, error) || !GetId(s, "channelId", where, &sub.channel_id, error))
         return std::nullopt;
+      if (auto r = s.find("maxRateHz"); r != s.end()) {
+        if (!r->is_number() || r->get<double>() < 0.0) {
+          *error = where + ": 'maxRateHz' is not a number >= 0 (" + r->dump() + ")";
+          return std::nullopt;
+        }
+        sub.max_rate_hz = r->get<double>();
+      }
       m.subscriptions.push_back(sub);
     }
   } else if (m.op == "unsubscribe") {

@@ -57,7 +57,7 @@ void Hub::OnText(ClientId client, const std::string& text) {
             continue;
           }
           subs[s.id] = s.channel_id;
-          subscribers_[s.channel_id - 1].push_back({client, s.id});
+          subscribers_[s.channel_id - 1].push_back({client, s.id, Decimator(s.max_rate_hz)});
         }
         break;
       case foxglove::ClientMessage::Kind::kUnsubscribe:
@@ -101,19 +101,23 @@ bool Hub::Wanted(std::uint32_t channel_id) const {
 
 bool Hub::Admit(std::uint32_t channel_id, std::int64_t steady_ns) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (channel_id < 1 || channel_id > subscribers_.size() || subscribers_[channel_id - 1].empty()) return false;
+  if (channel_id < 1 || channel_id > subscribers_.size()) return false;
+  const auto& subs = subscribers_[channel_id - 1];
+  if (std::none_of(subs.begin(), subs.end(), [&](const Subscriber& s) { return s.limit.WouldAdmit(steady_ns); }))
+    return false;
   return decimators_[channel_id - 1].Admit(steady_ns);
 }
 
-void Hub::Publish(std::uint32_t channel_id, std::uint64_t time_ns, const std::string& payload) {
-  std::vector<Subscriber> to;
+void Hub::Publish(std::uint32_t channel_id, std::uint64_t time_ns, const std::string& payload, std::int64_t steady_ns) {
+  std::vector<std::pair<ClientId, std::uint32_t>> to;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (channel_id < 1 || channel_id > subscribers_.size()) return;
-    to = subscribers_[channel_id - 1];
+    for (auto& s : subscribers_[channel_id - 1])
+      if (s.limit.Admit(steady_ns)) to.emplace_back(s.client, s.subscription_id);
     published_ += to.size();
   }
-  for (const auto& s : to) send_(s.client, foxglove::MessageData(s.subscription_id, time_ns, payload), true, true);
+  for (const auto& [client, id] : to) send_(client, foxglove::MessageData(id, time_ns, payload), true, true);
 }
 
 void Hub::PublishTime(std::uint64_t time_ns) {

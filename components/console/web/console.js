@@ -4,16 +4,21 @@
 "use strict";
 
 const WINDOW_S = 5.0;        // the scrolling plots' span
-const REDRAW_MS = 25;        // 40 Hz
-const WANTED = ["us/frame", "us/poi", "ecg/samples", "ecg/wave", "heart/state", "motion/predicted",
-                "surgeon/command", "robot/state", "safety/mode", "security/event", "sim/truth", "console/nodes"];
+const REDRAW_MS = 40;        // 25 Hz
+// The channels the page draws, each at most at this rate (0: every message). The browser pays
+// for every WebSocket message, drawn or not: the 100 Hz streams come at the redraw rate.
+const WANTED = {
+  "us/frame": 0, "us/poi": 0, "ecg/samples": 0, "ecg/wave": 0, "heart/state": 0, "safety/mode": 0,
+  "security/event": 0, "robot/state": 25, "sim/truth": 25, "motion/predicted": 25, "surgeon/command": 10,
+  "console/nodes": 2,
+};
 
 const state = {
   connected: false, mode: null, modeReason: "", modeTrigger: "", modes: [],
   heart: null, frame: null, poi: null, truth: null, robot: null, surgeon: null, predicted: null,
   ecg: [], waves: [], poiMeasured: [], poiPredicted: [], poiTrue: [], tool: [], errors: [],
   nodes: null, timeNs: 0, messages: 0, redraws: 0, updates: 0, dirty: false, statusMessages: [],
-  replay: null,
+  replay: null, handleMsTotal: 0, redrawMsTotal: 0,
 };
 window.beatsync = state;
 
@@ -31,8 +36,10 @@ function connect() {
     setTimeout(connect, 1000);
   };
   ws.onmessage = (ev) => {
+    const started = performance.now();
     if (typeof ev.data === "string") onText(ws, JSON.parse(ev.data));
     else onBinary(new DataView(ev.data));
+    state.handleMsTotal += performance.now() - started;
   };
 }
 
@@ -46,10 +53,11 @@ function onText(ws, msg) {
     const subs = [];
     for (const c of msg.channels) {
       channels.set(c.id, c);
-      if (WANTED.includes(c.topic)) {
+      if (c.topic in WANTED) {
         const id = subscriptions.size + 1;
         subscriptions.set(id, c.topic);
-        subs.push({ id, channelId: c.id });
+        // maxRateHz: beatsync's extension to subscribe (a Foxglove server without it sends all).
+        subs.push(WANTED[c.topic] ? { id, channelId: c.id, maxRateHz: WANTED[c.topic] } : { id, channelId: c.id });
       }
     }
     if (subs.length) ws.send(JSON.stringify({ op: "subscribe", subscriptions: subs }));
@@ -143,36 +151,41 @@ function onSample(topic, s) {
   }
 }
 
-// The frame, with what the tracker found on it (the us/poi of that frame, or the latest).
+// A frame is decoded when it arrives and drawn at the next redraw, with what the tracker found
+// on it (the latest us/poi): one composite per redraw, however the frames and redraws interleave.
 function drawFrame(f) {
   state.frame = f;
   const img = new Image();
-  img.onload = () => {
-    const c = document.getElementById("frame");
-    if (c.width !== img.width || c.height !== img.height) { c.width = img.width; c.height = img.height; }
-    const g = c.getContext("2d");
-    g.drawImage(img, 0, 0);
-    const p = state.poi;
-    if (p && p.valid) {
-      const k = f.scale;
-      const tip = [p.tip_px_x * k, p.tip_px_y * k], poi = [p.poi_px_x * k, p.poi_px_y * k];
-      let dx = poi[0] - tip[0], dy = poi[1] - tip[1];
-      const len = Math.hypot(dx, dy);
-      if (len < 1e-6) { dx = 0; dy = 1; } else { dx /= len; dy /= len; }
-      // The tool: its shaft back from the tip, away from the tissue.
-      g.strokeStyle = "#e2e8f0"; g.lineWidth = 3;
-      g.beginPath(); g.moveTo(tip[0], tip[1]); g.lineTo(tip[0] - dx * 1000, tip[1] - dy * 1000); g.stroke();
-      // The tissue surface: across the tool's axis, through the POI.
-      g.strokeStyle = "#f687b3"; g.lineWidth = 2;
-      g.beginPath(); g.moveTo(poi[0] + dy * 1000, poi[1] - dx * 1000); g.lineTo(poi[0] - dy * 1000, poi[1] + dx * 1000); g.stroke();
-      g.fillStyle = "#faf089";
-      g.beginPath(); g.arc(poi[0], poi[1], 4, 0, 2 * Math.PI); g.fill();
-    }
-    state.framesDrawn = (state.framesDrawn || 0) + 1;
-  };
+  img.onload = () => { state.frameImage = img; state.frameDrawn = false; state.dirty = true; };
   img.src = "data:image/jpeg;base64," + f.data;
-  document.getElementById("frame-info").textContent =
-    `#${f.seq} ${f.width}x${f.height}` + (state.poi ? (state.poi.valid ? "" : ` invalid: ${state.poi.reason}`) : "");
+}
+
+function paintFrame() {
+  const img = state.frameImage, f = state.frame;
+  if (!img || state.frameDrawn || !f) return;
+  state.frameDrawn = true;
+  const c = document.getElementById("frame");
+  if (c.width !== img.width || c.height !== img.height) { c.width = img.width; c.height = img.height; }
+  const g = c.getContext("2d");
+  g.drawImage(img, 0, 0);
+  const p = state.poi;
+  if (p && p.valid) {
+    const k = f.scale;
+    const tip = [p.tip_px_x * k, p.tip_px_y * k], poi = [p.poi_px_x * k, p.poi_px_y * k];
+    let dx = poi[0] - tip[0], dy = poi[1] - tip[1];
+    const len = Math.hypot(dx, dy);
+    if (len < 1e-6) { dx = 0; dy = 1; } else { dx /= len; dy /= len; }
+    // The tool: its shaft back from the tip, away from the tissue.
+    g.strokeStyle = "#e2e8f0"; g.lineWidth = 3;
+    g.beginPath(); g.moveTo(tip[0], tip[1]); g.lineTo(tip[0] - dx * 1000, tip[1] - dy * 1000); g.stroke();
+    // The tissue surface: across the tool's axis, through the POI.
+    g.strokeStyle = "#f687b3"; g.lineWidth = 2;
+    g.beginPath(); g.moveTo(poi[0] + dy * 1000, poi[1] - dx * 1000); g.lineTo(poi[0] - dy * 1000, poi[1] + dx * 1000); g.stroke();
+    g.fillStyle = "#faf089";
+    g.beginPath(); g.arc(poi[0], poi[1], 4, 0, 2 * Math.PI); g.fill();
+  }
+  state.framesDrawn = (state.framesDrawn || 0) + 1;
+  setText("frame-info", `${f.width}x${f.height}` + (p && !p.valid ? ` invalid: ${p.reason}` : ""));
 }
 
 function drawNodes(s) {
@@ -190,6 +203,12 @@ function drawNodes(s) {
 }
 
 function esc(t) { return String(t).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]); }
+
+// Sets an element's text only when it changes: an unchanged page needs no layout.
+function setText(id, text) {
+  const e = document.getElementById(id);
+  if (e.textContent !== text) e.textContent = text;
+}
 
 function fmt(v, unit) { return v === null || v === undefined || Number.isNaN(v) ? "-" : `${v.toFixed(2)} ${unit}`; }
 
@@ -243,27 +262,30 @@ function drawEcg(now) {
 function redraw() {
   state.redraws++;
   if (!state.dirty) return;
+  const started = performance.now();
   state.dirty = false;
   state.updates++;
   const banner = document.getElementById("banner");
   const mode = state.mode || "NONE";
-  banner.className = `mode-${mode}`;
-  banner.dataset.mode = mode;
-  document.getElementById("banner-mode").textContent = state.mode || "NO SAFETY MODE YET";
-  document.getElementById("banner-reason").textContent =
-    state.mode ? `${state.modeReason}${state.modeTrigger ? ` (${state.modeTrigger})` : ""}` : "";
+  if (banner.dataset.mode !== mode) {
+    banner.className = `mode-${mode}`;
+    banner.dataset.mode = mode;
+  }
+  setText("banner-mode", state.mode || "NO SAFETY MODE YET");
+  setText("banner-reason", state.mode ? `${state.modeReason}${state.modeTrigger ? ` (${state.modeTrigger})` : ""}` : "");
   if (state.heart) {
-    document.getElementById("cardiac-state").textContent = state.heart.state;
-    document.getElementById("cardiac-detail").textContent =
+    setText("cardiac-state", state.heart.state);
+    setText("cardiac-detail",
       `${state.heart.heart_rate_bpm ? state.heart.heart_rate_bpm.toFixed(0) : "-"} bpm, RR ${fmt(state.heart.rr_s, "s")}` +
-      (state.heart.reason ? ` · ${state.heart.reason}` : "");
+      (state.heart.reason ? ` · ${state.heart.reason}` : ""));
   }
   const last = (l) => (l.length ? l[l.length - 1][1] : null);
-  document.getElementById("poi-measured").textContent = fmt(last(state.poiMeasured), "mm");
-  document.getElementById("poi-predicted").textContent = fmt(last(state.poiPredicted), "mm");
-  document.getElementById("poi-true").textContent = fmt(last(state.poiTrue), "mm");
-  document.getElementById("tool-position").textContent = fmt(last(state.tool), "mm");
-  document.getElementById("tracking-error").textContent = fmt(last(state.errors), "mm");
+  setText("poi-measured", fmt(last(state.poiMeasured), "mm"));
+  setText("poi-predicted", fmt(last(state.poiPredicted), "mm"));
+  setText("poi-true", fmt(last(state.poiTrue), "mm"));
+  setText("tool-position", fmt(last(state.tool), "mm"));
+  setText("tracking-error", fmt(last(state.errors), "mm"));
+  paintFrame();
   const now = latestTime();
   if (now > 0) {
     drawEcg(now);
@@ -273,6 +295,9 @@ function redraw() {
     plot(document.getElementById("error"), now, [{ data: state.errors, color: "#fc8181" }], { zero: true });
   }
   if (state.replay) updateReplayBar();
+  state.redrawMs = performance.now() - started;
+  state.redrawMsTotal += state.redrawMs;
+  state.redrawMsMax = Math.max(state.redrawMsMax || 0, state.redrawMs);
 }
 
 // Replay: the slider and buttons drive the console's player (/api/replay).

@@ -59,7 +59,7 @@ TEST(Hub, EachSubscriberGetsTheMessageUnderItsOwnSubscriptionId) {
   f.sent.clear();
   EXPECT_TRUE(f.hub.Wanted(1));
   ASSERT_TRUE(f.hub.Admit(1, 0));
-  f.hub.Publish(1, 99, "{\"x\":1}");
+  f.hub.Publish(1, 99, "{\"x\":1}", 0);
   ASSERT_EQ(f.sent.size(), 2u);
   std::string error;
   for (const auto& s : f.sent) {
@@ -103,6 +103,34 @@ TEST(Hub, BadRequestsAreAnsweredWithAStatusNamingThem) {
   EXPECT_NE(said[4].find("'callService' is not served"), std::string::npos) << said[4];
   // The good subscription stands.
   EXPECT_TRUE(f.hub.Wanted(1));
+}
+
+TEST(Hub, ASubscriptionsOwnRateLimitHoldsForItAlone) {
+  Fixture f;
+  f.hub.OnOpen(1);
+  f.hub.OnOpen(2);
+  f.hub.OnText(1, R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1,"maxRateHz":25}]})");
+  f.hub.OnText(2, R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1}]})");
+  f.sent.clear();
+  // 100 Hz for a second: the limited one gets 25, the other all 100.
+  for (std::int64_t t = 0; t < 1'000'000'000; t += 10'000'000)
+    if (f.hub.Admit(1, t)) f.hub.Publish(1, static_cast<std::uint64_t>(t), "{}", t);
+  EXPECT_NEAR(static_cast<double>(f.To(1).size()), 25.0, 1.0);
+  EXPECT_EQ(f.To(2).size(), 100u);
+  // Alone, the limited subscriber's channel is not even encoded between its slots.
+  f.hub.OnClose(2);
+  int admitted = 0;
+  for (std::int64_t t = 1'000'000'000; t < 2'000'000'000; t += 10'000'000) {
+    if (!f.hub.Admit(1, t)) continue;
+    ++admitted;
+    f.hub.Publish(1, 0, "{}", t);
+  }
+  EXPECT_NEAR(admitted, 25, 1);
+  // A bad rate is refused by name.
+  f.sent.clear();
+  f.hub.OnText(1, R"({"op":"subscribe","subscriptions":[{"id":2,"channelId":2,"maxRateHz":-1}]})");
+  ASSERT_EQ(f.To(1).size(), 1u);
+  EXPECT_NE(f.To(1)[0].message.find("maxRateHz"), std::string::npos);
 }
 
 TEST(Hub, AChannelsRateLimitHoldsForAllItsSubscribers) {

@@ -48,6 +48,10 @@ std::string Time(std::uint64_t time_ns);
 struct Subscription {
   std::uint32_t id = 0;
   std::uint32_t channel_id = 0;
+  // beatsync's extension (optional "maxRateHz" in a subscription; Foxglove's own client sends
+  // none): at most this many messages a second on this subscription, 0 for all. A page that
+  // redraws at 25 Hz asks for 100 Hz streams at 25 Hz and saves its browser the rest.
+  double max_rate_hz = 0.0;
 };
 struct ClientMessage {
   enum class Kind { kSubscribe, kUnsubscribe, kOther };

@@ -41,11 +41,13 @@ class Hub {
 
   // Whether any client subscribes to `channel_id` now (so the caller can skip encoding).
   bool Wanted(std::uint32_t channel_id) const;
-  // Whether a message on `channel_id` at `steady_ns` would pass its rate limit; if it does,
-  // the slot is taken (call Publish right after). False when nobody subscribes.
+  // Whether a message on `channel_id` at `steady_ns` passes the channel's rate limit and some
+  // subscriber's own (maxRateHz); if it does, the channel's slot is taken (encode, then call
+  // Publish with the same time). False when nobody subscribes.
   bool Admit(std::uint32_t channel_id, std::int64_t steady_ns);
-  // Sends `payload` to every subscriber of the channel, stamped `time_ns`.
-  void Publish(std::uint32_t channel_id, std::uint64_t time_ns, const std::string& payload);
+  // Sends `payload`, stamped `time_ns`, to every subscriber of the channel whose own rate
+  // limit lets a message at `steady_ns` through.
+  void Publish(std::uint32_t channel_id, std::uint64_t time_ns, const std::string& payload, std::int64_t steady_ns);
   // Sends a Time message (the replay's clock) to every client.
   void PublishTime(std::uint64_t time_ns);
 
@@ -56,6 +58,7 @@ class Hub {
   struct Subscriber {
     ClientId client;
     std::uint32_t subscription_id;
+    Decimator limit;  // its own maxRateHz
   };
   std::string server_name_;
   nlohmann::json metadata_;

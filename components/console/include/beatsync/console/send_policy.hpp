@@ -25,8 +25,10 @@ SendDecision DecideSend(std::size_t queued, std::size_t size, bool is_data, cons
 class Decimator {
  public:
   explicit Decimator(double max_rate_hz = 0.0);
-  // Whether a sample at `now_ns` goes out.
+  // Whether a sample at `now_ns` goes out (taking its slot).
   bool Admit(std::int64_t now_ns);
+  // Whether it would, without taking the slot.
+  bool WouldAdmit(std::int64_t now_ns) const { return min_interval_ns_ == 0 || first_ || now_ns >= next_ns_; }
 
  private:
   std::int64_t min_interval_ns_ = 0;

@@ -1,0 +1,180 @@
+// The console's page in headless Chromium, over the whole live system: a drill
+// (beatsync-drill) runs the single-host system with the console beside it, kills the motion
+// predictor at 12 s and restarts it at 15 s. The page loads, its values change while the system
+// runs and it keeps redrawing; its banner turns red when the monitor retracts, and
+// green again once the system tracks. Screenshots of both are kept as the test's artefacts
+// (build/test-artefacts/). Skipped, saying so, only where this machine has no Chromium.
+#include <gtest/gtest.h>
+
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "headless_chromium.hpp"
+#include "test_support.hpp"
+
+namespace beatsync {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+using testing::HeadlessChromium;
+using testing::NodeProcess;
+using Steady = std::chrono::steady_clock;
+
+// A TCP port free on 127.0.0.1 now.
+int FreePort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t n = sizeof a;
+  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+std::string ArtefactDir() {
+  const std::string dir = testing::BinDir() + "/../test-artefacts";
+  std::filesystem::create_directories(dir);
+  return std::filesystem::canonical(dir).string();
+}
+
+// Waits until `expression` is true in the page (or the timeout passes).
+bool WaitInPage(HeadlessChromium& browser, const std::string& expression, std::chrono::seconds timeout) {
+  const auto until = Steady::now() + timeout;
+  while (Steady::now() < until) {
+    if (browser.Evaluate("!!(" + expression + ")") == true) return true;
+    std::this_thread::sleep_for(100ms);
+  }
+  return false;
+}
+
+void Save(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+  std::cout << "screenshot: " << path << " (" << bytes.size() << " bytes)\n";
+}
+
+TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
+  const auto chromium = HeadlessChromium::Find();
+  if (!chromium) GTEST_SKIP() << "no Chromium on this machine (scripts/install-deps.sh installs Debian's chromium)";
+  testing::CleanSharedMemory();
+  const int port = FreePort();
+  const std::string dir = ::testing::TempDir() + "console-page";
+  std::filesystem::create_directories(dir);
+  // The console's manifest on a port of the test's own.
+  const std::string manifest = dir + "/console.yaml";
+  {
+    std::ifstream in(testing::SourceDir() + "/deploy/manifests/console.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string m = text.str();
+    const std::string from = "CONSOLE_PORT=8765";
+    ASSERT_NE(m.find(from), std::string::npos);
+    m.replace(m.find(from), from.size(), "CONSOLE_PORT=" + std::to_string(port));
+    std::ofstream(manifest) << m;
+  }
+  const std::string script = dir + "/console-drill.yaml";
+  std::ofstream(script) << "name: console-page\n"
+                           "description: the console beside the system; the predictor killed at 12 s, restarted at 15 s\n"
+                           "scenario: bowthorpe2016-us\n"
+                           "duration_s: 24\n"
+                           "manifests: ["
+                        << testing::SourceDir() << "/deploy/manifests/single-host.yaml, " << manifest
+                        << "]\n"
+                           "steps:\n"
+                           "  - {at_s: 12.0, action: kill, node: motion-predictor}\n"
+                           "  - {at_s: 15.0, action: restart, node: motion-predictor}\n";
+  NodeProcess drill("beatsync-drill", {script, "--output-dir", dir + "/drill", "--no-plots"},
+                    {{"BEATSYNC_DOMAIN", "160"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
+  // Its output read all along: a drill whose pipe fills up blocks, and its steps run late.
+  std::atomic<bool> drill_done{false};
+  std::thread pump([&] {
+    while (!drill_done.load()) drill.WaitForLine([](const std::string&) { return false; }, 200ms);
+  });
+  struct Join {
+    std::atomic<bool>& done;
+    std::thread& t;
+    ~Join() {
+      done = true;
+      if (t.joinable()) t.join();
+    }
+  } join{drill_done, pump};
+  const auto started = Steady::now();
+  // The console answers once the drill has started it.
+  bool up = false;
+  while (!up && Steady::now() < started + 30s) {
+    up = testing::HttpGet(port, "/api/info", 1000ms).status == 200;
+    if (!up) std::this_thread::sleep_for(200ms);
+  }
+  ASSERT_TRUE(up) << "no console on port " << port;
+
+  HeadlessChromium browser(*chromium, dir + "/chromium-profile");
+  browser.Open("http://127.0.0.1:" + std::to_string(port) + "/");
+  ASSERT_TRUE(WaitInPage(browser, "window.beatsync && window.beatsync.connected", 20s)) << "the page never connected";
+  // The system tracks: a green banner, and every panel filling.
+  ASSERT_TRUE(WaitInPage(browser, "window.beatsync.mode === 'TRACKING'", 30s))
+      << "mode " << browser.Evaluate("window.beatsync.mode").dump();
+  const std::string snapshot =
+      "({messages: beatsync.messages, updates: beatsync.updates, frames: beatsync.framesDrawn || 0,"
+      " ecg: beatsync.ecg.length, waves: beatsync.waves.length, truth: beatsync.truth && beatsync.truth.poi_m,"
+      " tool: beatsync.robot && beatsync.robot.position_m, heart: beatsync.heart && beatsync.heart.state,"
+      " nodes: document.querySelectorAll('#nodes tbody tr').length,"
+      " banner: getComputedStyle(document.getElementById('banner')).backgroundColor,"
+      " error: document.getElementById('tracking-error').textContent, redraws: beatsync.redraws,"
+      " redraw_ms: beatsync.redrawMs, redraw_ms_max: beatsync.redrawMsMax, visibility: document.visibilityState})";
+  std::this_thread::sleep_for(1500ms);
+  const json a = browser.Evaluate(snapshot);
+  const auto t_a = Steady::now();
+  std::this_thread::sleep_for(2000ms);
+  const json b = browser.Evaluate(snapshot);
+  const double span_s = std::chrono::duration<double>(Steady::now() - t_a).count();
+  std::cout << "page: " << a.dump() << "\n   -> " << b.dump() << " over " << span_s << " s\n";
+  Save(ArtefactDir() + "/console-page-tracking.png", browser.ScreenshotPng());
+  EXPECT_EQ(b["banner"], "rgb(27, 127, 59)") << "green while tracking";
+  EXPECT_GT(b["messages"].get<double>(), a["messages"].get<double>() + 100) << "samples keep coming";
+  EXPECT_GT(b["frames"].get<double>(), a["frames"].get<double>() + 10) << "frames keep being drawn";
+  EXPECT_NE(b["truth"], a["truth"]) << "the heart moves";
+  EXPECT_NE(b["tool"], a["tool"]) << "the tool follows";
+  EXPECT_GT(b["ecg"].get<int>(), 0);
+  EXPECT_GT(b["waves"].get<int>(), a["waves"].get<int>()) << "new P, QRS and T marks";
+  EXPECT_TRUE(b["heart"].is_string());
+  EXPECT_GE(b["nodes"].get<int>(), 10) << "a row per node";
+  EXPECT_NE(b["error"], "-");
+  const double redraw_hz = (b["updates"].get<double>() - a["updates"].get<double>()) / span_s;
+  std::cout << "page redraws with new data: " << redraw_hz << " Hz\n";
+  // That it keeps redrawing is the test's; how fast (the 20 Hz target) is a benchmark's
+  // (scripts/console_cost.sh, docs/results.md): the rate is the host's as much as the page's.
+  EXPECT_GT(redraw_hz, 2.0) << "the page stopped redrawing";
+
+  // The predictor dies at 12 s: the monitor retracts and the banner turns red with the reason.
+  ASSERT_TRUE(WaitInPage(browser, "window.beatsync.mode === 'RETRACT'", 25s))
+      << "no retraction seen; mode " << browser.Evaluate("window.beatsync.mode").dump();
+  std::this_thread::sleep_for(200ms);  // a redraw
+  const json red = browser.Evaluate(snapshot);
+  Save(ArtefactDir() + "/console-page-retract.png", browser.ScreenshotPng());
+  EXPECT_EQ(red["banner"], "rgb(197, 48, 48)") << "red on RETRACT";
+  const std::string reason = browser.Evaluate("document.getElementById('banner-reason').textContent");
+  EXPECT_NE(reason.find("motion/predicted"), std::string::npos) << "the reason names the silent stream: " << reason;
+  // Restarted at 15 s, the system tracks again and the banner is green again.
+  EXPECT_TRUE(WaitInPage(browser, "window.beatsync.mode === 'TRACKING'", 15s))
+      << "mode " << browser.Evaluate("window.beatsync.mode").dump();
+
+  drill_done = true;
+  pump.join();
+  const auto st = drill.WaitExit(120s);
+  ASSERT_TRUE(st) << drill.AllOutput();
+  testing::CleanSharedMemory();
+}
+
+}  // namespace
+}  // namespace beatsync
