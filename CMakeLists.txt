@@ -52,7 +52,7 @@ if(BEATSYNC_BUILD_TESTS)
   beatsync_write_link_closure(${CMAKE_BINARY_DIR}/link-closure.txt
     beatsync-robot beatsync-controller beatsync-motion-predictor beatsync-haptic-master beatsync-imaging
     beatsync-ecg-detector beatsync-ecg-source beatsync-safety-monitor beatsync-recorder beatsync-replay
-    beatsync-simulator beatsync-bench beatsync-live)
+    beatsync-console beatsync-simulator beatsync-bench beatsync-live)
   add_test(NAME dependency_rule
     COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/dependency_rule_test.py ${CMAKE_BINARY_DIR}/link-closure.txt)
   set_tests_properties(dependency_rule PROPERTIES LABELS unit)

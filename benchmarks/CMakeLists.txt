@@ -8,3 +8,10 @@ function(beatsync_add_benchmark name)
 endfunction()
 beatsync_add_benchmark(ecg_benchmark SOURCES ecg_benchmark.cpp DEPS beatsync_ecg)
 beatsync_add_benchmark(imaging_benchmark SOURCES imaging_benchmark.cpp DEPS beatsync_imaging beatsync_simulator)
+# beatsync-console-probe: stalled clients and the page against a running console (scripts/console_cost.sh).
+# It drives Chromium with the tests' DevTools client, so it is built with the tests.
+if(TARGET beatsync_browser_test_support)
+  add_executable(beatsync-console-probe console_probe.cpp)
+  target_link_libraries(beatsync-console-probe PRIVATE beatsync_warnings beatsync_browser_test_support beatsync_console
+    CLI11::CLI11)
+endif()
