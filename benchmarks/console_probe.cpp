@@ -30,6 +30,7 @@ struct Options {
   bool page = false;
   double seconds = 20.0;
   double wait_s = 30.0;
+  double settle_s = 8.0;
   std::string chromium_profile = "/tmp/beatsync-console-probe-chromium";
 };
 
@@ -89,7 +90,8 @@ int Run(const Options& o) {
     }
     browser = std::make_unique<beatsync::testing::HeadlessChromium>(*chromium, o.chromium_profile);
     browser->Open("http://127.0.0.1:" + std::to_string(o.port) + "/");
-    std::this_thread::sleep_for(3s);  // connected, subscribed, drawing
+    // Connected, subscribed, and past Chromium's own start (its first seconds are slow).
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
   }
   std::vector<double> update_hz, message_hz, rss_kb;
   json last_console;
@@ -147,6 +149,7 @@ int main(int argc, char** argv) {
   app.add_flag("--page", o.page, "Also open the console's page in headless Chromium and measure its redraws");
   app.add_option("--seconds", o.seconds, "How long to measure, s")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--wait", o.wait_s, "How long to wait for the console to answer, s")->capture_default_str();
+  app.add_option("--settle", o.settle_s, "With --page: how long after opening it before measuring, s")->capture_default_str();
   app.add_option("--chromium-profile", o.chromium_profile, "Chromium's profile folder")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {

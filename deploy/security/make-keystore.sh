@@ -44,13 +44,13 @@ topics_of() {
     haptic-master) echo "surgeon/command" ;;
     robot) echo "robot/state" ;;
     safety-monitor) echo "safety/mode heart/state security/event" ;;
-    recorder) echo "" ;;
+    recorder | console) echo "" ;;
     ping-pub | ping-sub | ping-echo | ping-pingpong) echo "ping ping/echo" ;;
     *) return 1 ;;
   esac
 }
 DEFAULT_NODES="simulator imaging ecg-detector motion-predictor controller-primary controller-backup
-  haptic-master robot safety-monitor recorder ping-pub ping-sub ping-echo ping-pingpong"
+  haptic-master robot safety-monitor recorder console ping-pub ping-sub ping-echo ping-pingpong"
 
 # The topics only their owners may write, encrypted and signed; every other topic is signed.
 PROTECTED_TOPICS="robot/command safety/mode surgeon/command"

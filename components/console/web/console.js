@@ -6,9 +6,10 @@
 const WINDOW_S = 5.0;        // the scrolling plots' span
 const REDRAW_MS = 40;        // 25 Hz
 // The channels the page draws, each at most at this rate (0: every message). The browser pays
-// for every WebSocket message, drawn or not: the 100 Hz streams come at the redraw rate.
+// for every WebSocket message, drawn or not: what it draws at most once a redraw (the frame, the
+// latest values) comes at the redraw rate; the ECG's blocks and the events all come.
 const WANTED = {
-  "us/frame": 0, "us/poi": 0, "ecg/samples": 0, "ecg/wave": 0, "heart/state": 0, "safety/mode": 0,
+  "us/frame": 25, "us/poi": 25, "ecg/samples": 0, "ecg/wave": 0, "heart/state": 0, "safety/mode": 0,
   "security/event": 0, "robot/state": 25, "sim/truth": 25, "motion/predicted": 25, "surgeon/command": 10,
   "console/nodes": 2,
 };
