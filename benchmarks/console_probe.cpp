@@ -30,7 +30,7 @@ struct Options {
   bool page = false;
   double seconds = 20.0;
   double wait_s = 30.0;
-  double settle_s = 8.0;
+  double settle_s = 5.0;
   std::string chromium_profile = "/tmp/beatsync-console-probe-chromium";
 };
 
@@ -44,6 +44,17 @@ json Summary(std::vector<double> v) {
 }
 
 int Run(const Options& o) {
+  // Chromium first: its start takes seconds of both cores, and it should not fall in the
+  // measured run (scripts/console_cost.sh starts the probe before the system).
+  std::unique_ptr<beatsync::testing::HeadlessChromium> browser;
+  if (o.page) {
+    const auto chromium = beatsync::testing::HeadlessChromium::Find();
+    if (!chromium) {
+      std::cerr << "console-probe: --page needs Chromium (scripts/install-deps.sh installs Debian's chromium)\n";
+      return 1;
+    }
+    browser = std::make_unique<beatsync::testing::HeadlessChromium>(*chromium, o.chromium_profile);
+  }
   const auto until_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
   while (beatsync::testing::HttpGet(o.port, "/api/info", 1000ms).status != 200) {
     if (std::chrono::steady_clock::now() > until_up) {
@@ -78,19 +89,21 @@ int Run(const Options& o) {
     json subs = json::array();
     for (std::size_t k = 0; k < all_channels.size(); ++k) subs.push_back({{"id", k + 1}, {"channelId", all_channels[k]}});
     c->SendText(json{{"op", "subscribe"}, {"subscriptions", subs}}.dump());
+    // Stalled only once its subscription is served (a stall before the subscribe went out
+    // would leave a client the console sends nothing to).
+    bool served = false;
+    for (auto until = std::chrono::steady_clock::now() + 10s; !served && std::chrono::steady_clock::now() < until;)
+      if (auto m = c->Receive(500ms)) served = m->binary;
+    if (!served) {
+      std::cerr << "console-probe: a client's subscription got no message in 10 s\n";
+      return 1;
+    }
     c->Stall();
     stalled.push_back(std::move(c));
   }
-  std::unique_ptr<beatsync::testing::HeadlessChromium> browser;
-  if (o.page) {
-    const auto chromium = beatsync::testing::HeadlessChromium::Find();
-    if (!chromium) {
-      std::cerr << "console-probe: --page needs Chromium (scripts/install-deps.sh installs Debian's chromium)\n";
-      return 1;
-    }
-    browser = std::make_unique<beatsync::testing::HeadlessChromium>(*chromium, o.chromium_profile);
+  if (browser) {
     browser->Open("http://127.0.0.1:" + std::to_string(o.port) + "/");
-    // Connected, subscribed, and past Chromium's own start (its first seconds are slow).
+    // Connected, subscribed, drawing.
     std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
   }
   std::vector<double> update_hz, message_hz, rss_kb;
@@ -149,7 +162,7 @@ int main(int argc, char** argv) {
   app.add_flag("--page", o.page, "Also open the console's page in headless Chromium and measure its redraws");
   app.add_option("--seconds", o.seconds, "How long to measure, s")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--wait", o.wait_s, "How long to wait for the console to answer, s")->capture_default_str();
-  app.add_option("--settle", o.settle_s, "With --page: how long after opening it before measuring, s")->capture_default_str();
+  app.add_option("--settle", o.settle_s, "With --page: how long after opening the page before measuring, s")->capture_default_str();
   app.add_option("--chromium-profile", o.chromium_profile, "Chromium's profile folder")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {

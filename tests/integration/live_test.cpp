@@ -45,7 +45,7 @@ bool AnyBeatsyncNodeRunning() {
       std::string name;
       std::getline(comm, name);
       for (const char* n : {"beatsync-robot", "beatsync-simul", "beatsync-imagin", "beatsync-ecg-de", "beatsync-motion",
-                            "beatsync-contro", "beatsync-haptic", "beatsync-safety", "beatsync-record"})
+                            "beatsync-contro", "beatsync-haptic", "beatsync-safety", "beatsync-record", "beatsync-consol"})
         if (name == n) found = true;
     }
     closedir(d);
