@@ -37,7 +37,7 @@ for round in $(seq 1 "$rounds"); do
 done
 if [ "$memory_minutes" -gt 0 ]; then
   export BEATSYNC_DOMAIN=171
-  build/bin/beatsync-simulator --scenario bowthorpe2016-us --scenario-duration 86400 >"$out/memory-simulator.log" 2>&1 &
+  build/bin/beatsync-simulator --scenario bowthorpe2016-us --scenario-duration 7200 >"$out/memory-simulator.log" 2>&1 &
   sim=$!
   build/bin/beatsync-console --set "port=$port" >"$out/memory-console.log" 2>&1 &
   con=$!

@@ -316,17 +316,6 @@ int RunLive(const NodeOptions& node, const ConsoleConfig& cfg) {
   dds::HealthPublisher health(*participant, node.name);
 
   std::vector<std::shared_ptr<void>> readers;
-  // The bulk participant reads health too, and ignores it: the nodes' health samples open its
-  // shared-memory port while they start, not the simulator's first frame at the run's start
-  // (Fast DDS 2.9 opens a port on the first sample sent to it and can sleep a third of a second
-  // doing it; the HealthPublisher's comment has the story). Without it, sim/truth and
-  // ecg/samples missed their deadlines at the start of every run with the console.
-  if (bulk_participant) {
-    dds::ReaderOptions<idl::HealthPubSubType> opener;
-    opener.profile = "console/health";
-    opener.on_sample = [](const idl::Health&, const dds::ReceiveInfo&) {};
-    readers.push_back(std::make_shared<dds::Reader<idl::HealthPubSubType>>(*bulk_participant, topics::kHealth, opener));
-  }
   recorder::ForEachTopic([&](auto binding) {
     using Binding = decltype(binding);
     auto it = std::find_if(channels.begin(), channels.end(), [&](const TopicChannel& t) { return t.topic == binding.topic; });

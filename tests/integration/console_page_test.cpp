@@ -94,9 +94,6 @@ TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
                            "steps:\n"
                            "  - {at_s: 12.0, action: kill, node: motion-predictor}\n"
                            "  - {at_s: 15.0, action: restart, node: motion-predictor}\n";
-  // Chromium before the system: its start takes both cores for seconds, and at the start of
-  // a run that made imaging's POI stale enough for the monitor to retract.
-  HeadlessChromium browser(*chromium, dir + "/chromium-profile");
   NodeProcess drill("beatsync-drill", {script, "--output-dir", dir + "/drill", "--no-plots"},
                     {{"BEATSYNC_DOMAIN", "160"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
   // Its output read all along: a drill whose pipe fills up blocks, and its steps run late.
@@ -121,6 +118,9 @@ TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
   }
   ASSERT_TRUE(up) << "no console on port " << port;
 
+  // Chromium once the system is up (docs/results.md, "Console": with Chromium started before
+  // the system, imaging fell behind for the whole run in 3 of 5 runs on a 2-core host).
+  HeadlessChromium browser(*chromium, dir + "/chromium-profile");
   browser.Open("http://127.0.0.1:" + std::to_string(port) + "/");
   ASSERT_TRUE(WaitInPage(browser, "window.beatsync && window.beatsync.connected", 20s)) << "the page never connected";
   // The system tracks: a green banner, and every panel filling.
