@@ -44,8 +44,8 @@ json Summary(std::vector<double> v) {
 }
 
 int Run(const Options& o) {
-  // Chromium first: its start takes seconds of both cores, and it should not fall in the
-  // measured run (scripts/console_cost.sh starts the probe before the system).
+  // Chromium first, then the console: its start takes seconds of both cores, which --settle
+  // keeps out of what is measured.
   std::unique_ptr<beatsync::testing::HeadlessChromium> browser;
   if (o.page) {
     const auto chromium = beatsync::testing::HeadlessChromium::Find();

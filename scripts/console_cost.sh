@@ -17,22 +17,22 @@ memory_minutes="${4:-0}"
 [ ! -e "$out" ] || { echo "console_cost.sh: '$out' exists; give a new folder" >&2; exit 1; }
 mkdir -p "$out"
 port=18765
-probe_s=$((duration - 14))
-[ "$probe_s" -ge 5 ] || { echo "console_cost.sh: DURATION_S must be at least 19" >&2; exit 1; }
+probe_s=$((duration - 18))
+[ "$probe_s" -ge 5 ] || { echo "console_cost.sh: DURATION_S must be at least 23" >&2; exit 1; }
 for round in $(seq 1 "$rounds"); do
   build/bin/beatsync-live --duration "$duration" --output-dir "$out/alone$round" --json "$out/alone$round.json" \
     --no-plots --no-bench >"$out/alone$round.log" 2>&1 || true
-  # The probe (and its Chromium) first: Chromium's start takes both cores for seconds, which is
-  # not the console's cost. It opens the page once the console answers, lets it settle, and
-  # measures until 6 s before the end of the run.
-  build/bin/beatsync-console-probe --port "$port" --stalled 1 --page --seconds "$probe_s" --wait 40 \
-    --chromium-profile "$out/chromium" >"$out/probe$round.json" 2>"$out/probe$round.log" &
-  probe=$!
-  sleep 6
   build/bin/beatsync-live --manifest deploy/manifests/single-host.yaml --manifest deploy/manifests/console.yaml \
     --var "CONSOLE_PORT=$port" --duration "$duration" --output-dir "$out/console$round" --json "$out/console$round.json" \
-    --no-plots --no-bench >"$out/console$round.log" 2>&1 || true
-  wait "$probe" || true
+    --no-plots --no-bench >"$out/console$round.log" 2>&1 &
+  live=$!
+  # The probe once the system is up (with Chromium started before it, imaging fell behind for
+  # most of the run in 3 of 5 rounds: docs/results.md, "Console"); the page is measured from
+  # about 12 s in to 6 s before the end.
+  sleep 4
+  build/bin/beatsync-console-probe --port "$port" --stalled 1 --page --seconds "$probe_s" --wait 20 \
+    --chromium-profile "$out/chromium" >"$out/probe$round.json" 2>"$out/probe$round.log" || true
+  wait "$live" || true
   rm -f "$out"/*"$round"/recording.sqlite*
 done
 if [ "$memory_minutes" -gt 0 ]; then

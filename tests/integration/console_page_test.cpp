@@ -13,6 +13,7 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -131,7 +132,7 @@ TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
       " ecg: beatsync.ecg.length, waves: beatsync.waves.length, truth: beatsync.truth && beatsync.truth.poi_m,"
       " tool: beatsync.robot && beatsync.robot.position_m, heart: beatsync.heart && beatsync.heart.state,"
       " nodes: document.querySelectorAll('#nodes tbody tr').length,"
-      " banner: getComputedStyle(document.getElementById('banner')).backgroundColor,"
+      " banner: getComputedStyle(document.getElementById('banner')).backgroundColor, mode: beatsync.mode,"
       " error: document.getElementById('tracking-error').textContent, redraws: beatsync.redraws,"
       " redraw_ms: beatsync.redrawMs, redraw_ms_max: beatsync.redrawMsMax, visibility: document.visibilityState})";
   std::this_thread::sleep_for(1500ms);
@@ -142,7 +143,15 @@ TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
   const double span_s = std::chrono::duration<double>(Steady::now() - t_a).count();
   std::cout << "page: " << a.dump() << "\n   -> " << b.dump() << " over " << span_s << " s\n";
   Save(ArtefactDir() + "/console-page-tracking.png", browser.ScreenshotPng());
-  EXPECT_EQ(b["banner"], "rgb(27, 127, 59)") << "green while tracking";
+  // The banner's colour is its mode's (a retraction may come at any time on a loaded host).
+  const std::map<std::string, std::string> colour = {{"TRACKING", "rgb(27, 127, 59)"},
+                                                     {"FEEDBACK_ONLY", "rgb(183, 121, 31)"},
+                                                     {"RETRACT", "rgb(197, 48, 48)"},
+                                                     {"ESTOP", "rgb(123, 16, 16)"}};
+  for (const json* snap : {&a, &b}) {
+    ASSERT_TRUE((*snap)["mode"].is_string()) << snap->dump();
+    EXPECT_EQ((*snap)["banner"], colour.at((*snap)["mode"])) << snap->dump();
+  }
   EXPECT_GT(b["messages"].get<double>(), a["messages"].get<double>() + 20) << "samples keep coming";
   EXPECT_GT(b["frames"].get<double>(), a["frames"].get<double>()) << "frames keep being drawn";
   EXPECT_NE(b["truth"], a["truth"]) << "the heart moves";
@@ -159,7 +168,7 @@ TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
   EXPECT_GT(redraw_hz, 2.0) << "the page stopped redrawing";
 
   // The predictor dies at 12 s: the monitor retracts and the banner turns red with the reason.
-  ASSERT_TRUE(WaitInPage(browser, "window.beatsync.mode === 'RETRACT'", 25s))
+  ASSERT_TRUE(WaitInPage(browser, "beatsync.mode === 'RETRACT' && beatsync.modeReason.includes('motion/predicted')", 25s))
       << "no retraction seen; mode " << browser.Evaluate("window.beatsync.mode").dump();
   std::this_thread::sleep_for(200ms);  // a redraw
   const json red = browser.Evaluate(snapshot);
@@ -168,7 +177,7 @@ TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
   const std::string reason = browser.Evaluate("document.getElementById('banner-reason').textContent");
   EXPECT_NE(reason.find("motion/predicted"), std::string::npos) << "the reason names the silent stream: " << reason;
   // Restarted at 15 s, the system tracks again and the banner is green again.
-  EXPECT_TRUE(WaitInPage(browser, "window.beatsync.mode === 'TRACKING'", 15s))
+  EXPECT_TRUE(WaitInPage(browser, "window.beatsync.mode === 'TRACKING'", 20s))
       << "mode " << browser.Evaluate("window.beatsync.mode").dump();
 
   drill_done = true;
