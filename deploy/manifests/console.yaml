@@ -1,11 +1,9 @@
 # The console (beatsync-console) beside a running system: run with its manifest, e.g.
 #   beatsync-live --manifest deploy/manifests/single-host.yaml --manifest deploy/manifests/console.yaml
 # then open http://127.0.0.1:8765/ (or Foxglove: ws://127.0.0.1:8765). It is an observer: not
-# required (its death does not stop the run), best-effort readers. It runs SCHED_FIFO below
-# every node of the loop (25; frames at 20, its bulk_priority), for the reason every node does:
-# the loop's writers push into its shared-memory ports, and a reception thread preempted while
-# it holds one stalls them. A browser on the same host is another matter (docs/results.md,
-# "Console"): on a 2-core host it can still make the loop fall behind.
+# required (its death does not stop the run), best-effort readers, normal scheduling. At
+# SCHED_FIFO 25 (below every node of the loop) the loop fell behind far more often with a
+# browser on the same 2-core host (docs/results.md, "Console"), for a reason not yet known.
 # CONSOLE_ADDRESS is the one address it serves on; a site that wants the view on the cart's
 # network names that cart's address here, never 0.0.0.0.
 name: console
@@ -19,4 +17,3 @@ nodes:
     args: [--set, "address=${CONSOLE_ADDRESS}", --set, "port=${CONSOLE_PORT}"]
     role: robot-cart
     required: false
-    rt_priority: 25

@@ -3,15 +3,18 @@
 // window.beatsync holds what the page shows, for tests and for the curious.
 "use strict";
 
+// ?redraw_hz=N redraws N times a second (and takes the fast streams at N), for a browser on a
+// host the page should spare (the page test); 25 by default.
+const REDRAW_HZ = Math.min(60, Math.max(1, Number(new URLSearchParams(location.search).get("redraw_hz")) || 25));
 const WINDOW_S = 5.0;        // the scrolling plots' span
-const REDRAW_MS = 40;        // 25 Hz
+const REDRAW_MS = 1000 / REDRAW_HZ;
 // The channels the page draws, each at most at this rate (0: every message). The browser pays
 // for every WebSocket message, drawn or not: what it draws at most once a redraw (the frame, the
 // latest values) comes at the redraw rate; the ECG's blocks and the events all come.
 const WANTED = {
-  "us/frame": 25, "us/poi": 25, "ecg/samples": 0, "ecg/wave": 0, "heart/state": 0, "safety/mode": 0,
-  "security/event": 0, "robot/state": 25, "sim/truth": 25, "motion/predicted": 25, "surgeon/command": 10,
-  "console/nodes": 2,
+  "us/frame": REDRAW_HZ, "us/poi": REDRAW_HZ, "ecg/samples": 0, "ecg/wave": 0, "heart/state": 0, "safety/mode": 0,
+  "security/event": 0, "robot/state": REDRAW_HZ, "sim/truth": REDRAW_HZ, "motion/predicted": REDRAW_HZ,
+  "surgeon/command": Math.min(10, REDRAW_HZ), "console/nodes": 2,
 };
 
 const state = {
