@@ -7,8 +7,15 @@ target_compile_definitions(beatsync_common PRIVATE
 
 # beatsync_dds: the DDS helpers (participant from XML profiles, typed writer/reader, QoS events).
 beatsync_add_library(beatsync_dds
-  SOURCES src/dds/participant.cpp src/dds/endpoints.cpp src/dds/stream_event.cpp
-  DEPS beatsync_common fastrtps fastcdr)
+  SOURCES src/dds/participant.cpp src/dds/endpoints.cpp src/dds/stream_event.cpp src/dds/security_matching_guard.cpp
+  DEPS beatsync_common fastrtps fastcdr ${CMAKE_DL_LIBS})
+# Every program that links beatsync_dds exports the two Fast DDS symbols that
+# security_matching_guard.cpp defines, so that the library's own calls reach them
+# (include/beatsync/common/dds/security_matching_guard.hpp says why). GNU ld exports them already,
+# since the library defines them too; the options say so rather than rely on it.
+target_link_options(beatsync_dds INTERFACE
+  "LINKER:--export-dynamic-symbol=_ZN8eprosima8fastrtps4rtps8security15SecurityManager23match_builtin_endpointsERKNS1_20ParticipantProxyDataE"
+  "LINKER:--export-dynamic-symbol=_ZN8eprosima8fastrtps4rtps8security15SecurityManager36match_builtin_key_exchange_endpointsERKNS1_20ParticipantProxyDataE")
 
 # beatsync_health: every node's health sample (needs the IDL types).
 beatsync_add_library(beatsync_health SOURCES src/dds/health.cpp src/dds/clock_sync.cpp DEPS beatsync_dds beatsync_idl)

@@ -13,12 +13,14 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/reader.hpp"
+#include "beatsync/common/dds/security_matching_guard.hpp"
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "test_support.hpp"
@@ -30,6 +32,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 constexpr int kDomainSecurity = 178;
+constexpr int kDomainSecurityStart = 181;  // ten participants started at once
 
 // Runs a shell command; its exit code, output in `out`.
 int Shell(const std::string& command, std::string* out = nullptr) {
@@ -175,6 +178,49 @@ TEST_F(Security, TheOwnersOfTheProtectedTopicsTalkOverEncryptedMessages) {
   EXPECT_NE(text.str().find("<allow_unauthenticated_participants>false"), std::string::npos);
   EXPECT_NE(text.str().find("<rtps_protection_kind>ENCRYPT"), std::string::npos);
   EXPECT_NE(text.str().find("<enable_write_access_control>true"), std::string::npos);
+}
+
+// Fast DDS 2.9.1 matched a discovered participant's authentication endpoints through one shared
+// proxy object, with no lock: two participants discovered at once on two receive threads lost
+// one of the two matches, and that pair never authenticated (the system then ran with streams
+// that never flowed). The guard (security_matching_guard.hpp) serialises those calls. Ten
+// participants started at once, the whole system's worth, must each authenticate all nine
+// others, every round.
+TEST_F(Security, TenParticipantsStartedAtOnceAllAuthenticateEachOther) {
+  const dds::SecurityMatchingGuardStatus before = dds::SecurityMatchingGuard();
+  ASSERT_TRUE(before.installed) << before.problem;
+  const std::vector<std::string> identities = {"simulator",          "imaging",           "ecg-detector",
+                                               "motion-predictor",   "controller-primary", "controller-backup",
+                                               "haptic-master",      "robot",             "safety-monitor",
+                                               "recorder"};
+  const int others = static_cast<int>(identities.size()) - 1;
+  for (int round = 1; round <= 3; ++round) {
+    std::vector<std::unique_ptr<dds::Participant>> participants(identities.size());
+    std::vector<std::thread> starts;
+    for (std::size_t i = 0; i < identities.size(); ++i)
+      starts.emplace_back([&, i] {
+        dds::ParticipantOptions o = Options(identities[i]);
+        o.domain = kDomainSecurityStart;
+        participants[i] = dds::Participant::Create(o);
+      });
+    for (auto& t : starts) t.join();
+    const bool all = WaitFor(
+        [&] {
+          for (const auto& p : participants)
+            if (p->authenticated_participants() < others) return false;
+          return true;
+        },
+        std::chrono::seconds(30));
+    std::string counts;
+    for (std::size_t i = 0; i < identities.size(); ++i)
+      counts += " " + identities[i] + "=" + std::to_string(participants[i]->authenticated_participants());
+    EXPECT_TRUE(all) << "round " << round << ": authenticated others (of " << others << ") after 30 s:" << counts;
+    for (const auto& p : participants) EXPECT_EQ(p->security_events(), 0) << "round " << round;
+  }
+  // The library's calls went through the guard: one match per discovered participant at least.
+  const dds::SecurityMatchingGuardStatus after = dds::SecurityMatchingGuard();
+  EXPECT_GE(after.builtin_calls - before.builtin_calls, 3u * identities.size() * others);
+  EXPECT_GE(after.key_exchange_calls - before.key_exchange_calls, 3u * identities.size() * others);
 }
 
 TEST_F(Security, AParticipantWithoutCertificateCannotDiscoverReadOrWriteAProtectedTopic) {

@@ -1,8 +1,12 @@
 #include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
 
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <sstream>
 
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/reader.hpp"
@@ -13,6 +17,16 @@ namespace beatsync::dds::detail {
 
 namespace {
 std::int64_t SteadyNow() { return RealClock().SteadyNowNs(); }
+
+std::string GuidText(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  std::ostringstream out;
+  out << guid;
+  return out.str();
+}
+
+std::string GuidText(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) {
+  return GuidText(eprosima::fastrtps::rtps::iHandle2GUID(handle));
+}
 
 // Runs a node's callback on Fast DDS's thread. An exception must not escape into Fast DDS
 // (std::terminate: an abort that leaves the shared-memory segments behind and says little):
@@ -68,9 +82,14 @@ void WriterEventListener::Emit(StreamEvent e) {
   if (cb_) Guarded(topic_, "the writer's event handler", [&] { cb_(e); });
 }
 
-void WriterEventListener::on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+void WriterEventListener::on_publication_matched(eprosima::fastdds::dds::DataWriter* writer,
                                                  const eprosima::fastdds::dds::PublicationMatchedStatus& s) {
   matched = s.current_count;
+  // Which pair matched, for a stream that a reader matched but never received (debug level).
+  if (spdlog::should_log(spdlog::level::debug))
+    spdlog::debug("topic '{}': writer {} {} reader {} ({} matched)", topic_, GuidText(writer->guid()),
+                  s.current_count_change > 0 ? "matched" : "unmatched", GuidText(s.last_subscription_handle),
+                  s.current_count);
   StreamEvent e;
   e.kind = s.current_count_change > 0 ? StreamEventKind::kMatched : StreamEventKind::kUnmatched;
   e.total_count = s.total_count;
@@ -118,9 +137,13 @@ void ReaderEventListener::on_data_available(eprosima::fastdds::dds::DataReader* 
   if (on_data_) Guarded(topic_, "the sample handler", [&] { on_data_(reader); });
 }
 
-void ReaderEventListener::on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+void ReaderEventListener::on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
                                                   const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) {
   matched = s.current_count;
+  if (spdlog::should_log(spdlog::level::debug))
+    spdlog::debug("topic '{}': reader {} {} writer {} ({} matched)", topic_, GuidText(reader->guid()),
+                  s.current_count_change > 0 ? "matched" : "unmatched", GuidText(s.last_publication_handle),
+                  s.current_count);
   StreamEvent e;
   e.kind = s.current_count_change > 0 ? StreamEventKind::kMatched : StreamEventKind::kUnmatched;
   e.total_count = s.total_count;

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "beatsync/common/clock.hpp"
+#include "beatsync/common/dds/security_matching_guard.hpp"
 
 namespace beatsync::dds {
 
@@ -76,7 +77,20 @@ class Participant::Events : public eprosima::fastdds::dds::DomainParticipantList
   explicit Events(std::string self) : self_(std::move(self)) {}
   void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
-    if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+    if (spdlog::should_log(spdlog::level::debug)) {
+      std::ostringstream guid;
+      guid << info.guid;
+      spdlog::debug("participant {}: {} participant {}", self_,
+                    info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT
+                        ? "authorised"
+                        : "refused",
+                    guid.str());
+    }
+    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      authenticated_.insert(Prefix(info.guid));
+      return;
+    }
     std::ostringstream guid;
     guid << info.guid;
     SecurityEvent e;
@@ -96,13 +110,27 @@ class Participant::Events : public eprosima::fastdds::dds::DomainParticipantList
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-    std::array<std::uint8_t, 12> prefix{};
-    std::copy(std::begin(info.info.m_guid.guidPrefix.value), std::end(info.info.m_guid.guidPrefix.value), prefix.begin());
+    // Which participants this one discovered and when, for a pair that never matched (debug level).
+    if (spdlog::should_log(spdlog::level::debug)) {
+      std::ostringstream guid;
+      guid << info.info.m_guid;
+      static constexpr const char* kStatus[] = {"discovered", "changed", "removed", "dropped", "ignored"};
+      const auto index = static_cast<std::size_t>(info.status);
+      spdlog::debug("participant {}: {} participant {} '{}'", self_, index < 5 ? kStatus[index] : "?", guid.str(),
+                    info.info.m_participantName.to_string());
+    }
+    const std::array<std::uint8_t, 12> prefix = Prefix(info.info.m_guid);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT)
+    if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT) {
       names_[prefix] = info.info.m_participantName.to_string();
-    else
+    } else {
       names_.erase(prefix);
+      authenticated_.erase(prefix);
+    }
+  }
+  int authenticated() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return static_cast<int>(authenticated_.size());
   }
   void SetCallback(std::function<void(const SecurityEvent&)> cb) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -125,6 +153,13 @@ class Participant::Events : public eprosima::fastdds::dds::DomainParticipantList
   int count_ = 0;
   std::set<std::string> refused_;
   std::map<std::array<std::uint8_t, 12>, std::string> names_;
+  std::set<std::array<std::uint8_t, 12>> authenticated_;
+
+  static std::array<std::uint8_t, 12> Prefix(const eprosima::fastrtps::rtps::GUID_t& guid) {
+    std::array<std::uint8_t, 12> prefix{};
+    std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), prefix.begin());
+    return prefix;
+  }
 };
 
 namespace {
@@ -174,6 +209,8 @@ void Participant::OnSecurityEvent(std::function<void(const SecurityEvent&)> call
 
 int Participant::security_events() const { return events_->count(); }
 
+int Participant::authenticated_participants() const { return events_ ? events_->authenticated() : 0; }
+
 std::string Participant::ParticipantName(const std::array<std::uint8_t, 12>& guid_prefix) const {
   return events_->Name(guid_prefix);
 }
@@ -215,8 +252,14 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("no participant profile '" + options.profile + "' in " + options.profiles_dir);
   if (!options.name.empty()) qos.name(options.name);
-  if (!options.security_dir.empty())
+  if (!options.security_dir.empty()) {
     AddSecurity(options.security_dir, options.identity.empty() ? options.name : options.identity, qos);
+    // Without the guard, Fast DDS 2.9.1 can leave a pair of participants unauthenticated for good.
+    const SecurityMatchingGuardStatus guard = SecurityMatchingGuard();
+    if (!guard.installed)
+      spdlog::warn("DDS-Security ({}): the guard against Fast DDS 2.9.1's matching race is not in place: {}",
+                   options.name, guard.problem);
+  }
   // A restarted node (beatsync-launch): participant ids from BEATSYNC_PARTICIPANT_ID_BASE on,
   // not the first free one, which is the dead process's. Its shared-memory port (numbered from
   // the id) is still mapped by the writers that served the dead one, and a writer whose port

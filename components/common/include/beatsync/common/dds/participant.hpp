@@ -78,6 +78,8 @@ class Participant {
   // Refused authentications reported since the participant was created (a refused participant
   // retries every second; each participant is logged and called back once).
   int security_events() const;
+  // Remote participants authenticated and not since removed (0 for an open participant).
+  int authenticated_participants() const;
   bool secure() const { return !options_.security_dir.empty(); }
   // The name of the discovered participant with this GUID prefix (12 bytes), empty if unknown
   // (always, unless track_participant_names).
