@@ -5,8 +5,8 @@
 name: imaging-cart-secure
 description: beatsync's imaging cart with DDS-Security
 base: imaging-cart.yaml
-# Normal scheduling: with DDS-Security, nodes at SCHED_FIFO lost whole streams on this 2-core
-# host (imaging, the ECG detector and the recorder stalled; docs/results.md, "Security").
+# Normal scheduling: with DDS-Security and every node at SCHED_FIFO, the recorder stalled on this
+# 2-core host (docs/results.md, "Security").
 real_time: false
 environment:
   - BEATSYNC_SECURITY_DIR=${KEYSTORE}

@@ -5,8 +5,8 @@
 name: robot-cart-secure
 description: beatsync's robot cart with DDS-Security
 base: robot-cart.yaml
-# Normal scheduling: with DDS-Security, nodes at SCHED_FIFO lost whole streams on this 2-core
-# host (imaging, the ECG detector and the recorder stalled; docs/results.md, "Security").
+# Normal scheduling: with DDS-Security and every node at SCHED_FIFO, the recorder stalled on this
+# 2-core host (docs/results.md, "Security").
 real_time: false
 environment:
   - BEATSYNC_SECURITY_DIR=${KEYSTORE}
