@@ -5,8 +5,9 @@
 name: robot-cart-secure
 description: beatsync's robot cart with DDS-Security
 base: robot-cart.yaml
-# Normal scheduling: with DDS-Security and every node at SCHED_FIFO, the recorder stalled on this
-# 2-core host (docs/results.md, "Security").
+# Normal scheduling: with DDS-Security and every node at SCHED_FIFO, the nodes' real-time threads
+# took both cores of a 2-core host and the recorder could not record or stop in time
+# (docs/results.md, "Security").
 real_time: false
 environment:
   - BEATSYNC_SECURITY_DIR=${KEYSTORE}

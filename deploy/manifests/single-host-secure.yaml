@@ -8,8 +8,9 @@
 name: single-host-secure
 description: beatsync on one host with DDS-Security (authentication, access control, encryption)
 base: single-host.yaml
-# Normal scheduling: with DDS-Security and every node at SCHED_FIFO, the recorder stalled on this
-# 2-core host (docs/results.md, "Security").
+# Normal scheduling: with DDS-Security and every node at SCHED_FIFO, the nodes' real-time threads
+# took both cores of a 2-core host and the recorder could not record or stop in time
+# (docs/results.md, "Security").
 real_time: false
 environment:
   # Each node joins as its --name in the keystore (DIR/nodes/NAME/security.xml).
