@@ -138,6 +138,7 @@ TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
       " tool: beatsync.robot && beatsync.robot.position_m, heart: beatsync.heart && beatsync.heart.state,"
       " nodes: document.querySelectorAll('#nodes tbody tr').length,"
       " banner: getComputedStyle(document.getElementById('banner')).backgroundColor, mode: beatsync.mode,"
+      " drawn: document.getElementById('banner').dataset.mode || 'NONE',"
       " error: document.getElementById('tracking-error').textContent, redraws: beatsync.redraws,"
       " redraw_ms: beatsync.redrawMs, redraw_ms_max: beatsync.redrawMsMax, visibility: document.visibilityState})";
   std::this_thread::sleep_for(1500ms);
@@ -148,15 +149,19 @@ TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
   const double span_s = std::chrono::duration<double>(Steady::now() - t_a).count();
   std::cout << "page: " << a.dump() << "\n   -> " << b.dump() << " over " << span_s << " s\n";
   Save(ArtefactDir() + "/console-page-tracking.png", browser.ScreenshotPng());
-  // The banner's colour is its mode's (a retraction may come at any time on a loaded host).
+  // The banner's colour is the colour of the mode it shows (a retraction may come at any time on
+  // a loaded host). The page draws what arrived at its next redraw, so the mode it shows may be
+  // one redraw behind the last sample: it must catch up within a few redraws.
   const std::map<std::string, std::string> colour = {{"TRACKING", "rgb(27, 127, 59)"},
                                                      {"FEEDBACK_ONLY", "rgb(183, 121, 31)"},
                                                      {"RETRACT", "rgb(197, 48, 48)"},
                                                      {"ESTOP", "rgb(123, 16, 16)"}};
   for (const json* snap : {&a, &b}) {
     ASSERT_TRUE((*snap)["mode"].is_string()) << snap->dump();
-    EXPECT_EQ((*snap)["banner"], colour.at((*snap)["mode"])) << snap->dump();
+    EXPECT_EQ((*snap)["banner"], colour.at((*snap)["drawn"])) << snap->dump();
   }
+  const std::string banner_shows_mode = "document.getElementById('banner').dataset.mode === beatsync.mode";
+  EXPECT_TRUE(WaitInPage(browser, banner_shows_mode, 2s)) << "the banner never showed the monitor's mode";
   EXPECT_GT(b["messages"].get<double>(), a["messages"].get<double>() + 20) << "samples keep coming";
   EXPECT_GT(b["frames"].get<double>(), a["frames"].get<double>()) << "frames keep being drawn";
   EXPECT_NE(b["truth"], a["truth"]) << "the heart moves";
@@ -178,23 +183,30 @@ TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
   const std::string retracted = tracked ? "beatsync.mode === 'RETRACT' && beatsync.modeReason.includes('motion/predicted')"
                                         : "beatsync.mode === 'RETRACT'";
   ASSERT_TRUE(WaitInPage(browser, retracted, 25s)) << "no retraction seen; mode " << browser.Evaluate("window.beatsync.mode").dump();
-  std::this_thread::sleep_for(300ms);  // a redraw
+  // The banner red within a few redraws, with the monitor's reason (which the monitor may
+  // update meanwhile: the check is of one moment's page).
+  EXPECT_TRUE(WaitInPage(browser,
+                         "document.getElementById('banner').dataset.mode === 'RETRACT' && "
+                         "document.getElementById('banner-reason').textContent.includes(beatsync.modeReason)",
+                         2s))
+      << "the banner never showed the retraction and its reason: "
+      << browser.Evaluate("document.getElementById('banner-reason').textContent").dump();
   const json red = browser.Evaluate(snapshot);
   Save(ArtefactDir() + "/console-page-retract.png", browser.ScreenshotPng());
-  EXPECT_EQ(red["banner"], colour.at(red["mode"])) << red.dump();
-  EXPECT_EQ(red["mode"], "RETRACT") << red.dump();
+  EXPECT_EQ(red["banner"], colour.at(red["drawn"])) << red.dump();
   const std::string reason = browser.Evaluate("document.getElementById('banner-reason').textContent");
-  const std::string monitor_reason = browser.Evaluate("beatsync.modeReason");
   EXPECT_FALSE(reason.empty());
-  EXPECT_NE(reason.find(monitor_reason), std::string::npos) << "the banner shows the monitor's reason: " << reason;
   if (tracked) {
     EXPECT_NE(reason.find("motion/predicted"), std::string::npos) << "the reason names the silent stream: " << reason;
   }
   // Restarted at 19 s, the system tracks again (if it tracked before) and the banner is green.
   if (tracked) {
-    EXPECT_TRUE(WaitInPage(browser, "window.beatsync.mode === 'TRACKING'", 20s))
-        << "mode " << browser.Evaluate("window.beatsync.mode").dump();
-    EXPECT_EQ(browser.Evaluate("getComputedStyle(document.getElementById('banner')).backgroundColor"), "rgb(27, 127, 59)");
+    EXPECT_TRUE(WaitInPage(browser,
+                           "window.beatsync.mode === 'TRACKING' && "
+                           "getComputedStyle(document.getElementById('banner')).backgroundColor === 'rgb(27, 127, 59)'",
+                           20s))
+        << "mode " << browser.Evaluate("window.beatsync.mode").dump() << ", banner "
+        << browser.Evaluate("getComputedStyle(document.getElementById('banner')).backgroundColor").dump();
   }
 
   drill_done = true;
