@@ -43,7 +43,9 @@ std::atomic<std::uint64_t> g_key_exchange_calls{0};
 [[noreturn]] void Missing(const char* symbol) {
   // Only the library calls these; if it did, it has the symbol. Reaching here means the process
   // mixes libraries: say so rather than skip the match silently.
-  std::fprintf(stderr, "beatsync: Fast DDS's %s is not found (dlsym: %s); stopping\n", symbol, dlerror());
+  const char* why = dlerror();
+  std::fprintf(stderr, "beatsync: Fast DDS's %s is not found (dlsym: %s); stopping\n", symbol,
+               why != nullptr ? why : "no such symbol");
   std::abort();
 }
 
