@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -47,6 +48,16 @@ DrillRun RunDrill(const std::string& script, const std::string& domain, const st
   return r;
 }
 
+// The launcher's own lines of a drill's output ("launch: node X died (...)", the stop's
+// outcomes): what a failed verdict or a node that died needs to be understood.
+std::string LaunchLines(const std::string& output) {
+  std::string lines = "\nthe drill's launch: lines:\n";
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("launch:", 0) == 0) lines += line + "\n";
+  return lines;
+}
+
 // The criterion `name` of the step whose name starts with `step`.
 nlohmann::json Criterion(const nlohmann::json& report, const std::string& step, const std::string& name) {
   for (const auto& c : report["criteria"])
@@ -57,10 +68,10 @@ nlohmann::json Criterion(const nlohmann::json& report, const std::string& step, 
 TEST(Drill, KillThePrimaryTheStandbyTakesOverAndTheCommandReturns) {
   const DrillRun r = RunDrill("kill-primary.yaml", "158");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const auto takeover = Criterion(r.report, "kill controller-primary", "takeover");
-  ASSERT_FALSE(takeover.is_null()) << r.report.dump(2);
+  ASSERT_FALSE(takeover.is_null()) << r.report.dump(2) << LaunchLines(r.output);
   // The time itself is the criterion's (a miss inside a measured host stall is reported apart,
   // as the verdict does); the test checks it was judged against 3 control periods.
   EXPECT_TRUE(takeover["pass"].get<bool>() || takeover["in_host_stall"].get<bool>()) << takeover.dump();
@@ -69,7 +80,7 @@ TEST(Drill, KillThePrimaryTheStandbyTakesOverAndTheCommandReturns) {
     EXPECT_FALSE(Criterion(r.report, "kill controller-primary", c).is_null()) << c;
   // After its restart the primary takes the command back without a step.
   const auto back = Criterion(r.report, "restart controller-primary", "command_jump");
-  ASSERT_FALSE(back.is_null()) << "the primary never took the command back\n" << r.report.dump(2);
+  ASSERT_FALSE(back.is_null()) << "the primary never took the command back\n" << r.report.dump(2) << LaunchLines(r.output);
   EXPECT_TRUE(back["pass"].get<bool>()) << back.dump();
   EXPECT_FALSE(Criterion(r.report, "run", "loss").is_null());
 }
@@ -77,9 +88,9 @@ TEST(Drill, KillThePrimaryTheStandbyTakesOverAndTheCommandReturns) {
 TEST(Drill, KillThePredictorTheMonitorRetractsAndTheSystemRecovers) {
   const DrillRun r = RunDrill("kill-predictor.yaml", "159");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
   const auto detection = Criterion(r.report, "kill motion-predictor", "detection");
-  ASSERT_FALSE(detection.is_null()) << r.report.dump(2);
+  ASSERT_FALSE(detection.is_null()) << r.report.dump(2) << LaunchLines(r.output);
   EXPECT_NE(detection["detail"].get<std::string>().find("motion/predicted"), std::string::npos) << detection.dump();
   // The line for motion/predicted (150 ms) plus its 20 ms deadline.
   EXPECT_DOUBLE_EQ(detection["limit"].get<double>(), 170.0);
@@ -93,12 +104,12 @@ TEST(Drill, KillThePredictorTheMonitorRetractsAndTheSystemRecovers) {
 TEST(Drill, AShortFreezeOfThePredictorIsRiddenThroughALongOneRetracts) {
   const DrillRun r = RunDrill("stop-predictor.yaml", "160");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
   const auto ridden = Criterion(r.report, "stop motion-predictor at 10.", "ridden_through");
-  ASSERT_FALSE(ridden.is_null()) << "the 100 ms freeze is judged as one to ride through\n" << r.report.dump(2);
+  ASSERT_FALSE(ridden.is_null()) << "the 100 ms freeze is judged as one to ride through\n" << r.report.dump(2) << LaunchLines(r.output);
   EXPECT_TRUE(ridden["pass"].get<bool>()) << ridden.dump();
   const auto detection = Criterion(r.report, "stop motion-predictor at 16.", "detection");
-  ASSERT_FALSE(detection.is_null()) << "the 400 ms freeze must be detected\n" << r.report.dump(2);
+  ASSERT_FALSE(detection.is_null()) << "the 400 ms freeze must be detected\n" << r.report.dump(2) << LaunchLines(r.output);
   EXPECT_TRUE(detection["pass"].get<bool>()) << detection.dump();
   const auto recovery = Criterion(r.report, "cont motion-predictor at 16.", "recovery");
   ASSERT_FALSE(recovery.is_null());
@@ -118,7 +129,7 @@ void ExpectJudged(const nlohmann::json& report, const std::string& step, std::in
 TEST(Drill, FrozenAndCorruptedFramesAreInvalidThePredictorCoastsThenTheMonitorRetracts) {
   const DrillRun r = RunDrill("frames.yaml", "161");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
   // A 150 ms freeze: every frozen frame invalid, coasted through on the forecast.
   ExpectJudged(r.report, "freeze_frames by simulator at 10.", {"frames_invalid", "predictor_coast", "tissue"});
   EXPECT_EQ(Criterion(r.report, "freeze_frames by simulator at 10.", "detection"), nullptr) << "nothing to detect";
@@ -138,7 +149,7 @@ TEST(Drill, FrozenAndCorruptedFramesAreInvalidThePredictorCoastsThenTheMonitorRe
 TEST(Drill, AClockStepIsCaughtWhereItsStampsMatterAndRiddenThroughWhereTheyDoNot) {
   const DrillRun r = RunDrill("clock-step.yaml", "162");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
   ExpectJudged(r.report, "clock_step +50.0 ms of motion-predictor", {"detection", "mode_published", "tissue"});
   EXPECT_NE(Criterion(r.report, "clock_step +50.0 ms of motion-predictor", "detection")["detail"].get<std::string>().find("future"),
             std::string::npos);
@@ -151,7 +162,7 @@ TEST(Drill, AClockStepIsCaughtWhereItsStampsMatterAndRiddenThroughWhereTheyDoNot
 TEST(Drill, AnArrhythmiaEpisodeDropsThePredictionAndTrackingReturnsAfterIt) {
   const DrillRun r = RunDrill("arrhythmia.yaml", "163");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
   ExpectJudged(r.report, "arrhythmia by simulator", {"rhythm_detected", "mode_published", "recovery", "tissue"});
   EXPECT_NE(Criterion(r.report, "arrhythmia by simulator", "rhythm_detected")["detail"].get<std::string>().find("FEEDBACK_ONLY"),
             std::string::npos);
@@ -160,7 +171,7 @@ TEST(Drill, AnArrhythmiaEpisodeDropsThePredictionAndTrackingReturnsAfterIt) {
 TEST(Drill, ASilencedTopicIsRiddenThroughWhenShortAndRetractedWhenLong) {
   const DrillRun r = RunDrill("silence-poi.yaml", "164");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
   ExpectJudged(r.report, "silence us/poi of imaging at 10.", {"ridden_through", "tissue"});
   ExpectJudged(r.report, "silence us/poi of imaging at 14.", {"detection", "mode_published", "recovery", "tissue"});
   // us/poi's line (its 100 ms deadline) plus that deadline.
@@ -182,7 +193,7 @@ TEST(Drill, TheCartLinkLossyAndCutIsJudgedAsTheTwoCartsTargetsSay) {
   }
   const DrillRun r = RunDrill("two-carts-link.yaml", "165", {"criteria.loss_error_factor=1.25"});
   ASSERT_FALSE(r.report.is_null()) << "exit " << r.exit_code << "\n" << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2);
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
   ExpectJudged(r.report, "link_loss 1 % at 6.", {"no_estop", "tracking", "recovery", "tissue"});
   ExpectJudged(r.report, "link_partition at 20.", {"detection", "mode_published", "recovery", "tissue"});
   ExpectJudged(r.report, "link_loss 5 % at 28.", {"no_estop", "recovery", "tissue"});
@@ -194,7 +205,7 @@ TEST(Drill, TheCartLinkLossyAndCutIsJudgedAsTheTwoCartsTargetsSay) {
     EXPECT_NE(skipped["detail"].get<std::string>().find("no tc netem"), std::string::npos) << skipped.dump();
   EXPECT_DOUBLE_EQ(Criterion(r.report, "link_partition at 20.", "detection")["limit"].get<double>(), 120.0);
   EXPECT_NE(Criterion(r.report, "link_partition at 20.", "detection")["detail"].get<std::string>().find("us/poi"), std::string::npos);
-  EXPECT_EQ(r.report["nodes_died"].size(), 0u);
+  EXPECT_EQ(r.report["nodes_died"].size(), 0u) << r.report["nodes_died"].dump() << LaunchLines(r.output);
 }
 
 TEST(Drill, AScriptNamingANodeTheManifestDoesNotHaveIsRefused) {
