@@ -6,6 +6,7 @@
 // still talk to each other.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -15,12 +16,14 @@
 #include <thread>
 #include <vector>
 
+#include <dlfcn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/reader.hpp"
 #include "beatsync/common/dds/security_matching_guard.hpp"
+#include "beatsync/common/dds/security_session_keys.hpp"
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "test_support.hpp"
@@ -221,6 +224,57 @@ TEST_F(Security, TenParticipantsStartedAtOnceAllAuthenticateEachOther) {
   const dds::SecurityMatchingGuardStatus after = dds::SecurityMatchingGuard();
   EXPECT_GE(after.builtin_calls - before.builtin_calls, 3u * identities.size() * others);
   EXPECT_GE(after.key_exchange_calls - before.key_exchange_calls, 3u * identities.size() * others);
+}
+
+// Fast DDS 2.9.1 derives the session key of every message it decodes; the memo
+// (security_session_keys.hpp) derives it once per session. Its keys must be the library's own,
+// for both labels and both key lengths, and the secure pair must talk through it.
+TEST_F(Security, SessionKeysAreTheLibrarysOwnAndDerivedOncePerSession) {
+  const dds::SecuritySessionKeysStatus before = dds::SecuritySessionKeys();
+  ASSERT_TRUE(before.installed) << before.problem;
+  constexpr const char* kSymbol =
+      "_ZN8eprosima8fastrtps4rtps8security20AESGCMGMAC_Transform18compute_sessionkeyERSt5arrayIhLm32EEbRKS5_S8_ji";
+  using Key = std::array<std::uint8_t, 32>;
+  using Derive = void (*)(void*, Key*, bool, const Key*, const Key*, std::uint32_t, int);
+  const auto library = reinterpret_cast<Derive>(dlsym(RTLD_NEXT, kSymbol));
+  const auto bound = reinterpret_cast<Derive>(dlsym(RTLD_DEFAULT, kSymbol));
+  ASSERT_NE(library, nullptr);
+  ASSERT_NE(bound, library) << "the library's calls would not reach the memo";
+  alignas(64) unsigned char transform[256] = {};  // the derivation reads no member of it
+  Key master_key{}, master_salt{};
+  for (std::size_t i = 0; i < 32; ++i) {
+    master_key[i] = static_cast<std::uint8_t>(0x30 + i);
+    master_salt[i] = static_cast<std::uint8_t>(0xa0 ^ i);
+  }
+  std::vector<Key> seen;
+  for (bool receiver_specific : {false, true})
+    for (int length : {16, 32})
+      for (std::uint32_t session : {1u, 2u, 0x01020304u}) {
+        Key expected{}, first{}, again{};
+        library(transform, &expected, receiver_specific, &master_key, &master_salt, session, length);
+        const dds::SecuritySessionKeysStatus s0 = dds::SecuritySessionKeys();
+        bound(transform, &first, receiver_specific, &master_key, &master_salt, session, length);
+        bound(transform, &again, receiver_specific, &master_key, &master_salt, session, length);
+        const dds::SecuritySessionKeysStatus s1 = dds::SecuritySessionKeys();
+        const std::string what = std::string(receiver_specific ? "SessionReceiverKey" : "SessionKey") + ", " +
+                                 std::to_string(length) + " bytes, session " + std::to_string(session);
+        EXPECT_EQ(first, expected) << what;
+        EXPECT_EQ(again, expected) << what;
+        EXPECT_EQ(s1.derived - s0.derived, 1u) << what;
+        EXPECT_EQ(s1.reused - s0.reused, 1u) << what;
+        for (const Key& k : seen) EXPECT_NE(k, expected) << what << ": the same key as another derivation";
+        seen.push_back(expected);
+      }
+  // The secure robot and controller: their messages decode with the memo's keys, and a key is
+  // derived far less often than it is used.
+  const dds::SecuritySessionKeysStatus start = dds::SecuritySessionKeys();
+  StartAuthorisedPair();
+  WriteCommands(*controller_, std::chrono::milliseconds(1000));
+  const dds::SecuritySessionKeysStatus end = dds::SecuritySessionKeys();
+  EXPECT_GT(robot_->from_controller.load(), 50);
+  EXPECT_EQ(robot_->from_others.load(), 0);
+  EXPECT_GT(end.reused - start.reused, 4 * (end.derived - start.derived))
+      << "derived " << end.derived - start.derived << ", reused " << end.reused - start.reused;
 }
 
 TEST_F(Security, AParticipantWithoutCertificateCannotDiscoverReadOrWriteAProtectedTopic) {

@@ -17,6 +17,7 @@
 
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/security_matching_guard.hpp"
+#include "beatsync/common/dds/security_session_keys.hpp"
 
 namespace beatsync::dds {
 
@@ -259,6 +260,11 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
     if (!guard.installed)
       spdlog::warn("DDS-Security ({}): the guard against Fast DDS 2.9.1's matching race is not in place: {}",
                    options.name, guard.problem);
+    // Without the memo every decoded message derives its session key again: correct, and slower.
+    const SecuritySessionKeysStatus keys = SecuritySessionKeys();
+    if (!keys.installed)
+      spdlog::warn("DDS-Security ({}): session keys are derived for every message (the memo is not in place: {})",
+                   options.name, keys.problem);
   }
   // A restarted node (beatsync-launch): participant ids from BEATSYNC_PARTICIPANT_ID_BASE on,
   // not the first free one, which is the dead process's. Its shared-memory port (numbered from

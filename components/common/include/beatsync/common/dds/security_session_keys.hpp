@@ -1,0 +1,32 @@
+#pragma once
+// Session keys derived once per session, not once per message, in Fast DDS 2.9.1's DDS-Security
+// (Debian 12's library).
+//
+// Its cryptographic plugin derives the session key of every RTPS message it decodes
+// (AESGCMGMAC_Transform::compute_sessionkey, an HMAC-SHA256 set up through OpenSSL 3's
+// EVP_PKEY_new_mac_key and EVP_DigestSign*), although a sender keeps one session for several
+// dozen messages. In the secure system it was the largest single cost of security: the nodes'
+// CPU, and through it the loop's latency (docs/results.md, "Security").
+//
+// As with the matching guard (security_matching_guard.hpp), the library calls that function
+// through its procedure linkage table, so a definition of the same symbol exported from the
+// program takes its place (components/common/CMakeLists.txt). Ours looks the inputs up in a
+// per-thread SessionKeyMemo (session_key_memo.hpp), which returns a key only for exactly the
+// bytes it was derived from, and otherwise runs the library's own derivation and holds its
+// result. The keys are those the library would derive; only how often it derives them changes.
+#include <cstdint>
+#include <string>
+
+namespace beatsync::dds {
+
+struct SecuritySessionKeysStatus {
+  bool installed = false;        // the library's derivations reach our definition
+  std::uint64_t derived = 0;     // derivations run by the library so far
+  std::uint64_t reused = 0;      // keys returned from the memo instead
+  std::string problem;           // why it is not installed (empty when it is)
+};
+
+// Whether the memo is in place in this process, and how often it served.
+SecuritySessionKeysStatus SecuritySessionKeys();
+
+}  // namespace beatsync::dds
