@@ -232,6 +232,7 @@ TEST_F(Security, TenParticipantsStartedAtOnceAllAuthenticateEachOther) {
 TEST_F(Security, SessionKeysAreTheLibrarysOwnAndDerivedOncePerSession) {
   const dds::SecuritySessionKeysStatus before = dds::SecuritySessionKeys();
   ASSERT_TRUE(before.installed) << before.problem;
+  if (!before.enabled) GTEST_SKIP() << "BEATSYNC_SESSION_KEY_MEMO=off in the test's environment";
   constexpr const char* kSymbol =
       "_ZN8eprosima8fastrtps4rtps8security20AESGCMGMAC_Transform18compute_sessionkeyERSt5arrayIhLm32EEbRKS5_S8_ji";
   using Key = std::array<std::uint8_t, 32>;
@@ -275,6 +276,27 @@ TEST_F(Security, SessionKeysAreTheLibrarysOwnAndDerivedOncePerSession) {
   EXPECT_EQ(robot_->from_others.load(), 0);
   EXPECT_GT(end.reused - start.reused, 4 * (end.derived - start.derived))
       << "derived " << end.derived - start.derived << ", reused " << end.reused - start.reused;
+}
+
+TEST_F(Security, ASessionKeyMemoSettingOtherThanOnOrOffIsAClearError) {
+  const char* kept = std::getenv("BEATSYNC_SESSION_KEY_MEMO");
+  const std::string saved = kept != nullptr ? kept : "";
+  setenv("BEATSYNC_SESSION_KEY_MEMO", "maybe", 1);
+  EXPECT_EQ(dds::SessionKeyMemoSettingError(), "BEATSYNC_SESSION_KEY_MEMO: 'maybe' is neither on nor off");
+  try {
+    dds::Participant::Create(Options("robot"));
+    ADD_FAILURE() << "a secure participant was created with BEATSYNC_SESSION_KEY_MEMO=maybe";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("'maybe' is neither on nor off"), std::string::npos) << e.what();
+  }
+  for (const char* ok : {"on", "off"}) {
+    setenv("BEATSYNC_SESSION_KEY_MEMO", ok, 1);
+    EXPECT_EQ(dds::SessionKeyMemoSettingError(), "") << ok;
+  }
+  if (kept != nullptr)
+    setenv("BEATSYNC_SESSION_KEY_MEMO", saved.c_str(), 1);
+  else
+    unsetenv("BEATSYNC_SESSION_KEY_MEMO");
 }
 
 TEST_F(Security, AParticipantWithoutCertificateCannotDiscoverReadOrWriteAProtectedTopic) {

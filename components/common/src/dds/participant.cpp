@@ -261,8 +261,11 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
       spdlog::warn("DDS-Security ({}): the guard against Fast DDS 2.9.1's matching race is not in place: {}",
                    options.name, guard.problem);
     // Without the memo every decoded message derives its session key again: correct, and slower.
+    if (const std::string bad = SessionKeyMemoSettingError(); !bad.empty()) throw DdsError(bad);
     const SecuritySessionKeysStatus keys = SecuritySessionKeys();
-    if (!keys.installed)
+    if (!keys.enabled)
+      spdlog::info("DDS-Security ({}): session-key memo off (BEATSYNC_SESSION_KEY_MEMO=off)", options.name);
+    else if (!keys.installed)
       spdlog::warn("DDS-Security ({}): session keys are derived for every message (the memo is not in place: {})",
                    options.name, keys.problem);
   }

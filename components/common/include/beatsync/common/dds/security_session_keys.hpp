@@ -14,6 +14,9 @@
 // per-thread SessionKeyMemo (session_key_memo.hpp), which returns a key only for exactly the
 // bytes it was derived from, and otherwise runs the library's own derivation and holds its
 // result. The keys are those the library would derive; only how often it derives them changes.
+//
+// BEATSYNC_SESSION_KEY_MEMO=off in a node's environment turns the memo off (every derivation is
+// the library's), to measure what it saves (scripts/security_cost.sh); unset or "on", it is on.
 #include <cstdint>
 #include <string>
 
@@ -21,6 +24,7 @@ namespace beatsync::dds {
 
 struct SecuritySessionKeysStatus {
   bool installed = false;        // the library's derivations reach our definition
+  bool enabled = true;           // false with BEATSYNC_SESSION_KEY_MEMO=off
   std::uint64_t derived = 0;     // derivations run by the library so far
   std::uint64_t reused = 0;      // keys returned from the memo instead
   std::string problem;           // why it is not installed (empty when it is)
@@ -28,5 +32,8 @@ struct SecuritySessionKeysStatus {
 
 // Whether the memo is in place in this process, and how often it served.
 SecuritySessionKeysStatus SecuritySessionKeys();
+
+// Empty if BEATSYNC_SESSION_KEY_MEMO is unset, "on" or "off"; else what is wrong with it.
+std::string SessionKeyMemoSettingError();
 
 }  // namespace beatsync::dds
