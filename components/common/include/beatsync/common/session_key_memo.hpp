@@ -2,11 +2,11 @@
 // once per message.
 //
 // The builtin cryptographic plugin of the DDS Security specification (AES-GCM-GMAC) derives each
-// session key as HMAC-SHA256(master key, "SessionKey" | master salt |
-// session id), and "SessionReceiverKey" for a receiver-specific key: a pure function of those
-// inputs. A sender moves to a new session every few dozen messages; Fast DDS 2.9.1 derives the
-// key again for every message it decodes (about 9 us each with Debian's OpenSSL 3 on this
-// project's test host, docs/results.md, "Security"). The memo holds the last derivations, each
+// session key as HMAC-SHA256(master key, "SessionKey" | master salt | session id), and
+// "SessionReceiverKey" for a receiver-specific key: a pure function of those inputs. A sender
+// moves to a new session every few dozen messages; Fast DDS 2.9.1 derives the key again for
+// every message it decodes (6 us of CPU on one thread of this project's test host, 12 us with
+// two at once: benchmarks/security_benchmark.cpp). The memo holds the last derivations, each
 // with every byte of its inputs, so a lookup returns a key only for exactly the inputs it was
 // derived from.
 #pragma once
