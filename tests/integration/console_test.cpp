@@ -249,12 +249,26 @@ TEST(Console, AClientThatStopsReadingLosesDataWhileTheConsolesMemoryStaysFlatAnd
   // It reads again: what is queued comes, then new samples.
   stalled.ws->Resume();
   bool fresh = false;
+  std::map<std::string, int> after_resume;  // what did come, by topic, for a failure's message
+  std::vector<json> statuses;
   const auto until = Steady::now() + 10s;
   while (!fresh && Steady::now() < until) {
-    auto s = stalled.Next(500ms);
+    auto s = stalled.Next(500ms, nullptr, &statuses);
+    if (s) ++after_resume[s->topic];
     fresh = s && s->topic == "sim/truth";
   }
-  EXPECT_TRUE(fresh) << "nothing after Resume";
+  if (!fresh) {
+    // The console's own count of what it sent and dropped, now (a failure once, in a full
+    // fresh-clone run of the suite, was not reproduced alone).
+    count_truths(1s, &nodes);
+    std::string came;
+    for (const auto& [topic, n] : after_resume) came += " " + topic + "=" + std::to_string(n);
+    std::string said;
+    for (const auto& st : statuses) said += " " + st.dump();
+    ADD_FAILURE() << "nothing after Resume: in 10 s the stalled client got" << (came.empty() ? " nothing" : came)
+                  << "; its socket " << (stalled.ws->open() ? "open" : "closed") << "; text messages:"
+                  << (said.empty() ? " none" : said) << "; the console now: " << nodes["console"].dump();
+  }
   EXPECT_TRUE(console->Stop().Success()) << console->AllOutput();
   EXPECT_TRUE(simulator.Stop().Success());
 }
