@@ -18,8 +18,7 @@
 
 namespace {
 
-constexpr const char* kSymbol =
-    "_ZN8eprosima8fastrtps4rtps8security20AESGCMGMAC_Transform18compute_sessionkeyERSt5arrayIhLm32EEbRKS5_S8_ji";
+constexpr const char* kSymbol = BEATSYNC_COMPUTE_SESSIONKEY_SYMBOL;
 using Key = std::array<std::uint8_t, 32>;
 using Derive = void (*)(void*, Key*, bool, const Key*, const Key*, std::uint32_t, int);
 

@@ -233,8 +233,7 @@ TEST_F(Security, SessionKeysAreTheLibrarysOwnAndDerivedOncePerSession) {
   const dds::SecuritySessionKeysStatus before = dds::SecuritySessionKeys();
   ASSERT_TRUE(before.installed) << before.problem;
   if (!before.enabled) GTEST_SKIP() << "BEATSYNC_SESSION_KEY_MEMO=off in the test's environment";
-  constexpr const char* kSymbol =
-      "_ZN8eprosima8fastrtps4rtps8security20AESGCMGMAC_Transform18compute_sessionkeyERSt5arrayIhLm32EEbRKS5_S8_ji";
+  constexpr const char* kSymbol = BEATSYNC_COMPUTE_SESSIONKEY_SYMBOL;
   using Key = std::array<std::uint8_t, 32>;
   using Derive = void (*)(void*, Key*, bool, const Key*, const Key*, std::uint32_t, int);
   const auto library = reinterpret_cast<Derive>(dlsym(RTLD_NEXT, kSymbol));

@@ -9,14 +9,8 @@
 #include "beatsync/common/session_key_memo.hpp"
 #include "interposition.hpp"
 
-// AESGCMGMAC_Transform::compute_sessionkey(std::array<uint8_t, 32>& session_key,
-// bool receiver_specific, const std::array<uint8_t, 32>& master_key,
-// const std::array<uint8_t, 32>& master_salt, uint32_t session_id, int key_len), a non-virtual
-// member function: `this` first, references as pointers (x86-64 and AArch64). Every other
-// derivation of the plugin calls this one.
-#define BEATSYNC_COMPUTE_SESSIONKEY_SYMBOL \
-  "_ZN8eprosima8fastrtps4rtps8security20AESGCMGMAC_Transform18compute_sessionkeyERSt5arrayIhLm32EEbRKS5_S8_ji"
-
+// BEATSYNC_COMPUTE_SESSIONKEY_SYMBOL (the header) is a non-virtual member function: `this` first,
+// references as pointers (x86-64 and AArch64). Every other derivation of the plugin calls it.
 using SessionKeyBytes = std::array<std::uint8_t, 32>;
 
 extern "C" void beatsync_memoised_compute_sessionkey(void* self, SessionKeyBytes* session_key, bool receiver_specific,

@@ -22,6 +22,13 @@
 
 namespace beatsync::dds {
 
+// The library's AESGCMGMAC_Transform::compute_sessionkey(std::array<uint8_t, 32>& session_key,
+// bool receiver_specific, const std::array<uint8_t, 32>& master_key,
+// const std::array<uint8_t, 32>& master_salt, uint32_t session_id, int key_len), which the memo
+// takes the place of (components/common/CMakeLists.txt exports the same name).
+#define BEATSYNC_COMPUTE_SESSIONKEY_SYMBOL \
+  "_ZN8eprosima8fastrtps4rtps8security20AESGCMGMAC_Transform18compute_sessionkeyERSt5arrayIhLm32EEbRKS5_S8_ji"
+
 struct SecuritySessionKeysStatus {
   bool installed = false;        // the library's derivations reach our definition
   bool enabled = true;           // false with BEATSYNC_SESSION_KEY_MEMO=off
