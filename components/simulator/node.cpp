@@ -52,6 +52,7 @@ struct SimulatorConfig {
   PoiSource poi_source = PoiSource::kImage;
   bool publish_ecg = true;        // publish ecg/samples
   int ecg_lead = 0;               // lead number written into ecg/samples
+  int render_priority = 2;        // SCHED_FIFO priority of the frame renderer when real-time (0: normal scheduling)
 
   static void Describe(config::Schema<SimulatorConfig>& s) {
     s.Field("truth_rate_hz", &SimulatorConfig::truth_rate_hz, "sim/truth rate, Hz (0: the control rate)",
@@ -60,6 +61,11 @@ struct SimulatorConfig {
            {{"image", PoiSource::kImage}, {"direct", PoiSource::kDirect}});
     s.Field("publish_ecg", &SimulatorConfig::publish_ecg, "publish ecg/samples");
     s.Field("ecg_lead", &SimulatorConfig::ecg_lead, "lead number in ecg/samples", config::IntInRange(0, 15));
+    s.Field("render_priority", &SimulatorConfig::render_priority,
+            "SCHED_FIFO priority of the frame renderer when the simulator runs real-time: below every node's loop, "
+            "above a starting node's (beatsync/common/realtime_start.hpp), which at normal scheduling delayed frames "
+            "by 250 ms (0: normal scheduling)",
+            config::IntInRange(0, 99));
   }
 };
 
@@ -109,7 +115,7 @@ int Run(const NodeOptions& node, const SimulatorConfig& cfg, const sim::Scenario
   sim::EcgSynthesizer ecg(sc, heart);
   sim::SensorModel scanner(sc.sensor, sc.seed);
   std::unique_ptr<FrameRenderer> renderer;
-  if (frames_on) renderer = std::make_unique<FrameRenderer>(sc, run);
+  if (frames_on) renderer = std::make_unique<FrameRenderer>(sc, run, cfg.render_priority);
   std::deque<sim::SensorSample> direct;  // direct measurements waiting for their availability
   // The scanner's view: a robot-frame position s appears at s + offset along the image's axis.
   const double image_offset_mm = sim::ScannerCalibrationOf(sc).axis_offset_mm;

@@ -1,6 +1,7 @@
 #include "beatsync/common/node.hpp"
 
 #include "beatsync/common/fault_injection.hpp"
+#include "beatsync/common/realtime_start.hpp"
 
 #include <execinfo.h>
 #include <pthread.h>
@@ -9,13 +10,18 @@
 #include <malloc.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <dirent.h>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "beatsync/common/logging.hpp"
@@ -33,6 +39,74 @@ constexpr std::size_t kThreadStackBytes = 1 << 20;
 std::string EnvOr(const char* name, const std::string& fallback) {
   const char* v = std::getenv(name);
   return (v != nullptr && *v != '\0') ? std::string(v) : fallback;
+}
+
+// The real-time start (realtime_start.hpp): when the node started, the last match or unmatch
+// of one of its endpoints (steady ns; 0: none yet), and the SCHED_FIFO priority its threads run
+// at outside a ScopedFifoPriority (kStartFifoPriority until the raise, then --rt-priority).
+std::atomic<std::int64_t> g_start_ns{0};
+std::atomic<std::int64_t> g_last_discovery_ns{0};
+std::atomic<int> g_base_priority{0};
+
+std::int64_t SteadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// The calling thread's SCHED_FIFO priority, 0 if it is not SCHED_FIFO. By system call: glibc's
+// pthread_getschedparam answers from a cache that the raise, done by thread id, never updates.
+int OwnFifoPriority() {
+  if (sched_getscheduler(0) != SCHED_FIFO) return 0;
+  sched_param p{};
+  return sched_getparam(0, &p) == 0 ? p.sched_priority : 0;
+}
+
+// Sets every thread of this process that runs SCHED_FIFO `from` to SCHED_FIFO `to`; threads at
+// another priority (a bulk participant's, the host-stall probe's) or at normal scheduling keep
+// theirs. Repeats until a pass finds none, for a thread started during a pass. Returns how many.
+int RaiseThreads(int from, int to) {
+  int raised = 0;
+  for (int pass = 0; pass < 4; ++pass) {
+    DIR* dir = opendir("/proc/self/task");
+    if (dir == nullptr) return raised;
+    int this_pass = 0;
+    while (const dirent* e = readdir(dir)) {
+      const int tid = std::atoi(e->d_name);
+      if (tid <= 0 || sched_getscheduler(tid) != SCHED_FIFO) continue;
+      sched_param p{};
+      if (sched_getparam(tid, &p) != 0 || p.sched_priority != from) continue;
+      p.sched_priority = to;
+      if (sched_setscheduler(tid, SCHED_FIFO, &p) == 0) ++this_pass;
+    }
+    closedir(dir);
+    raised += this_pass;
+    if (this_pass == 0) break;
+  }
+  return raised;
+}
+
+// Raises the node's threads to `target` once its discovery has settled (ShouldRaiseToRealTime),
+// from a thread of its own that then ends.
+void RaiseWhenDiscoverySettles(int target) {
+  std::thread([target] {
+    const RealTimeRaiseOptions options;
+    while (!Shutdown::Requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      const std::int64_t now = SteadyNs();
+      const std::int64_t last = g_last_discovery_ns.load();
+      const double since_start_s = 1e-9 * static_cast<double>(now - g_start_ns.load());
+      const std::optional<double> since_activity_s =
+          last == 0 ? std::nullopt : std::optional<double>(1e-9 * static_cast<double>(now - last));
+      if (!ShouldRaiseToRealTime(options, since_start_s, since_activity_s)) continue;
+      g_base_priority = target;
+      const int raised = RaiseThreads(kStartFifoPriority, target);
+      spdlog::info("real-time scheduling: {} threads raised from SCHED_FIFO {} to {}, {:.0f} ms after the start ({})",
+                   raised, kStartFifoPriority, target, 1e3 * since_start_s,
+                   since_activity_s ? fmt::format("discovery quiet for {:.0f} ms", 1e3 * *since_activity_s)
+                                    : std::string("no endpoint matched yet"));
+      return;
+    }
+  }).detach();
 }
 
 volatile std::sig_atomic_t g_shutdown = 0;
@@ -165,36 +239,69 @@ void StartNode(const NodeOptions& options) {
   // on the first frames). The heap keeps what it has, and large blocks come from it.
   if (mallopt(M_TRIM_THRESHOLD, -1) != 1 || mallopt(M_MMAP_THRESHOLD, 32 << 20) != 1)
     spdlog::warn("--rt-priority {}: mallopt refused; the heap may trim and mmap", options.rt_priority);
+  // Every thread starts at kStartFifoPriority and is raised to --rt-priority once the node's
+  // discovery has settled (realtime_start.hpp: a start at the node's own priority disturbed
+  // the loop it joined).
+  const int start_priority = std::min(kStartFifoPriority, options.rt_priority);
   sched_param p{};
-  p.sched_priority = options.rt_priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0)
+  p.sched_priority = start_priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
     spdlog::warn("--rt-priority {}: cannot use SCHED_FIFO ({}); running with normal scheduling", options.rt_priority,
                  std::strerror(errno));
-  else
-    spdlog::info("real-time scheduling: SCHED_FIFO priority {}", options.rt_priority);
+    return;
+  }
+  g_start_ns = SteadyNs();
+  g_base_priority = start_priority;
+  spdlog::info("real-time scheduling: SCHED_FIFO priority {}, from {} until its discovery settles", options.rt_priority,
+               start_priority);
+  if (options.rt_priority > start_priority) RaiseWhenDiscoverySettles(options.rt_priority);
 }
+
+bool ShouldRaiseToRealTime(const RealTimeRaiseOptions& options, double since_start_s,
+                           std::optional<double> since_activity_s) {
+  if (since_start_s < options.earliest_s) return false;
+  if (since_start_s >= options.latest_s) return true;
+  return since_activity_s.has_value() && *since_activity_s >= options.quiet_s;
+}
+
+void NoteDiscoveryActivity() { g_last_discovery_ns = SteadyNs(); }
 
 void UseNormalScheduling() {
   sched_param p{};
   p.sched_priority = 0;
-  pthread_setschedparam(pthread_self(), SCHED_OTHER, &p);
+  sched_setscheduler(0, SCHED_OTHER, &p);  // this thread only (Linux), like the raise
+}
+
+void UseBackgroundPriority(int fifo_priority) {
+  if (fifo_priority <= 0 || OwnFifoPriority() == 0) {
+    UseNormalScheduling();
+    return;
+  }
+  sched_param p{};
+  p.sched_priority = fifo_priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0)
+    spdlog::warn("cannot set SCHED_FIFO priority {} ({}); staying at {}", fifo_priority, std::strerror(errno),
+                 OwnFifoPriority());
 }
 
 ScopedFifoPriority::ScopedFifoPriority(int priority) {
+  previous_ = OwnFifoPriority();
+  if (previous_ == 0) return;
+  policy_ = SCHED_FIFO;
+  // At the node's base priority, it returns to the base as it is then: the raise may come
+  // while the scope lives, and skips a thread that is not at the start priority.
+  at_base_ = previous_ == g_base_priority.load();
   sched_param p{};
-  pthread_getschedparam(pthread_self(), &policy_, &p);
-  previous_ = p.sched_priority;
-  if (policy_ != SCHED_FIFO) return;
   p.sched_priority = priority;
-  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) != 0)
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0)
     spdlog::warn("cannot set SCHED_FIFO priority {}; staying at {}", priority, previous_);
 }
 
 ScopedFifoPriority::~ScopedFifoPriority() {
   if (policy_ != SCHED_FIFO) return;
   sched_param p{};
-  p.sched_priority = previous_;
-  pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
+  p.sched_priority = at_base_ ? g_base_priority.load() : previous_;
+  sched_setscheduler(0, SCHED_FIFO, &p);
 }
 
 int RunProgram(const std::string& name, CLI::App& app, const std::function<int()>& body) {

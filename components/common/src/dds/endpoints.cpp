@@ -12,6 +12,7 @@
 #include "beatsync/common/dds/reader.hpp"
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/common/node.hpp"
+#include "beatsync/common/realtime_start.hpp"
 
 namespace beatsync::dds::detail {
 
@@ -85,6 +86,7 @@ void WriterEventListener::Emit(StreamEvent e) {
 void WriterEventListener::on_publication_matched(eprosima::fastdds::dds::DataWriter* writer,
                                                  const eprosima::fastdds::dds::PublicationMatchedStatus& s) {
   matched = s.current_count;
+  NoteDiscoveryActivity();  // a real-time node is raised once these stop (realtime_start.hpp)
   // Which pair matched, for a stream that a reader matched but never received (debug level).
   if (spdlog::should_log(spdlog::level::debug))
     spdlog::debug("topic '{}': writer {} {} reader {} ({} matched)", topic_, GuidText(writer->guid()),
@@ -140,6 +142,7 @@ void ReaderEventListener::on_data_available(eprosima::fastdds::dds::DataReader* 
 void ReaderEventListener::on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
                                                   const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) {
   matched = s.current_count;
+  NoteDiscoveryActivity();
   if (spdlog::should_log(spdlog::level::debug))
     spdlog::debug("topic '{}': reader {} {} writer {} ({} matched)", topic_, GuidText(reader->guid()),
                   s.current_count_change > 0 ? "matched" : "unmatched", GuidText(s.last_publication_handle),

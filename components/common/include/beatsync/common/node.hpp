@@ -46,13 +46,22 @@ int DefaultDomain();
 // What every node does first, after parsing its command line and before it creates its
 // participant or any thread: logging, SIGINT/SIGTERM handling, a fatal signal's report (the
 // signal and the stack on stderr, then the default action), and with --rt-priority N > 0
-// real-time scheduling (SCHED_FIFO at N, memory locked) that every thread it starts inherits.
+// real-time scheduling (SCHED_FIFO, memory locked) that every thread it starts inherits: at
+// kStartFifoPriority first, then every thread raised to N once the node's discovery has
+// settled (realtime_start.hpp).
 // Without the privilege for that it warns and runs with normal scheduling. With --faults it
 // installs the drill's fault plan (it needs BEATSYNC_RUN_EPOCH_NS) and says what it will do.
 void StartNode(const NodeOptions& options);
 
 // Puts the calling thread back on normal scheduling (for bulk work in a real-time node).
 void UseNormalScheduling();
+
+// For a thread of background work the loop still waits for (a simulator's frame renderer): in a
+// real-time node (the calling thread runs SCHED_FIFO), SCHED_FIFO `fifo_priority`, which should be
+// below every node's loop and above kStartFifoPriority (realtime_start.hpp) so that no node's
+// start delays it; normal scheduling when `fifo_priority` is 0 or the node is not real-time.
+// The raise leaves it where it is.
+void UseBackgroundPriority(int fifo_priority);
 
 // While it lives, the calling thread runs at SCHED_FIFO `priority` if it runs SCHED_FIFO at all
 // (else nothing changes); threads started meanwhile (a Fast DDS participant's) inherit that.
@@ -66,6 +75,7 @@ class ScopedFifoPriority {
  private:
   int policy_ = 0;
   int previous_ = 0;
+  bool at_base_ = false;  // it was at the node's base priority (realtime_start.hpp)
 };
 
 // Loads T from --config (if given) over T's defaults, then applies every --set.
