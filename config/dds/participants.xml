@@ -8,6 +8,9 @@
                   UDPv4 on the cart link only; simple discovery over the link's multicast
                   (the cart's own participants hear it too).
     robot_cart    the robot cart of a two-cart deployment, the same way.
+    single_host_observer, robot_cart_observer
+                  a participant that only watches (the console, deploy/manifests/console.yaml):
+                  the same as single_host or robot_cart without shared memory, over UDPv4 alone.
     imaging_cart_ds, robot_cart_ds
                   the carts discovering through two Fast DDS discovery servers, one per cart
                   (deploy/manifests/*-cart-ds.yaml start them), instead of simple discovery.
@@ -30,6 +33,16 @@
           <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
+      <!-- The observer's (the console's): a frame (300 KB, in 64 KB datagrams) arrives whole only
+           if the socket can hold it; the kernel caps this at net.core.rmem_max. -->
+      <transport_descriptor>
+        <transport_id>udp_loopback_observer</transport_id>
+        <type>UDPv4</type>
+        <receiveBufferSize>4194304</receiveBufferSize>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
       <transport_descriptor>
         <transport_id>udp_imaging_cart</transport_id>
         <type>UDPv4</type>
@@ -40,6 +53,14 @@
       <transport_descriptor>
         <transport_id>udp_robot_cart</transport_id>
         <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>10.42.0.2</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>udp_robot_cart_observer</transport_id>
+        <type>UDPv4</type>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
           <address>10.42.0.2</address>
         </interfaceWhiteList>
@@ -58,6 +79,30 @@
             <!-- A participant that vanishes (SIGKILL) is forgotten after 3 s. -->
             <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
             <!-- Re-announce every 500 ms: bounds how long a late joiner waits to match. -->
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- single_host_observer: a participant that only watches (the console), over UDP on
+         127.0.0.1 alone. A shared-memory reader's reception thread holds its port's lock (no
+         priority inheritance) while it takes a sample: at normal scheduling, preempted by a
+         browser, it held up the real-time writers pushing into that port. Over UDP a writer's
+         send never waits for the observer. -->
+    <participant profile_name="single_host_observer">
+      <rtps>
+        <userTransports>
+          <transport_id>udp_loopback_observer</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>
@@ -93,6 +138,27 @@
         <userTransports>
           <transport_id>shm_large</transport_id>
           <transport_id>udp_robot_cart</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- robot_cart_observer: the console on the robot cart, over the cart link's UDP alone
+         (why: single_host_observer). -->
+    <participant profile_name="robot_cart_observer">
+      <rtps>
+        <userTransports>
+          <transport_id>udp_robot_cart_observer</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>

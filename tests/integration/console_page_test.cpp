@@ -96,7 +96,7 @@ TEST(ConsolePage, ShowsTheLiveSystemAndTurnsRedWhenTheMonitorRetracts) {
                            "  - {at_s: 16.0, action: kill, node: motion-predictor}\n"
                            "  - {at_s: 19.0, action: restart, node: motion-predictor}\n";
   NodeProcess drill("beatsync-drill", {script, "--output-dir", dir + "/drill", "--no-plots"},
-                    {{"BEATSYNC_DOMAIN", "160"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
+                    {{"BEATSYNC_DOMAIN", "199"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
   // Its output read all along: a drill whose pipe fills up blocks, and its steps run late.
   std::atomic<bool> drill_done{false};
   std::thread pump([&] {

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <fstream>
+#include <regex>
+
 #include "test_support.hpp"
 
 namespace beatsync {
@@ -86,6 +89,38 @@ TEST_F(Launcher, SigtermStopsEveryNode) {
   EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << launch.AllOutput();
   EXPECT_TRUE(AnyLine(launch.stderr_lines(), "ping-sub", "exit 0")) << launch.AllOutput();
   EXPECT_TRUE(AnyLine(launch.stderr_lines(), "ping-pub", "exit 0")) << launch.AllOutput();
+}
+
+// A process that has ended (gone, or a zombie nobody has reaped yet).
+bool Ended(int pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');
+  return close == std::string::npos || text.compare(close + 2, 1, "Z") == 0;
+}
+
+// A launcher killed outright (SIGKILL: a test's timeout, an operator) takes its nodes with it:
+// they get SIGTERM from the kernel (PR_SET_PDEATHSIG) and stop, rather than run on unseen.
+TEST_F(Launcher, ItsNodesEndWhenTheLauncherIsKilled) {
+  NodeProcess launch("beatsync-launch", {testing::SourceDir() + "/deploy/manifests/ping.yaml"}, Env(196));
+  std::vector<int> pids;
+  const std::regex started(R"(launch: started (\S+) \(pid (\d+)\))");
+  while (pids.size() < 2) {
+    const auto line = launch.WaitForLogLine([&](const std::string& l) { return std::regex_search(l, started); }, 10s);
+    ASSERT_TRUE(line.has_value()) << launch.AllOutput();
+    std::smatch m;
+    std::regex_search(*line, m, started);
+    pids.push_back(std::stoi(m[2]));
+  }
+  std::this_thread::sleep_for(1s);
+  for (int pid : pids) ASSERT_FALSE(Ended(pid)) << "node pid " << pid << " ended before the launcher";
+  ASSERT_TRUE(launch.process().Signal(SIGKILL));
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  for (int pid : pids) {
+    while (!Ended(pid) && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(50ms);
+    EXPECT_TRUE(Ended(pid)) << "node pid " << pid << " still runs 10 s after its launcher was killed";
+    if (!Ended(pid)) kill(pid, SIGKILL);
+  }
 }
 
 TEST_F(Launcher, ANodeWithARunningStandbyDoesNotEndTheRun) {

@@ -9,6 +9,7 @@
 #include <unistd.h>
 #include <malloc.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <algorithm>
 #include <atomic>
@@ -203,6 +204,15 @@ void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& defa
 void StartNode(const NodeOptions& options) {
   InitLogging(options.name, options.log_level);
   Shutdown::Install();
+  // A node a launcher started ends with it: SIGTERM when the launcher dies, so that a launcher
+  // SIGKILLed (a test's timeout) leaves no node running at a real-time priority behind it.
+  if (const char* launcher = std::getenv("BEATSYNC_LAUNCHER_PID"); launcher != nullptr && *launcher != '\0') {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // the parent: the launcher, or a role's command it exec'd
+    if (kill(static_cast<pid_t>(std::atoll(launcher)), 0) != 0 && errno == ESRCH) {  // gone before the line above
+      spdlog::warn("its launcher (pid {}) has already ended; stopping", launcher);
+      Shutdown::Request();
+    }
+  }
   InstallFatalSignalReport(options.name);
   if (!options.faults_file.empty()) {
     const FaultPlan plan = LoadFaultPlan(options.faults_file);

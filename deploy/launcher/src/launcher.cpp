@@ -3,6 +3,8 @@
 #include <poll.h>
 #include <signal.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -330,6 +332,8 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
     }
     if (auto it = options.extra_args.find(n->name); it != options.extra_args.end())
       opts.args.insert(opts.args.end(), it->second.begin(), it->second.end());
+    // The node ends with this launcher (StartNode: SIGTERM when its parent dies).
+    opts.env.emplace_back("BEATSYNC_LAUNCHER_PID", std::to_string(getpid()));
     for (const auto& e : n->environment)
       opts.env.push_back(ParseAssignment(
           ExpandVariables(e, vars, "manifest '" + manifest.name + "': node '" + n->name + "' environment"),
