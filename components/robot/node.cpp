@@ -2,7 +2,8 @@
 // watchdog, the sysid excitation; robot/supervisor.hpp) over a robot::Backend (the drive;
 // backend.hpp). Backend "sim" integrates the continuous plant (config/plant/*.yaml) on real
 // time: the command in force is held from the moment it arrives (zero-order hold, the drive's
-// transport delay after). robot/state goes out at every control tick.
+// transport delay after). robot/state goes out at every control tick, handed to a thread of
+// its own (dds::HandoffWriter): the control loop and its watchdog never wait on a DDS write.
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -11,6 +12,7 @@
 
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/authorised_writers.hpp"
+#include "beatsync/common/dds/handoff_writer.hpp"
 #include "beatsync/common/dds/health.hpp"
 #include "beatsync/common/dds/participant.hpp"
 #include "beatsync/common/dds/reader.hpp"
@@ -103,7 +105,7 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
   participant_options.track_participant_names = true;  // robot/command's writers are checked by name
   auto participant = dds::Participant::Create(participant_options);
   dds::HealthPublisher health(*participant, node.name);
-  dds::Writer<idl::RobotStatePubSubType> writer(*participant, topics::kRobotState, clock, {node.name, "", {}});
+  dds::HandoffWriter<idl::RobotStatePubSubType> writer(*participant, topics::kRobotState, clock, {node.name, "", {}});
   std::mutex mutex;
   robot::SimulatedBackend backend(plant, cfg.seed, initial);
   robot::Supervisor robot(SupervisorConfigOf(cfg), plant, backend);
@@ -167,7 +169,7 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
       state.retracting(out.retracting);
       state.command_source(out.command_source);
       state.header().stamp_acquired_ns(run.ToSystemNs(now));
-      writer.Write(state);
+      writer.Post(state);
       for (const auto& tr : robot.TakeTransitions()) Log(tr);
       if (robot.phase() != last_phase) {
         last_phase = robot.phase();
@@ -184,7 +186,10 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
   std::lock_guard<std::mutex> lock(mutex);
   const Summary late = Summarize(tick_late_us), lat = Summarize(command_latency_us);
   spdlog::info("{} states, {} commands (latency p50 {:.0f} us p99 {:.0f} us), {} retractions; tick lateness p50 {:.0f} us p99 {:.0f} us",
-               writer.next_seq(), robot.commands(), lat.p50, lat.p99, robot.retractions(), late.p50, late.p99);
+               writer.posted(), robot.commands(), lat.p50, lat.p99, robot.retractions(), late.p50, late.p99);
+  if (writer.replaced() > 0)
+    spdlog::warn("{} of {} robot/state samples replaced by a newer one before they could be written (a write that waited)",
+                 writer.replaced(), writer.posted());
   if (refused_commands > 0)
     spdlog::error("{} robot/command samples refused from writers other than {}", refused_commands,
                   command_writers.authority().AllowedList());

@@ -98,6 +98,7 @@ int Run(const DrillOptions& o) {
     const std::string where = o.script + ": steps[" + std::to_string(i) + "]";
     FaultStep f;
     f.fault = s.action == "silence"          ? FaultKind::kSilence
+              : s.action == "block_writes"   ? FaultKind::kBlockWrites
               : s.action == "clock_step"     ? FaultKind::kClockStep
               : s.action == "freeze_frames"  ? FaultKind::kFreezeFrames
               : s.action == "corrupt_frames" ? FaultKind::kCorruptFrames
@@ -112,7 +113,7 @@ int Run(const DrillOptions& o) {
                    : (std::filesystem::absolute(o.script).parent_path() / s.record).lexically_normal().string();
     f.record_from_s = s.record_from_s;
     config::Validate(f, where);
-    if (f.fault == FaultKind::kSilence) {
+    if (f.fault == FaultKind::kSilence || (f.fault == FaultKind::kBlockWrites && !f.topic.empty())) {
       bool known = false;
       topics::ForEachTopic([&](const auto& t) { known = known || t.name == f.topic; });
       if (!known) throw InputError(where + ".topic: '" + f.topic + "' is not a topic of the system (beatsync/idl/topics.hpp)");

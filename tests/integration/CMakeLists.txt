@@ -1,6 +1,6 @@
 beatsync_add_test(dds_integration_tests
   SOURCES dds_profile_test.cpp ping_test.cpp launcher_test.cpp replay_test.cpp ecg_test.cpp safety_monitor_test.cpp
-    two_carts_test.cpp clock_sync_test.cpp
+    two_carts_test.cpp clock_sync_test.cpp handoff_writer_test.cpp
   DEPS beatsync_dds beatsync_health beatsync_idl beatsync_recorder
   LABELS integration)
 # The process tests run the node programs.

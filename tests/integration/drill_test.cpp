@@ -4,7 +4,7 @@
 // killed (the monitor retracts within the stream's line, the tool stays off the tissue, and the
 // restarted system tracks again by itself), and the predictor frozen for 100 ms (ridden
 // through) and 400 ms (retracted, then tracking again); frozen and corrupted frames, clock steps,
-// an arrhythmia episode and a silenced topic, each done by the node itself (--faults). Each
+// an arrhythmia episode, a silenced topic and writes held, each done by the node itself (--faults). Each
 // report's verdict and criteria are checked.
 #include <gtest/gtest.h>
 
@@ -178,6 +178,21 @@ TEST(Drill, ASilencedTopicIsRiddenThroughWhenShortAndRetractedWhenLong) {
   EXPECT_DOUBLE_EQ(Criterion(r.report, "silence us/poi of imaging at 14.", "detection")["limit"].get<double>(), 200.0);
 }
 
+// Every write of the robot held for 1 s (a Fast DDS write waiting on a dead process's
+// shared-memory port): its control loop does not wait with it (robot/state goes out through
+// dds::HandoffWriter), the monitor retracts on the silent state and the tool stays off the
+// tissue. Every write of the primary held for 1 s: the standby takes over as from a stopped
+// owner. On the robot of before (its loop writing robot/state itself) this failed: the tool
+// 1.3 mm past the tissue and ESTOP (docs/results.md, "A write that waits").
+TEST(Drill, AWriteThatWaitsHoldsUpNeitherTheRobotsLoopNorTheCommand) {
+  const DrillRun r = RunDrill("blocked-writes.yaml", "166");
+  ASSERT_FALSE(r.report.is_null()) << r.output;
+  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
+  ExpectJudged(r.report, "block_writes (every topic) of robot at 10.", {"detection", "mode_published", "recovery", "tissue"});
+  ExpectJudged(r.report, "block_writes (every topic) of controller-primary at 18.",
+               {"takeover", "command_jump", "takeover_error", "mode_kept", "recovery", "tissue"});
+}
+
 // The two carts, each in its network namespace (the drill makes and removes them): 1 % loss
 // on the cart link (tracking within 10 % of the bench's on the same heart), a 2 s partition
 // (RETRACT within us/poi's deadline plus 20 ms of its last sample, TRACKING within 5 s of the
@@ -234,6 +249,8 @@ steps:
       {"  - {at_s: 10, action: silence, node: imaging, duration_s: 0.5}\n", "steps[0]: topic: is required for a silence"},
       {"  - {at_s: 10, action: silence, node: imaging, topic: us/pio, duration_s: 0.5}\n", "'us/pio' is not a topic of the system"},
       {"  - {at_s: 10, action: freeze_frames, node: controller-primary, duration_s: 1}\n", "not 'controller-primary'"},
+      {"  - {at_s: 10, action: block_writes, node: robot}\n", "duration_s: must be > 0 for block_writes"},
+      {"  - {at_s: 10, action: block_writes, node: robot, topic: robot/stat, duration_s: 1}\n", "'robot/stat' is not a topic of the system"},
       {"  - {at_s: 10, action: clock_step, node: robot}\n", "step_ms: must not be 0"},
       {"  - {at_s: 10, action: arrhythmia, node: simulator, record: no/such/record}\n", "no/such/record"},
       {"  - {at_s: 10, action: link_partition, duration_s: 2}\n", "needs the cart link: two_carts_netns: true"},

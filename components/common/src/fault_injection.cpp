@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <cerrno>
 #include <ctime>
 #include <filesystem>
 #include <memory>
@@ -21,6 +22,7 @@ const char* ToString(FaultKind kind) {
     case FaultKind::kFreezeFrames: return "freeze_frames";
     case FaultKind::kCorruptFrames: return "corrupt_frames";
     case FaultKind::kArrhythmia: return "arrhythmia";
+    case FaultKind::kBlockWrites: return "block_writes";
   }
   return "?";
 }
@@ -36,8 +38,9 @@ void FaultStep::Describe(config::Schema<FaultStep>& s) {
           {"clock_step", FaultKind::kClockStep},
           {"freeze_frames", FaultKind::kFreezeFrames},
           {"corrupt_frames", FaultKind::kCorruptFrames},
-          {"arrhythmia", FaultKind::kArrhythmia}});
-  s.Field("topic", &FaultStep::topic, "silence: the topic whose writes are dropped");
+          {"arrhythmia", FaultKind::kArrhythmia},
+          {"block_writes", FaultKind::kBlockWrites}});
+  s.Field("topic", &FaultStep::topic, "silence: the topic whose writes are dropped; block_writes: the topic held (empty: all)");
   s.Field("duration_s", &FaultStep::duration_s, "how long (arrhythmia: 0 is to the end), s", InRange(0.0, 86400.0));
   s.Field("step_ms", &FaultStep::step_ms, "clock_step: the step of the node's system clock, ms", InRange(-1e7, 1e7));
   s.Enum("corruption", &FaultStep::corruption, "corrupt_frames: how",
@@ -49,7 +52,8 @@ void FaultStep::Describe(config::Schema<FaultStep>& s) {
     return f.fault == FaultKind::kSilence && f.topic.empty() ? "is required for a silence" : "";
   });
   s.Check("duration_s", [](const FaultStep& f) -> std::string {
-    const bool needs = f.fault == FaultKind::kSilence || f.fault == FaultKind::kFreezeFrames || f.fault == FaultKind::kCorruptFrames;
+    const bool needs = f.fault == FaultKind::kSilence || f.fault == FaultKind::kBlockWrites ||
+                       f.fault == FaultKind::kFreezeFrames || f.fault == FaultKind::kCorruptFrames;
     return needs && f.duration_s <= 0 ? std::string("must be > 0 for ") + ToString(f.fault) : "";
   });
   s.Check("step_ms", [](const FaultStep& f) -> std::string {
@@ -65,6 +69,10 @@ std::string FaultStep::Describe() const {
   switch (fault) {
     case FaultKind::kSilence:
       std::snprintf(buf, sizeof buf, "silence of %s at %.3f s for %.3f s", topic.c_str(), at_s, duration_s);
+      break;
+    case FaultKind::kBlockWrites:
+      std::snprintf(buf, sizeof buf, "writes of %s held at %.3f s for %.3f s", topic.empty() ? "every topic" : topic.c_str(),
+                    at_s, duration_s);
       break;
     case FaultKind::kClockStep: std::snprintf(buf, sizeof buf, "clock step of %+.3f ms at %.3f s", step_ms, at_s); break;
     case FaultKind::kFreezeFrames: std::snprintf(buf, sizeof buf, "frozen frames at %.3f s for %.3f s", at_s, duration_s); break;
@@ -93,6 +101,21 @@ bool FaultPlan::Silenced(const std::string& topic, double run_s) const {
   for (const auto& f : faults)
     if (f.fault == FaultKind::kSilence && f.topic == topic && run_s >= f.at_s && run_s < f.at_s + f.duration_s) return true;
   return false;
+}
+
+double FaultPlan::WriteReleaseS(const std::string& topic, double run_s) const {
+  double release = run_s;
+  // Overlapping blocks chain: a write released by one into another waits for that one too.
+  for (bool extended = true; extended;) {
+    extended = false;
+    for (const auto& f : faults)
+      if (f.fault == FaultKind::kBlockWrites && (f.topic.empty() || f.topic == topic) && release >= f.at_s &&
+          release < f.at_s + f.duration_s) {
+        release = f.at_s + f.duration_s;
+        extended = true;
+      }
+  }
+  return release;
 }
 
 std::int64_t FaultPlan::ClockStepNs(double run_s) const {
@@ -158,6 +181,20 @@ std::int64_t NodeFaultClockStepNs(std::int64_t raw_system_ns) {
 bool NodeFaultSilenced(const std::string& topic) {
   const InstalledFaults* f = g_installed.load(std::memory_order_acquire);
   return f != nullptr && f->plan.Silenced(topic, NsToSeconds(RawSystemNs() - f->epoch_ns));
+}
+
+void NodeFaultWaitOutWriteBlock(const std::string& topic) {
+  const InstalledFaults* f = g_installed.load(std::memory_order_acquire);
+  if (f == nullptr) return;
+  const std::int64_t now = RawSystemNs();
+  const double run_s = NsToSeconds(now - f->epoch_ns);
+  const double release_s = f->plan.WriteReleaseS(topic, run_s);
+  if (release_s <= run_s) return;
+  // Held on the raw clock, as the block is timed: a clock_step of the node does not move it.
+  const std::int64_t until = f->epoch_ns + SecondsToNs(release_s);
+  timespec ts{static_cast<time_t>(until / kNsPerSecond), static_cast<long>(until % kNsPerSecond)};
+  while (clock_nanosleep(CLOCK_REALTIME, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
 }
 
 void ApplyFrameFault(const FaultStep& fault, const std::vector<std::uint8_t>& last_good, std::uint64_t seed,

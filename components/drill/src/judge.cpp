@@ -91,6 +91,9 @@ std::string StepName(const DoneStep& s) {
   char buf[200];
   if (s.action == "silence")
     std::snprintf(buf, sizeof buf, "silence %s of %s at %.2f s for %.3f s", s.topic.c_str(), s.node.c_str(), s.t_s, s.duration_s);
+  else if (s.action == "block_writes")
+    std::snprintf(buf, sizeof buf, "block_writes %s of %s at %.2f s for %.3f s", s.topic.empty() ? "(every topic)" : s.topic.c_str(),
+                  s.node.c_str(), s.t_s, s.duration_s);
   else if (s.action == "clock_step")
     std::snprintf(buf, sizeof buf, "clock_step %+.1f ms of %s at %.2f s", s.step_ms, s.node.c_str(), s.t_s);
   else if (s.action == "link_loss")
@@ -391,6 +394,47 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         judge_recovery(name + (st.action == "link_loss" ? " (after the loss)" : " (after the delay)"), end, cr.link_recovery_s, next);
       }
       judge_tissue(name, ta, tf, "the fault");
+      continue;
+    }
+    if (st.action == "block_writes") {
+      // The node's writes wait (as in a Fast DDS write stuck on a dead process's shared-memory
+      // port): to the rest of the system its streams fall silent, then one stale sample each.
+      const double end = ta + st.duration_s;
+      const double tf = std::min(end + cr.judge_window_s, next);
+      const std::string command(topics::kRobotCommand.name);
+      if (owner == st.node && !standby.empty() && (st.topic.empty() || st.topic == command)) {
+        // The owner's commands stop as a stopped owner's do: the standby takes over.
+        judge_handover(name, st.node, standby, ta, std::min(end, next), true);
+        int changes = 0;
+        std::string first;
+        for (const auto& m : modes)
+          if (m.decided_s >= ta && m.decided_s < std::min(end, next) && m.mode != "TRACKING" && changes++ == 0)
+            first = m.mode + " (" + m.reason + ")";
+        add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
+             changes == 0 ? "the monitor stayed TRACKING through the takeover" : "first: " + first});
+      } else {
+        const std::set<std::string> held = st.topic.empty() ? writes : std::set<std::string>{st.topic};
+        if (const ModeRow* m = first_leave(ta, tf, held)) {
+          // The time runs from the named stream's last sample stamped before the decision.
+          const auto& times = published[{m->trigger, st.node}];
+          auto it = std::upper_bound(times.begin(), times.end(), m->decided_s);
+          const double last = it == times.begin() ? ta : std::min(ta, *(it - 1));
+          const double ms = 1e3 * (m->decided_s - last);
+          const double limit = 1e3 * (line_of(m->trigger) + deadline_of(m->trigger) + cr.detection_extra_s);
+          char d[300];
+          std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after %s's last %s sample: \"%s\"", m->mode.c_str(), m->decided_s,
+                        ms, st.node.c_str(), m->trigger.c_str(), m->reason.c_str());
+          add({name, "detection", ms <= limit, ms, limit, "ms", d, in_stall(m->decided_s)});
+          judge_published(name, *m);
+        } else {
+          std::string list;
+          for (const auto& t : held) list += (list.empty() ? "" : ", ") + t;
+          add({name, "detection", false, std::nan(""), std::nan(""), "ms",
+               "the monitor did not name " + st.node + "'s held streams (" + list + ") by t = " + Sec(tf) + " s"});
+        }
+      }
+      if (end < next) judge_recovery(name + " (after the block)", end, cr.recovery_s, next);
+      judge_tissue(name, ta, tf, "the block");
       continue;
     }
     if (st.action == "silence" || st.action == "clock_step" || st.action == "freeze_frames" || st.action == "corrupt_frames" ||

@@ -9,7 +9,7 @@ using config::InRange;
 void DrillStep::Describe(config::Schema<DrillStep>& s) {
   s.Field("at_s", &DrillStep::at_s, "run time of the action (from the epoch), s", InRange(0.0, 86400.0));
   s.Field("action", &DrillStep::action, "what is done to the node",
-          config::OneOf({"kill", "term", "stop", "cont", "restart", "silence", "clock_step", "freeze_frames", "corrupt_frames",
+          config::OneOf({"kill", "term", "stop", "cont", "restart", "silence", "block_writes", "clock_step", "freeze_frames", "corrupt_frames",
                          "arrhythmia", "link_loss", "link_partition", "link_delay"}));
   s.Field("node", &DrillStep::node, "a node of the manifest (none for a link fault)");
   s.Check("node", [](const DrillStep& d) -> std::string {
@@ -28,9 +28,10 @@ void DrillStep::Describe(config::Schema<DrillStep>& s) {
   s.Check("duration_s", [](const DrillStep& d) -> std::string {
     return d.IsLinkFault() && d.duration_s <= 0 ? "must be > 0 for " + d.action : "";
   });
-  s.Field("topic", &DrillStep::topic, "silence: the node's topic whose writes are dropped");
+  s.Field("topic", &DrillStep::topic,
+          "silence: the node's topic whose writes are dropped; block_writes: the topic whose writes wait (empty: all)");
   s.Field("duration_s", &DrillStep::duration_s,
-          "silence, freeze_frames, corrupt_frames, arrhythmia (0: to the end): how long, s", InRange(0.0, 86400.0));
+          "silence, block_writes, freeze_frames, corrupt_frames, arrhythmia (0: to the end): how long, s", InRange(0.0, 86400.0));
   s.Field("step_ms", &DrillStep::step_ms, "clock_step: the node's system clock steps by this, ms", InRange(-1e7, 1e7));
   s.Field("corruption", &DrillStep::corruption, "corrupt_frames: noise or truncate", config::OneOf({"noise", "truncate"}));
   s.Field("record", &DrillStep::record, "arrhythmia: WFDB record, path without extension (relative: from the script's folder)");
@@ -41,7 +42,7 @@ void DrillStep::Describe(config::Schema<DrillStep>& s) {
 bool DrillStep::IsLinkFault() const { return action == "link_loss" || action == "link_partition" || action == "link_delay"; }
 
 bool DrillStep::IsFault() const {
-  return action == "silence" || action == "clock_step" || action == "freeze_frames" || action == "corrupt_frames" ||
+  return action == "silence" || action == "block_writes" || action == "clock_step" || action == "freeze_frames" || action == "corrupt_frames" ||
          action == "arrhythmia";
 }
 

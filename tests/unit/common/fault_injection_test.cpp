@@ -37,6 +37,22 @@ TEST(FaultPlan, WhatIsActiveWhen) {
   EXPECT_EQ(p.Arrhythmia(), nullptr);
 }
 
+TEST(FaultPlan, AHeldWriteGoesOnAtTheEndOfItsBlock) {
+  const FaultPlan p = Plan(R"(faults:
+  - {at_s: 10, fault: block_writes, topic: robot/state, duration_s: 1}
+  - {at_s: 20, fault: block_writes, duration_s: 0.5}
+  - {at_s: 20.4, fault: block_writes, topic: robot/command, duration_s: 1}
+)");
+  EXPECT_DOUBLE_EQ(p.WriteReleaseS("robot/state", 9.999), 9.999) << "before the block: at once";
+  EXPECT_DOUBLE_EQ(p.WriteReleaseS("robot/state", 10.0), 11.0);
+  EXPECT_DOUBLE_EQ(p.WriteReleaseS("robot/state", 10.7), 11.0);
+  EXPECT_DOUBLE_EQ(p.WriteReleaseS("robot/state", 11.0), 11.0) << "the window is [at, at + duration)";
+  EXPECT_DOUBLE_EQ(p.WriteReleaseS("robot/command", 10.5), 10.5) << "only its topic";
+  EXPECT_DOUBLE_EQ(p.WriteReleaseS("health", 20.1), 20.5) << "no topic: every topic";
+  EXPECT_DOUBLE_EQ(p.WriteReleaseS("robot/command", 20.1), 21.4) << "released into an overlapping block, it waits that out too";
+  EXPECT_FALSE(p.Silenced("robot/state", 10.5)) << "held, not dropped";
+}
+
 TEST(FaultPlan, AClockStepBeforeTheStartIsAClockThatDisagreesFromTheFirstStamp) {
   const FaultPlan p = Plan("faults:\n  - {at_s: -60, fault: clock_step, step_ms: 40}\n");
   EXPECT_EQ(p.ClockStepNs(-59.0), 40 * kNsPerMs) << "while the node starts, before t = 0";
@@ -55,6 +71,7 @@ TEST(FaultPlan, BadStepsAreClearErrors) {
   EXPECT_NE(error_of("faults:\n  - {at_s: 1, fault: silence, duration_s: 1}\n").find("topic: is required for a silence"), std::string::npos);
   EXPECT_NE(error_of("faults:\n  - {at_s: 1, fault: silence, topic: x}\n").find("must be > 0 for silence"), std::string::npos);
   EXPECT_NE(error_of("faults:\n  - {at_s: 1, fault: clock_step}\n").find("must not be 0"), std::string::npos);
+  EXPECT_NE(error_of("faults:\n  - {at_s: 1, fault: block_writes}\n").find("must be > 0 for block_writes"), std::string::npos);
   EXPECT_NE(error_of("faults:\n  - {at_s: 1, fault: arrhythmia}\n").find("required for an arrhythmia"), std::string::npos);
   EXPECT_NE(error_of("faults:\n  - {at_s: 1, fault: melt}\n").find("melt"), std::string::npos);
   EXPECT_NE(error_of("faults:\n  - {at_s: -1, fault: silence, topic: us/poi, duration_s: 1}\n").find("at_s: must be >= 0 for silence"),

@@ -11,17 +11,17 @@
 namespace beatsync::drill {
 
 // A timed action: a signal or a restart (the launcher does it), a fault the node does to
-// itself, started with --faults (beatsync/common/fault_injection.hpp): silence, clock_step,
+// itself, started with --faults (beatsync/common/fault_injection.hpp): silence, block_writes, clock_step,
 // freeze_frames, corrupt_frames, arrhythmia; or a fault of the cart link between the two
 // carts' namespaces (the drill does it, deploy/netns/two-carts.sh): link_loss, link_partition,
 // link_delay (where the kernel has tc netem; else the step is reported as skipped).
 struct DrillStep {
   double at_s = 0;     // run time (from the epoch), s
-  std::string action;  // kill, term, stop, cont, restart; silence, clock_step, freeze_frames, corrupt_frames, arrhythmia;
+  std::string action;  // kill, term, stop, cont, restart; silence, block_writes, clock_step, freeze_frames, corrupt_frames, arrhythmia;
                        // link_loss, link_partition, link_delay
   std::string node;    // a node of the manifest (none for a link fault)
-  std::string topic;          // silence: the node's topic whose writes are dropped
-  double duration_s = 0;      // silence, freeze_frames, corrupt_frames, arrhythmia (0: to the end), link faults: how long, s
+  std::string topic;          // silence: the node's topic whose writes are dropped; block_writes: whose writes wait (empty: all)
+  double duration_s = 0;      // silence, block_writes, freeze_frames, corrupt_frames, arrhythmia (0: to the end), link faults: how long, s
   int percent = 0;            // link_loss: packets dropped each way, %
   int delay_ms = 0;           // link_delay: every packet delayed this much each way, ms
   int jitter_ms = 0;          // link_delay: ... give or take this, ms

@@ -79,11 +79,13 @@ class Writer {
 
   // Stamps and writes; returns false if Fast DDS refused the sample. A drill's silence of the
   // topic (a node started with --faults) drops the write: nothing is stamped or sent.
+  // A drill's block of the topic's writes holds the stamped sample until the block ends.
   bool Write(Sample& sample) {
     if (NodeFaults() != nullptr && NodeFaultSilenced(topic_name_)) return true;
     sample.header().seq(next_seq_++);
     sample.header().source_id(options_.source_id);
     sample.header().stamp_published_ns(clock_.SystemNowNs());
+    if (NodeFaults() != nullptr) NodeFaultWaitOutWriteBlock(topic_name_);
     return writer_->write(&sample);
   }
 
