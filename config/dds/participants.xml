@@ -26,6 +26,18 @@
         <!-- Room for a few 640x480 frames in flight. -->
         <segment_size>8388608</segment_size>
       </transport_descriptor>
+      <!-- shm_frames: the segment of a participant that writes frames (the *_frames profiles,
+           the simulator's or a scanner node's). A reader killed while it lived keeps
+           descriptors of the writer's buffers in its port's queue (up to 512, each a 64 KB
+           fragment of a frame) until its participant's lease ends; in an 8 MiB segment those
+           left no room, and the writer's frames reached no reader at all while the restarted
+           reader ran, in 7 of 32 restarts (docs/results.md, "A restarted imaging node that
+           never tracked"). 64 MiB holds a dead port's full queue and the live frames beside it. -->
+      <transport_descriptor>
+        <transport_id>shm_frames</transport_id>
+        <type>SHM</type>
+        <segment_size>67108864</segment_size>
+      </transport_descriptor>
       <transport_descriptor>
         <transport_id>udp_loopback</transport_id>
         <type>UDPv4</type>
@@ -89,6 +101,29 @@
       </rtps>
     </participant>
 
+    <!-- single_host_frames: single_host for the participant that writes us/frame (shm_frames). -->
+    <participant profile_name="single_host_frames">
+      <rtps>
+        <userTransports>
+          <transport_id>shm_frames</transport_id>
+          <transport_id>udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <!-- A participant that vanishes (SIGKILL) is forgotten after 3 s. -->
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <!-- Re-announce every 500 ms: bounds how long a late joiner waits to match. -->
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
     <!-- single_host_observer: a participant that only watches (the console), over UDP on
          127.0.0.1 alone. A shared-memory reader's reception thread holds its port's lock (no
          priority inheritance) while it takes a sample: at normal scheduling, preempted by a
@@ -117,6 +152,27 @@
       <rtps>
         <userTransports>
           <transport_id>shm_large</transport_id>
+          <transport_id>udp_imaging_cart</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- imaging_cart_frames: imaging_cart for the participant that writes us/frame (shm_frames). -->
+    <participant profile_name="imaging_cart_frames">
+      <rtps>
+        <userTransports>
+          <transport_id>shm_frames</transport_id>
           <transport_id>udp_imaging_cart</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -180,6 +236,40 @@
       <rtps>
         <userTransports>
           <transport_id>shm_large</transport_id>
+          <transport_id>udp_imaging_cart</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+          <discoveryServersList>
+            <!-- fastdds discovery -i 0 -l 10.42.0.1 -p 11811, on the imaging cart -->
+            <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+              <metatrafficUnicastLocatorList>
+                <locator><udpv4><address>10.42.0.1</address><port>11811</port></udpv4></locator>
+              </metatrafficUnicastLocatorList>
+            </RemoteServer>
+            <!-- fastdds discovery -i 1 -l 10.42.0.2 -p 11811, on the robot cart -->
+            <RemoteServer prefix="44.53.01.5f.45.50.52.4f.53.49.4d.41">
+              <metatrafficUnicastLocatorList>
+                <locator><udpv4><address>10.42.0.2</address><port>11811</port></udpv4></locator>
+              </metatrafficUnicastLocatorList>
+            </RemoteServer>
+          </discoveryServersList>
+            <!-- How often a client pings a server it has not yet heard from. -->
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>100000000</nanosec></clientAnnouncementPeriod>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- imaging_cart_ds_frames: imaging_cart_ds for the participant that writes us/frame (shm_frames). -->
+    <participant profile_name="imaging_cart_ds_frames">
+      <rtps>
+        <userTransports>
+          <transport_id>shm_frames</transport_id>
           <transport_id>udp_imaging_cart</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

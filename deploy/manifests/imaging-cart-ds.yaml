@@ -7,6 +7,7 @@ description: beatsync's imaging cart, discovery through the two carts' discovery
 base: imaging-cart.yaml
 variables:
   - IMAGING_CART_DDS_PROFILE=imaging_cart_ds
+  - FRAMES_DDS_PROFILE=imaging_cart_ds_frames
 nodes:  # started before the base's, stopped after them
   - name: discovery-server-imaging
     executable: fast-discovery-server

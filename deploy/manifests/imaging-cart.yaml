@@ -14,5 +14,6 @@ environment:
   - BEATSYNC_HOST=${IMAGING_CART_HOST}
 variables:
   - IMAGING_CART_DDS_PROFILE=imaging_cart
+  - FRAMES_DDS_PROFILE=imaging_cart_frames
   - IMAGING_CART_HOST=imaging-cart
   - MANIFEST=two-carts

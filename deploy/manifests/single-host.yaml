@@ -43,6 +43,9 @@ variables:
   - SURGEON_RATE_HZ=0
   # The recording's manifest entry (the cart manifests name the deployment).
   - MANIFEST=single-host
+  # The participant profile of the node that writes us/frame (the simulator): a shared-memory
+  # segment large enough for a killed reader's queue of frames (config/dds/participants.xml).
+  - FRAMES_DDS_PROFILE=single_host_frames
 nodes:
   - name: robot
     executable: beatsync-robot
@@ -51,7 +54,8 @@ nodes:
     rt_priority: 40
   - name: simulator
     executable: beatsync-simulator
-    args: [--scenario, "${SCENARIO}", --seed, "${SEED}", --scenario-duration, "${SIM_DURATION}", --set, "poi_source=${POI_SOURCE}", --set, "truth_rate_hz=${TRUTH_RATE_HZ}"]
+    args: [--scenario, "${SCENARIO}", --seed, "${SEED}", --scenario-duration, "${SIM_DURATION}", --set, "poi_source=${POI_SOURCE}", --set, "truth_rate_hz=${TRUTH_RATE_HZ}",
+           --dds-profile, "${FRAMES_DDS_PROFILE}"]
     role: imaging-cart
     rt_priority: 39
   - name: imaging

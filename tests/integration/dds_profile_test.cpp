@@ -124,6 +124,40 @@ TEST(DdsProfile, AnnouncedLocatorsStayOnThisHost) {
   }
 }
 
+// The profile of a frame writer is its base profile with a larger shared-memory segment: the
+// same transports otherwise, the same discovery (so the two never drift apart).
+TEST(DdsProfile, AFramesProfileIsItsBaseWithALargerSegment) {
+  LoadProfiles(testing::ConfigDir() + "/dds");
+  auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
+  for (const std::string base : {"single_host", "imaging_cart", "imaging_cart_ds"}) {
+    SCOPED_TRACE(base);
+    eprosima::fastdds::dds::DomainParticipantQos base_qos, frames_qos;
+    ASSERT_EQ(factory->get_participant_qos_from_profile(base, base_qos), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+    ASSERT_EQ(factory->get_participant_qos_from_profile(base + "_frames", frames_qos),
+              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+    const auto& bt = base_qos.transport().user_transports;
+    const auto& ft = frames_qos.transport().user_transports;
+    ASSERT_EQ(bt.size(), ft.size());
+    for (std::size_t i = 0; i < bt.size(); ++i) {
+      auto bs = std::dynamic_pointer_cast<rtps::SharedMemTransportDescriptor>(bt[i]);
+      auto fs = std::dynamic_pointer_cast<rtps::SharedMemTransportDescriptor>(ft[i]);
+      ASSERT_EQ(bs == nullptr, fs == nullptr) << "transport " << i << " differs in kind";
+      if (bs) {
+        EXPECT_EQ(bs->segment_size(), 8u << 20);
+        EXPECT_EQ(fs->segment_size(), 64u << 20);
+        EXPECT_EQ(bs->port_queue_capacity(), fs->port_queue_capacity());
+      } else {
+        auto bu = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(bt[i]);
+        auto fu = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(ft[i]);
+        ASSERT_TRUE(bu && fu);
+        EXPECT_EQ(bu->interfaceWhiteList, fu->interfaceWhiteList);
+      }
+    }
+    EXPECT_EQ(base_qos.transport().use_builtin_transports, frames_qos.transport().use_builtin_transports);
+    EXPECT_TRUE(base_qos.wire_protocol().builtin.discovery_config == frames_qos.wire_protocol().builtin.discovery_config);
+  }
+}
+
 TEST(DdsProfile, TopicQosComesFromXml) {
   RealClock clock;
   auto p = Participant::Create(SingleHost(kDomainQos, "qos"));
