@@ -45,6 +45,7 @@ struct ControllerConfig {
   std::string design_plant;          // plant file the law designs on (empty: the system's plant)
   double feedback_stiffness_n_per_mm = 0.2;  // haptic/feedback: force per mm of tool past the POI
   double max_prediction_age_s = 0.05;        // older predictions: the command goes out, with a warning
+  double max_state_age_s = 0.2;              // a robot/state older than this on arrival gets no command
   control::OwnershipReturnConfig ownership_return;  // primary: when it takes robot/command (back) from the standby
   int standby_strength = 10;                 // primary: its ownership strength until then (below the standby's)
 
@@ -54,6 +55,12 @@ struct ControllerConfig {
             "haptic force per mm of tool past the POI", config::InRange(0.0, 100.0));
     s.Field("max_prediction_age_s", &ControllerConfig::max_prediction_age_s, "warn above this prediction age, s",
             config::InRange(0.0, 10.0));
+    // A backlog of states (this node's reception held up, e.g. in a write that waited 1 s:
+    // docs/results.md, "A write that waits") would give commands computed on where the tool
+    // was, not where it is; the newest state after the backlog is acted on.
+    s.Field("max_state_age_s", &ControllerConfig::max_state_age_s,
+            "no command for a robot/state older than this on arrival (acquired by the robot), s",
+            config::InRange(0.001, 10.0));
     s.Group("ownership_return", &ControllerConfig::ownership_return,
             "primary: when it takes robot/command (back) from the standby");
     s.Field("standby_strength", &ControllerConfig::standby_strength,
@@ -109,7 +116,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   idl::SafetyModeKind mode = idl::MODE_RETRACT;
   std::uint64_t feedback_only_cycles = 0;
   std::vector<double> compute_us, age_ms;
-  std::uint64_t cycles = 0, stale = 0;
+  std::uint64_t cycles = 0, stale = 0, old_states = 0;
 
   dds::ReaderOptions<idl::PredictedMotionPubSubType> pred_options;
   pred_options.on_sample = [&](const idl::PredictedMotion& p, const dds::ReceiveInfo&) {
@@ -145,7 +152,14 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   dds::ReaderOptions<idl::RobotStatePubSubType> state_options;
   state_options.on_sample = [&](const idl::RobotState& s, const dds::ReceiveInfo&) {
     const std::int64_t start = clock.SteadyNowNs();
+    const double state_age_s = NsToSeconds(clock.SystemNowNs() - s.header().stamp_acquired_ns());
     std::lock_guard<std::mutex> lock(mutex);
+    if (state_age_s > cfg.max_state_age_s) {
+      if (++old_states < 5 || old_states % 100 == 0)
+        spdlog::warn("robot/state seq {} arrived {:.0f} ms after the robot acquired it (max_state_age_s {:.0f} ms): no command",
+                     s.header().seq(), state_age_s * 1e3, cfg.max_state_age_s * 1e3);
+      return;
+    }
     if (!law) law.emplace(law_config, plant, design, dt, s.position_m());
     if (primary && !ownership.owning() && ownership.OnState(s.command_source(), s.command_current_a())) {
       const auto strength = set_strength(std::nullopt);
@@ -210,6 +224,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   const Summary c = Summarize(compute_us), a = Summarize(age_ms);
   spdlog::info("{} cycles ({} in FEEDBACK_ONLY); compute p50 {:.0f} us p99 {:.0f} us; prediction age p50 {:.2f} ms p99 {:.2f} ms", cycles, feedback_only_cycles,
                c.p50, c.p99, a.p50, a.p99);
+  if (old_states > 0) spdlog::warn("{} robot/state samples arrived older than max_state_age_s: no command for them", old_states);
   return 0;
 }
 

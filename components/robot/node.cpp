@@ -43,6 +43,7 @@ struct RobotConfig {
   bool follow_safety_mode = true;    // follow commands only while safety/mode is TRACKING
   double retract_distance_m = 0.01;  // retract this far back from where the tool was
   double hold_bandwidth_hz = 2.0;    // the local hold/retract position loop's bandwidth
+  double max_command_age_s = 0.1;    // a command computed on a state older than this on arrival is not applied
   double initial_position_m = 0.0;   // sim backend: where the simulated tool starts, m
   std::uint64_t seed = 1;            // sim backend: the encoder noise's random seed
   robot::ExcitationConfig excitation;  // mode excitation
@@ -60,6 +61,9 @@ struct RobotConfig {
     s.Field("retract_distance_m", &RobotConfig::retract_distance_m, "retract this far back, m", config::InRange(0.0, 0.1));
     s.Field("hold_bandwidth_hz", &RobotConfig::hold_bandwidth_hz, "local position loop bandwidth, Hz",
             config::InRange(0.1, 50.0));
+    s.Field("max_command_age_s", &RobotConfig::max_command_age_s,
+            "a robot/command computed on a robot/state older than this when it arrives is not applied, s",
+            config::InRange(0.001, 10.0));
     s.Field("initial_position_m", &RobotConfig::initial_position_m, "sim backend: where the simulated tool starts, m",
             config::InRange(-1.0, 1.0));
     s.Field("seed", &RobotConfig::seed, "sim backend: encoder noise seed");
@@ -79,6 +83,7 @@ robot::SupervisorConfig SupervisorConfigOf(const RobotConfig& c) {
   s.follow_safety_mode = c.follow_safety_mode;
   s.retract_distance_m = c.retract_distance_m;
   s.hold_bandwidth_hz = c.hold_bandwidth_hz;
+  s.max_command_age_s = c.max_command_age_s;
   s.excitation = c.excitation;
   return s;
 }
@@ -124,7 +129,13 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
       return;
     }
     command_latency_us.push_back(1e-3 * static_cast<double>(now - c.header().stamp_published_ns()));
-    robot.OnCommand(run.ToSeconds(now), {c.current_a(), c.header().seq(), now, c.header().source_id()});
+    const std::uint64_t stale_before = robot.stale_commands();
+    robot.OnCommand(run.ToSeconds(now),
+                    {c.current_a(), c.header().seq(), now, c.header().stamp_acquired_ns(), c.header().source_id()});
+    if (robot.stale_commands() != stale_before && (robot.stale_commands() < 5 || robot.stale_commands() % 100 == 0))
+      spdlog::warn("robot/command seq {} from {} not applied: computed on a state {:.0f} ms old (max_command_age_s {:.0f} ms)",
+                   c.header().seq(), c.header().source_id(), 1e-6 * static_cast<double>(now - c.header().stamp_acquired_ns()),
+                   cfg.max_command_age_s * 1e3);
   };
   dds::ReaderOptions<idl::SafetyModePubSubType> mode_options;
   mode_options.on_sample = [&](const idl::SafetyMode& m, const dds::ReceiveInfo&) {
@@ -187,6 +198,8 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
   const Summary late = Summarize(tick_late_us), lat = Summarize(command_latency_us);
   spdlog::info("{} states, {} commands (latency p50 {:.0f} us p99 {:.0f} us), {} retractions; tick lateness p50 {:.0f} us p99 {:.0f} us",
                writer.posted(), robot.commands(), lat.p50, lat.p99, robot.retractions(), late.p50, late.p99);
+  if (robot.stale_commands() > 0)
+    spdlog::warn("{} robot/command samples not applied: computed on a state older than max_command_age_s", robot.stale_commands());
   if (writer.replaced() > 0)
     spdlog::warn("{} of {} robot/state samples replaced by a newer one before they could be written (a write that waited)",
                  writer.replaced(), writer.posted());

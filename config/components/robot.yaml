@@ -7,6 +7,7 @@ watchdog_s: 0.05  # retract after this long without a command, s
 follow_safety_mode: true  # follow commands only in safety mode TRACKING
 retract_distance_m: 0.01  # retract this far back, m
 hold_bandwidth_hz: 2.0  # local position loop bandwidth, Hz
+max_command_age_s: 0.1  # a robot/command computed on a robot/state older than this when it arrives is not applied, s
 initial_position_m: 0.0  # sim backend: where the simulated tool starts, m
 seed: 1  # sim backend: encoder noise seed
 excitation:  # system-identification experiment (mode excitation)

@@ -40,6 +40,10 @@ Supervisor::Supervisor(const SupervisorConfig& config, const PlantConfig& plant,
 
 void Supervisor::OnCommand(double t, const RobotCommandIn& c) {
   backend_.AdvanceTo(t);
+  if (c.state_acquired_ns != 0 && c.received_ns - c.state_acquired_ns > static_cast<std::int64_t>(config_.max_command_age_s * 1e9)) {
+    ++stale_commands_;
+    return;
+  }
   last_command_t_ = t;
   ++commands_;
   if (phase_ == Phase::kIdle && tracking_allowed()) Enter(Phase::kFollowing, t, RetractCause::kNone, "commands and safety mode TRACKING");

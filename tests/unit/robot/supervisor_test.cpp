@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "beatsync/common/clock.hpp"
 #include "test_support.hpp"
 
 namespace beatsync::robot {
@@ -32,7 +33,7 @@ class FakeBackend : public Backend {
 
 PlantConfig VoiceCoil() { return LoadPlant("voice-coil", testing::ConfigDir()); }
 
-RobotCommandIn Command(double u, std::uint64_t seq) { return {u, seq, 0, "controller-primary"}; }
+RobotCommandIn Command(double u, std::uint64_t seq) { return {u, seq, 0, 0, "controller-primary"}; }
 
 TEST(Supervisor, FollowsOnlyOnceTrackingAndACommandHaveArrived) {
   FakeBackend drive;
@@ -84,6 +85,35 @@ TEST(Supervisor, TheWatchdogRetractsAndOnlyTheMonitorsOwnRecoveryRearms) {
   s.OnCommand(1.21, Command(0.1, 3));
   EXPECT_EQ(s.phase(), Phase::kFollowing);
   EXPECT_EQ(s.retractions(), 1);
+}
+
+// A command computed on a state older than max_command_age_s when it arrives (a controller's
+// write held up, then sent) moves nothing and does not feed the watchdog: with only stale
+// commands coming, the watchdog retracts.
+TEST(Supervisor, ACommandComputedOnAStaleStateIsNotApplied) {
+  SupervisorConfig c;
+  c.watchdog_s = 0.05;
+  c.max_command_age_s = 0.1;
+  FakeBackend drive;
+  Supervisor s(c, VoiceCoil(), drive);
+  s.OnSafetyMode(0.0, true, "ok");
+  auto at = [](double u, std::uint64_t seq, double received_s, double state_s) {
+    return RobotCommandIn{u, seq, SecondsToNs(received_s), SecondsToNs(state_s), "controller-primary"};
+  };
+  s.OnCommand(1.00, at(0.3, 1, 1.00, 0.999));
+  ASSERT_EQ(s.phase(), Phase::kFollowing);
+  EXPECT_DOUBLE_EQ(drive.input(), 0.3);
+  s.OnCommand(1.01, at(0.4, 2, 1.01, 0.92));  // 90 ms old: inside the limit, applied
+  EXPECT_DOUBLE_EQ(drive.input(), 0.4);
+  s.OnCommand(1.02, at(2.0, 3, 1.02, 0.02));  // computed on a state 1 s old
+  EXPECT_DOUBLE_EQ(drive.input(), 0.4) << "a stale command moved the tool";
+  EXPECT_EQ(s.stale_commands(), 1u);
+  EXPECT_EQ(s.Tick(1.03).command_seq, 2u);
+  for (int k = 0; k < 5; ++k) s.OnCommand(1.03 + 0.01 * k, at(2.0, 4 + k, 1.03 + 0.01 * k, 0.03 + 0.01 * k));
+  s.Tick(1.075);
+  EXPECT_EQ(s.phase(), Phase::kRetracting) << "only stale commands for 65 ms: the watchdog";
+  EXPECT_EQ(s.retract_cause(), RetractCause::kWatchdog);
+  EXPECT_EQ(s.stale_commands(), 6u);
 }
 
 TEST(Supervisor, TheMonitorsRetractAndSilenceRetractAndItsTrackingRearms) {

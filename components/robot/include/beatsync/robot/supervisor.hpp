@@ -35,6 +35,7 @@ struct SupervisorConfig {
   bool follow_safety_mode = true;    // follow commands only while safety/mode is TRACKING
   double retract_distance_m = 0.01;  // retract this far back from where the tool was
   double hold_bandwidth_hz = 2.0;    // the local hold/retract position loop's bandwidth
+  double max_command_age_s = 0.1;    // a command computed on a state older than this on arrival is not applied
   ExcitationConfig excitation;       // the experiment of excitation_mode
 };
 
@@ -42,6 +43,10 @@ struct RobotCommandIn {
   double current_a = 0;              // the law's input (A or N)
   std::uint64_t seq = 0;
   std::int64_t received_ns = 0;
+  // The robot/state it was computed on: that state's stamp_acquired_ns, on this robot's own
+  // clock (0: unknown, taken as fresh). A command older than max_command_age_s on arrival (a
+  // controller's write held up, then sent) is not applied and does not feed the watchdog.
+  std::int64_t state_acquired_ns = 0;
   std::string source;                // the writer (which controller)
 };
 
@@ -81,6 +86,8 @@ class Supervisor {
   RetractCause retract_cause() const { return cause_; }
   bool tracking_allowed() const { return !config_.follow_safety_mode || safety_tracking_; }
   std::uint64_t commands() const { return commands_; }
+  // Commands not applied: computed on a state older than max_command_age_s when they arrived.
+  std::uint64_t stale_commands() const { return stale_commands_; }
   int retractions() const { return retractions_; }
   bool excitation_done(double t_s) const;
   // The transitions since the last call, oldest first.
@@ -105,7 +112,7 @@ class Supervisor {
   double last_tick_integral_ = 0;
   double last_command_t_ = -1e300;
   bool safety_tracking_ = false;
-  std::uint64_t command_seq_ = 0, commands_ = 0;
+  std::uint64_t command_seq_ = 0, commands_ = 0, stale_commands_ = 0;
   std::int64_t command_received_ns_ = 0;
   std::string command_source_ = "robot";
   int retractions_ = 0;
