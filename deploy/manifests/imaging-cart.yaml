@@ -14,6 +14,7 @@ environment:
   - BEATSYNC_HOST=${IMAGING_CART_HOST}
 variables:
   - IMAGING_CART_DDS_PROFILE=imaging_cart
+  # The frame writer's (the simulator's) profile; robot-cart.yaml names it too.
   - FRAMES_DDS_PROFILE=imaging_cart_frames
   - IMAGING_CART_HOST=imaging-cart
   - MANIFEST=two-carts

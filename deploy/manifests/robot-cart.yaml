@@ -16,3 +16,6 @@ variables:
   - ROBOT_CART_DDS_PROFILE=robot_cart
   - ROBOT_CART_HOST=robot-cart
   - MANIFEST=two-carts
+  # The imaging cart's frame writer's profile: manifests run together share their variables,
+  # so both carts name it (this cart runs no frame writer).
+  - FRAMES_DDS_PROFILE=imaging_cart_frames

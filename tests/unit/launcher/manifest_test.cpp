@@ -82,6 +82,20 @@ TEST(Manifest, SeveralRunAsOneAndANodeTwiceIsRefused) {
   const auto vars = RunVariables(both, {});
   EXPECT_EQ(vars.at("IMAGING_CART_DDS_PROFILE"), "imaging_cart");
   EXPECT_EQ(vars.at("ROBOT_CART_DDS_PROFILE"), "robot_cart");
+  // The frame writer's profile is the imaging cart's whichever cart comes last (their variables
+  // are shared: a robot cart that left single-host's single_host_frames in force cut the
+  // simulator off the cart link). Also with discovery servers, in either order.
+  EXPECT_EQ(vars.at("FRAMES_DDS_PROFILE"), "imaging_cart_frames");
+  EXPECT_EQ(RunVariables(CombineManifests({LoadManifest(Manifests() + "robot-cart.yaml"),
+                                           LoadManifest(Manifests() + "imaging-cart.yaml")}),
+                         {}).at("FRAMES_DDS_PROFILE"),
+            "imaging_cart_frames");
+  for (const auto& order : {std::vector<std::string>{"imaging-cart-ds.yaml", "robot-cart-ds.yaml"},
+                            std::vector<std::string>{"robot-cart-ds.yaml", "imaging-cart-ds.yaml"}})
+    EXPECT_EQ(RunVariables(CombineManifests({LoadManifest(Manifests() + order[0]), LoadManifest(Manifests() + order[1])}), {})
+                  .at("FRAMES_DDS_PROFILE"),
+              "imaging_cart_ds_frames");
+  EXPECT_EQ(RunVariables(LoadManifest(Manifests() + "single-host.yaml"), {}).at("FRAMES_DDS_PROFILE"), "single_host_frames");
   try {
     CombineManifests({LoadManifest(Manifests() + "robot-cart.yaml"), LoadManifest(Manifests() + "single-host.yaml")});
     FAIL() << "the robot's node twice";
