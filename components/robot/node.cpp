@@ -200,9 +200,9 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
                writer.posted(), robot.commands(), lat.p50, lat.p99, robot.retractions(), late.p50, late.p99);
   if (robot.stale_commands() > 0)
     spdlog::warn("{} robot/command samples not applied: computed on a state older than max_command_age_s", robot.stale_commands());
-  if (writer.replaced() > 0)
-    spdlog::warn("{} of {} robot/state samples replaced by a newer one before they could be written (a write that waited)",
-                 writer.replaced(), writer.posted());
+  if (writer.dropped() > 0)
+    spdlog::warn("{} of {} robot/state samples dropped unwritten (the writer's queue of {} was full: a write that waited)",
+                 writer.dropped(), writer.posted(), dds::HandoffWriter<idl::RobotStatePubSubType>::kDefaultCapacity);
   if (refused_commands > 0)
     spdlog::error("{} robot/command samples refused from writers other than {}", refused_commands,
                   command_writers.authority().AllowedList());

@@ -1,7 +1,7 @@
 // dds::HandoffWriter over real DDS: the loop that posts never waits on a write. A drill's
 // block_writes holds the writer's thread in a write for 2 s (as a Fast DDS write waits on
-// a dead process's shared-memory port); the posts made meanwhile return, each replacing the
-// last unsent one, and once the write returns the reader gets the newest post.
+// a dead process's shared-memory port); the posts made meanwhile return, the oldest beyond the
+// queue's capacity dropped, and once the write returns the reader gets the newest, in order.
 #include "beatsync/common/dds/handoff_writer.hpp"
 
 #include <gtest/gtest.h>
@@ -24,6 +24,7 @@ using namespace std::chrono_literals;
 
 constexpr int kDomainHandoff = 195;
 constexpr int kPostsWhileHeld = 200;
+constexpr std::size_t kCapacity = 8;
 
 dds::ParticipantOptions Options(const std::string& name) {
   dds::ParticipantOptions o;
@@ -43,7 +44,7 @@ bool WaitFor(Done done, std::chrono::milliseconds timeout) {
   return done();
 }
 
-TEST(HandoffWriter, PostsReturnWhileItsWriteIsHeldAndTheNewestIsWrittenAfter) {
+TEST(HandoffWriter, PostsReturnWhileItsWriteIsHeldAndTheNewestAreWrittenAfter) {
   RealClock clock;
   auto participant = dds::Participant::Create(Options("handoff"));
   std::mutex mutex;
@@ -54,7 +55,8 @@ TEST(HandoffWriter, PostsReturnWhileItsWriteIsHeldAndTheNewestIsWrittenAfter) {
     received.push_back(s.position_m());
   };
   dds::Reader<idl::RobotStatePubSubType> reader(*participant, topics::kRobotState, ro);
-  dds::HandoffWriter<idl::RobotStatePubSubType> writer(*participant, topics::kRobotState, clock, {"handoff", "", {}});
+  dds::HandoffWriter<idl::RobotStatePubSubType> writer(*participant, topics::kRobotState, clock, {"handoff", "", {}},
+                                                       kCapacity);
   ASSERT_TRUE(WaitFor([&] { return writer.matched() > 0; }, 5s)) << "the reader never matched";
 
   idl::RobotState state;
@@ -80,23 +82,25 @@ TEST(HandoffWriter, PostsReturnWhileItsWriteIsHeldAndTheNewestIsWrittenAfter) {
     state.position_m(static_cast<double>(i));
     writer.Post(state);
   }
-  // Every post returned while the write was held: nothing more was written, and each post
-  // but the newest was replaced by the next one.
+  // Every post returned while the write was held: nothing more was written, and all but the
+  // newest kCapacity posts were dropped.
   const std::uint64_t written_during = writer.written();
-  const std::uint64_t replaced = writer.replaced();
-  ASSERT_TRUE(WaitFor([&] { return writer.written() >= written_before + 2; }, 5s)) << "the held write never returned";
+  const std::uint64_t dropped = writer.dropped();
+  ASSERT_TRUE(WaitFor([&] { return writer.written() >= written_before + 1 + kCapacity; }, 5s))
+      << "the held write never returned, or the queue was not written after it";
   InstallNodeFaults(FaultPlan{}, clock.SystemNowNs());
   EXPECT_EQ(written_during, written_before) << "a write returned inside the block";
-  EXPECT_EQ(replaced, static_cast<std::uint64_t>(kPostsWhileHeld - 1));
+  EXPECT_EQ(dropped, static_cast<std::uint64_t>(kPostsWhileHeld) - kCapacity);
   ASSERT_TRUE(WaitFor([&] {
     std::lock_guard<std::mutex> lock(mutex);
     return !received.empty() && received.back() == static_cast<double>(kPostsWhileHeld);
   }, 5s)) << "the newest post never arrived";
   std::lock_guard<std::mutex> lock(mutex);
-  // Received: the first post, the held one, then the newest; none of those replaced.
-  ASSERT_EQ(received.size(), 3u);
+  // Received: the first post, the held one, then the newest kCapacity in order.
+  ASSERT_EQ(received.size(), 2u + kCapacity);
   EXPECT_EQ(received[1], 0.0);
-  EXPECT_EQ(received[2], static_cast<double>(kPostsWhileHeld));
+  for (std::size_t k = 0; k < kCapacity; ++k)
+    EXPECT_EQ(received[2 + k], static_cast<double>(kPostsWhileHeld - kCapacity + 1 + k)) << k;
 }
 
 }  // namespace

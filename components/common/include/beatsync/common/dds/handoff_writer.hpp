@@ -5,15 +5,18 @@
 // behind it for the participant's send lock (docs/results.md, "A write that waits"). A robot
 // whose control loop waited with it would hold its last command for that second.
 //
-// Post() copies the sample into a one-sample slot and returns. While the thread is still in a
-// write, a newer post replaces the unsent one (replaced() counts them): the readers of a state
-// want the latest, not a backlog of stale ones. A replaced sample takes no sequence number, so
-// the readers see no gap, as for a sample never written.
+// Post() copies the sample into a bounded queue and returns; the thread writes the queue in
+// order. A thread a few periods late (a 1 kHz sysid run on a loaded host) loses nothing. A
+// thread held in a write loses the oldest posts beyond `capacity` (dropped() counts them):
+// the readers of a state want the newest, not a backlog of stale ones. A dropped sample takes
+// no sequence number, so the readers see no gap, as for a sample never written.
 #pragma once
 
 #include <atomic>
 #include <condition_variable>
+#include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <mutex>
 #include <thread>
 #include <utility>
@@ -27,10 +30,15 @@ class HandoffWriter {
  public:
   using Sample = typename PubSubT::type;
 
+  static constexpr std::size_t kDefaultCapacity = 16;  // posts held while the thread writes
+
   // The writer is made here, the thread started: the thread has the caller's scheduling.
-  HandoffWriter(Participant& participant, const Topic<PubSubT>& topic, const Clock& clock, WriterOptions options)
-      : writer_(participant, topic, clock, std::move(options)), thread_([this] { Run(); }) {}
-  // Writes what is still in the slot, then ends the thread (after the write it is in, if any).
+  HandoffWriter(Participant& participant, const Topic<PubSubT>& topic, const Clock& clock, WriterOptions options,
+                std::size_t capacity = kDefaultCapacity)
+      : writer_(participant, topic, clock, std::move(options)),
+        capacity_(capacity < 1 ? 1 : capacity),
+        thread_([this] { Run(); }) {}
+  // Writes what is still queued, then ends the thread (after the write it is in, if any).
   ~HandoffWriter() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -47,18 +55,20 @@ class HandoffWriter {
   void Post(const Sample& sample) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (pending_) replaced_.fetch_add(1, std::memory_order_relaxed);
-      slot_ = sample;
-      pending_ = true;
+      if (queue_.size() >= capacity_) {
+        queue_.pop_front();
+        dropped_.fetch_add(1, std::memory_order_relaxed);
+      }
+      queue_.push_back(sample);
     }
     posted_.fetch_add(1, std::memory_order_relaxed);
     cv_.notify_one();
   }
 
   std::uint64_t posted() const { return posted_.load(std::memory_order_relaxed); }
-  // Posts replaced by a newer one before the thread could write them.
-  std::uint64_t replaced() const { return replaced_.load(std::memory_order_relaxed); }
-  // Writes begun (samples the thread took from the slot), and done (returned from Fast DDS).
+  // Posts dropped unwritten, the oldest first, when the queue was full.
+  std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
+  // Writes begun (samples the thread took from the queue), and done (returned from Fast DDS).
   std::uint64_t taken() const { return taken_.load(std::memory_order_relaxed); }
   std::uint64_t written() const { return written_.load(std::memory_order_relaxed); }
   const std::string& topic() const { return writer_.topic(); }
@@ -69,10 +79,10 @@ class HandoffWriter {
     Sample sample;
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-      cv_.wait(lock, [this] { return pending_ || stop_; });
-      if (!pending_) return;  // stopped, nothing left to write
-      std::swap(sample, slot_);
-      pending_ = false;
+      cv_.wait(lock, [this] { return !queue_.empty() || stop_; });
+      if (queue_.empty()) return;  // stopped, nothing left to write
+      std::swap(sample, queue_.front());
+      queue_.pop_front();
       taken_.fetch_add(1, std::memory_order_relaxed);
       lock.unlock();
       writer_.Write(sample);
@@ -84,10 +94,10 @@ class HandoffWriter {
   Writer<PubSubT> writer_;
   std::mutex mutex_;
   std::condition_variable cv_;
-  Sample slot_;
-  bool pending_ = false;
+  const std::size_t capacity_;
+  std::deque<Sample> queue_;
   bool stop_ = false;
-  std::atomic<std::uint64_t> posted_{0}, replaced_{0}, taken_{0}, written_{0};
+  std::atomic<std::uint64_t> posted_{0}, dropped_{0}, taken_{0}, written_{0};
   std::thread thread_;  // last: started once the rest is made
 };
 
