@@ -59,6 +59,7 @@ struct SafetyMonitorConfig {
   double publish_rate_hz = 10.0;  // safety/mode and heart/state, besides every change
   safety::CardiacStateConfig cardiac;  // the cardiac state machine on the ECG waves
   safety::LimitsConfig limits;         // the limits checked on every sample
+  safety::ForecastWatchConfig forecast;  // the measured POI against the forecast the loop follows
   // The only writers of robot/command it accepts (participant names, the nodes' --name): a
   // command from any other is a security event that retracts.
   std::vector<std::string> command_writers = topics::kRobotCommandWriters;
@@ -105,6 +106,8 @@ struct SafetyMonitorConfig {
             config::InRange(4.0, 1000.0));
     s.Group("cardiac", &SafetyMonitorConfig::cardiac, "the cardiac state machine (paper 002 Fig. 8) on the ECG waves");
     s.Group("limits", &SafetyMonitorConfig::limits, "the limits checked on every sample received");
+    s.Group("forecast", &SafetyMonitorConfig::forecast,
+            "the measured POI against the forecast the loop followed when it was acquired");
     s.Field("command_writers", &SafetyMonitorConfig::command_writers,
             "the participants (node names) whose robot/command it accepts; any other writer retracts");
     s.Check("command_writers", [](const SafetyMonitorConfig& c) -> std::string {
@@ -135,7 +138,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   dds::Writer<idl::SecurityEventPubSubType> security_writer(*participant, topics::kSecurityEvent, clock, {node.name, "", {}});
   std::mutex mutex;
   safety::ModeArbiter arbiter(cfg.watch, {.latch = cfg.latch, .recovery_s = cfg.recovery_s, .ride_through_s = cfg.ride_through_s},
-                              cfg.cardiac, cfg.limits, cfg.resume_beats);
+                              cfg.cardiac, cfg.limits, cfg.resume_beats, cfg.forecast);
   for (const auto& r : cfg.ride_through_topics) arbiter.streams().SetRideThrough(r.topic, r.gap_s);
   safety::StreamWatch& watch = arbiter.streams();
   safety::CardiacStateMachine& cardiac = arbiter.cardiac();
@@ -194,7 +197,7 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
   });
   dds::AuthorisedWriters command_writers(*participant, WriterAuthority(cfg.command_writers));
 
-  SampleLimits sample_limits(limits, run);
+  SampleLimits sample_limits(limits, arbiter.forecast(), run);
   std::vector<std::shared_ptr<void>> readers;
   const std::set<std::string> watched(cfg.watch.begin(), cfg.watch.end());
   topics::ForEachTopic([&](const auto& entry) {
@@ -264,8 +267,10 @@ int Run(const NodeOptions& node, const SafetyMonitorConfig& cfg) {
     publish_heart(run.NowS(), true);
   }
   readers.clear();
-  spdlog::info("{} stream gaps ridden through (shorter than {:.0f} ms); {} limit violations; {} entries into F",
-               watch.ridden_through(), cfg.ride_through_s * 1e3, arbiter.violations(), cardiac.entries_into_f());
+  spdlog::info("{} stream gaps ridden through (shorter than {:.0f} ms); {} limit violations; {} entries into F; "
+               "the motion broke from its forecast {} times",
+               watch.ridden_through(), cfg.ride_through_s * 1e3, arbiter.violations(), cardiac.entries_into_f(),
+               arbiter.forecast().breaks());
   return 0;
 }
 

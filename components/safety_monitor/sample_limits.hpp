@@ -1,6 +1,7 @@
 // The safety monitor node's limits on each sample it receives (safety/limits.hpp): which of an
 // IDL sample's fields are its stamp and values, and what the loop's own values (the tool's
-// position, the command, the prediction, the surgeon's offset) are checked against.
+// position, the command, the prediction, the surgeon's offset) are checked against; and the
+// forecasts and measurements the forecast watch compares (safety/forecast_watch.hpp).
 #pragma once
 
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "beatsync/idl/MotionPubSubTypes.h"
 #include "beatsync/idl/RobotPubSubTypes.h"
 #include "beatsync/idl/TeleopPubSubTypes.h"
+#include "beatsync/safety_monitor/forecast_watch.hpp"
 #include "beatsync/safety_monitor/limits.hpp"
 
 namespace beatsync {
@@ -23,7 +25,8 @@ namespace beatsync {
 class SampleLimits {
  public:
   // The tool-tissue check reads the newest valid motion/predicted through `limits`.
-  SampleLimits(safety::Limits& limits, const RunClock& run) : limits_(limits), run_(run) {
+  SampleLimits(safety::Limits& limits, safety::ForecastWatch& forecast, const RunClock& run)
+      : limits_(limits), forecast_(forecast), run_(run) {
     // Within the horizon only: beyond it PredictionHorizon::At extrapolates the last slope, and
     // a dead predictor's last horizon, extrapolated 0.6 s, once put the predicted POI 1.6 mm
     // behind a retracting tool (a false ESTOP in deploy/drills/kill-predictor.yaml).
@@ -58,6 +61,7 @@ class SampleLimits {
       if (s.valid() && !s.poi_m().empty() && s.dt_s() > 0) {
         horizon_ = control::PredictionHorizon{s.dt_s(), s.poi_m()};
         t0_ns_ = s.t0_ns() - source_offset_ns;
+        forecast_.OnForecast(run_.ToSeconds(t0_ns_), *horizon_);
       }
       return std::nullopt;
     } else if constexpr (std::is_same_v<Sample, idl::SurgeonCommand>) {
@@ -65,7 +69,10 @@ class SampleLimits {
       limits_.SetSurgeonOffset(s.offset_m());
       return std::nullopt;
     } else if constexpr (std::is_same_v<Sample, idl::PoiMeasurement>) {
-      return s.valid() ? check(stamp, {s.poi_position_m(), s.tool_poi_distance_m()}) : check(stamp, {});
+      if (!s.valid()) return check(stamp, {});
+      if (auto v = check(stamp, {s.poi_position_m(), s.tool_poi_distance_m()})) return v;
+      forecast_.OnMeasurement(stamp, s.poi_position_m(), now);
+      return std::nullopt;
     } else if constexpr (std::is_same_v<Sample, idl::EcgWave>) {
       // A wave is stamped with its own time, which the detector decides up to a second later:
       // its decision time is the sample's acquisition.
@@ -77,6 +84,7 @@ class SampleLimits {
 
  private:
   safety::Limits& limits_;
+  safety::ForecastWatch& forecast_;
   const RunClock& run_;
   std::optional<control::PredictionHorizon> horizon_;  // the newest valid motion/predicted
   std::int64_t t0_ns_ = 0;

@@ -43,3 +43,10 @@ limits:  # the limits checked on every sample received
   max_current_a: 3.05  # |command current| above this is a fault, A
   max_slew_a_per_s: 0.0  # command change faster than this is a fault, A/s (0: off; the laws here step rail to rail in a period)
   min_slew_interval_s: 0.01  # the slew is measured over at least this (the control period), s
+forecast:  # the measured POI against the forecast the loop followed when it was acquired
+  max_error_m: 0.003  # |measured POI - the forecast for its acquisition| above this while tracking stops the prediction, m (0: off)
+  recover_error_m: 0.0015  # the forecast is right again once every error is at most this ...
+  recover_s: 2.0  # ... for this long, s
+  max_forecast_age_s: 0.05  # a measurement acquired longer after the newest forecast is not judged, s
+  history_s: 1.0  # forecasts kept, s
+command_writers: [controller-primary, controller-backup]  # the participants (node names) whose robot/command it accepts; any other writer retracts

@@ -5,10 +5,12 @@
 namespace beatsync::safety {
 
 ModeArbiter::ModeArbiter(std::vector<std::string> topics, const StreamWatchOptions& streams,
-                         const CardiacStateConfig& cardiac, const LimitsConfig& limits, int resume_beats)
+                         const CardiacStateConfig& cardiac, const LimitsConfig& limits, int resume_beats,
+                         const ForecastWatchConfig& forecast)
     : streams_(std::move(topics), streams),
       cardiac_(cardiac),
       limits_(limits),
+      forecast_(forecast),
       recovery_s_(streams.recovery_s),
       latch_(streams.latch),
       resume_beats_(resume_beats) {
@@ -41,6 +43,8 @@ const Decision& ModeArbiter::Decide(double now_s) {
     decision_ = streams_.decision();
   } else if (cardiac_.irregular()) {
     decision_ = {Mode::kFeedbackOnly, "irregularity: " + cardiac_.reason(), "ecg/wave"};
+  } else if (forecast_.broken()) {
+    decision_ = {Mode::kFeedbackOnly, "motion off its forecast: " + forecast_.reason(), "us/poi"};
   } else {
     decision_ = streams_.decision();
   }
@@ -64,6 +68,7 @@ const Decision& ModeArbiter::Decide(double now_s) {
   }
   if (decision_.mode == Mode::kTracking || decision_.mode == Mode::kFeedbackOnly) ever_followed_ = true;
   limits_.SetTracking(decision_.mode == Mode::kTracking, now_s);
+  forecast_.SetArmed(decision_.mode == Mode::kTracking);
   return decision_;
 }
 

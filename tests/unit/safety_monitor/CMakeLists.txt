@@ -1,1 +1,1 @@
-beatsync_add_test(safety_unit_tests SOURCES safety_test.cpp cardiac_state_test.cpp DEPS beatsync_safety beatsync_wfdb)
+beatsync_add_test(safety_unit_tests SOURCES safety_test.cpp cardiac_state_test.cpp forecast_watch_test.cpp DEPS beatsync_safety beatsync_wfdb)

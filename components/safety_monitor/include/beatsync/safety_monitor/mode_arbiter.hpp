@@ -7,8 +7,10 @@
 //                  limit fault (Limits: a bad, stale, out-of-order or future-stamped sample, the
 //                  tracking error, the command's magnitude or slew). A limit fault holds RETRACT
 //                  for the streams' recovery time after its last violation (unless latched).
-//   FEEDBACK_ONLY  the cardiac state machine is in F (irregularity): the controllers track the
-//                  measured POI without prediction, until the machine's recovery beats.
+//   FEEDBACK_ONLY  the cardiac state machine is in F (irregularity), or the motion broke from its
+//                  forecast (ForecastWatch, armed while TRACKING): the controllers track the
+//                  measured POI without prediction, until the machine's recovery beats or the
+//                  forecast's recovery.
 //   TRACKING       otherwise.
 // After a RETRACT that followed tracking, TRACKING (or FEEDBACK_ONLY) comes back only once every
 // input is healthy again and resume_beats QRS have come since: the loop re-engages on a beat it
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "beatsync/safety_monitor/cardiac_state.hpp"
+#include "beatsync/safety_monitor/forecast_watch.hpp"
 #include "beatsync/safety_monitor/limits.hpp"
 #include "beatsync/safety_monitor/stream_watch.hpp"
 
@@ -29,11 +32,12 @@ namespace beatsync::safety {
 class ModeArbiter {
  public:
   ModeArbiter(std::vector<std::string> topics, const StreamWatchOptions& streams, const CardiacStateConfig& cardiac,
-              const LimitsConfig& limits, int resume_beats = 2);
+              const LimitsConfig& limits, int resume_beats = 2, const ForecastWatchConfig& forecast = {});
 
   StreamWatch& streams() { return streams_; }
   CardiacStateMachine& cardiac() { return cardiac_; }
   Limits& limits() { return limits_; }
+  ForecastWatch& forecast() { return forecast_; }
 
   // A limit fault at v.t_s: ESTOP or RETRACT, as above.
   void OnViolation(const LimitViolation& v);
@@ -48,6 +52,7 @@ class ModeArbiter {
   StreamWatch streams_;
   CardiacStateMachine cardiac_;
   Limits limits_;
+  ForecastWatch forecast_;
   double recovery_s_;
   bool latch_;
   std::optional<Decision> estop_;
