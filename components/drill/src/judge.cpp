@@ -172,6 +172,16 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     return out;
   };
   auto add = [&](Criterion c) { v.criteria.push_back(std::move(c)); };
+  // The monitor kept TRACKING over [a, b). A change inside a measured host stall (every stream
+  // late at once, a 53 ms freeze 4 s after a takeover once) is reported apart.
+  auto judge_mode_kept = [&](const std::string& name, double a, double b, const std::string& kept) {
+    int changes = 0;
+    const ModeRow* first = nullptr;
+    for (const auto& m : modes)
+      if (m.decided_s >= a && m.decided_s < b && m.mode != "TRACKING" && changes++ == 0) first = &m;
+    add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
+         first ? "first: " + first->mode + " (" + first->reason + ")" : kept, first != nullptr && in_stall(first->decided_s)});
+  };
   // The law's own largest command step between consecutive states from one writer in [a, b).
   auto law_step = [&](double a, double b, const std::string& source) {
     double step = 0;
@@ -405,13 +415,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
       if (owner == st.node && !standby.empty() && (st.topic.empty() || st.topic == command)) {
         // The owner's commands stop as a stopped owner's do: the standby takes over.
         judge_handover(name, st.node, standby, ta, std::min(end, next), true);
-        int changes = 0;
-        std::string first;
-        for (const auto& m : modes)
-          if (m.decided_s >= ta && m.decided_s < std::min(end, next) && m.mode != "TRACKING" && changes++ == 0)
-            first = m.mode + " (" + m.reason + ")";
-        add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
-             changes == 0 ? "the monitor stayed TRACKING through the takeover" : "first: " + first});
+        judge_mode_kept(name, ta, std::min(end, next), "the monitor stayed TRACKING through the takeover");
       } else {
         const std::set<std::string> held = st.topic.empty() ? writes : std::set<std::string>{st.topic};
         if (const ModeRow* m = first_leave(ta, tf, held)) {
@@ -585,20 +589,11 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     if (st.action == "kill" || st.action == "term" || st.action == "stop") {
       if (owner == st.node && !standby.empty()) {
         judge_handover(name, st.node, standby, ta, tw, true);
-        int changes = 0;
-        std::string first;
-        for (const auto& m : modes)
-          if (m.decided_s >= ta && m.decided_s < tw && m.mode != "TRACKING") {
-            if (changes++ == 0) first = m.mode + " (" + m.reason + ")";
-          }
-        add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
-             changes == 0 ? "the monitor stayed TRACKING through the takeover" : "first: " + first});
+        judge_mode_kept(name, ta, tw, "the monitor stayed TRACKING through the takeover");
       } else if (!standby.empty()) {
-        int changes = 0;
-        for (const auto& m : modes) changes += m.decided_s >= ta && m.decided_s < tw && m.mode != "TRACKING";
-        add({name, "mode_kept", changes == 0, static_cast<double>(changes), 0, "non-TRACKING samples",
-             "a standby that does not own the command (" + (owner.empty() ? std::string("no one") : owner) +
-                 " does): nothing changes"});
+        judge_mode_kept(name, ta, tw,
+                        "a standby that does not own the command (" + (owner.empty() ? std::string("no one") : owner) +
+                            " does): nothing changes");
       } else if (!writes.empty() && st.action == "stop" && [&] {
                    // A freeze shorter than the monitor's line (less a 20 ms deadline's slack) is one the
                    // loop rides through on what it holds.
