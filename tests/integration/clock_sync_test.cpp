@@ -11,6 +11,7 @@
 
 #include "beatsync/common/clock.hpp"
 #include "test_support.hpp"
+#include "dds_test_participant.hpp"
 
 namespace beatsync {
 namespace {
@@ -31,13 +32,7 @@ class ClockAhead final : public Clock {
   std::int64_t ahead_ns_;
 };
 
-dds::ParticipantOptions Options(const std::string& name) {
-  dds::ParticipantOptions o;
-  o.profiles_dir = testing::ConfigDir() + "/dds";
-  o.domain = kDomainClockSync;
-  o.name = name;
-  return o;
-}
+dds::ParticipantOptions Options(const std::string& name) { return testing::TestParticipantOptions(kDomainClockSync, name); }
 
 TEST(ClockSync, AnotherHostsClockIsMeasuredAndItsStampsComeOnOurs) {
   RealClock ours;

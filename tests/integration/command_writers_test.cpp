@@ -15,6 +15,7 @@
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "test_support.hpp"
+#include "dds_test_participant.hpp"
 
 namespace beatsync {
 namespace {
@@ -76,11 +77,7 @@ class CommandWriters : public ::testing::Test {
   }
 
   static dds::ParticipantOptions Options(const std::string& name) {
-    dds::ParticipantOptions o;
-    o.profiles_dir = testing::ConfigDir() + "/dds";
-    o.domain = kDomainCommandWriters;
-    o.name = name;
-    return o;
+    return testing::TestParticipantOptions(kDomainCommandWriters, name);
   }
 
   // Writes robot/command at 100 Hz for `d` (or until `stop`): `current_a`, under `source_id`,

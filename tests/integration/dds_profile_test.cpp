@@ -26,6 +26,7 @@
 #include "beatsync/idl/SimPubSubTypes.h"
 #include "beatsync/idl/TeleopPubSubTypes.h"
 #include "test_support.hpp"
+#include "dds_test_participant.hpp"
 
 namespace beatsync::dds {
 namespace {
@@ -45,12 +46,7 @@ constexpr int kDomainFlow = 145;
 constexpr int kDomainThrows = 146;
 
 ParticipantOptions SingleHost(int domain, const std::string& name) {
-  ParticipantOptions o;
-  o.profiles_dir = testing::ConfigDir() + "/dds";
-  o.profile = "single_host";
-  o.domain = domain;
-  o.name = name;
-  return o;
+  return testing::TestParticipantOptions(domain, name, "single_host");
 }
 
 TEST(DdsProfile, SingleHostTransportsAreShmAndLoopbackOnly) {

@@ -16,6 +16,7 @@
 #include "beatsync/common/fault_injection.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "test_support.hpp"
+#include "dds_test_participant.hpp"
 
 namespace beatsync {
 namespace {
@@ -26,13 +27,7 @@ constexpr int kDomainHandoff = 195;
 constexpr int kPostsWhileHeld = 200;
 constexpr std::size_t kCapacity = 8;
 
-dds::ParticipantOptions Options(const std::string& name) {
-  dds::ParticipantOptions o;
-  o.profiles_dir = testing::ConfigDir() + "/dds";
-  o.domain = kDomainHandoff;
-  o.name = name;
-  return o;
-}
+dds::ParticipantOptions Options(const std::string& name) { return testing::TestParticipantOptions(kDomainHandoff, name); }
 
 template <typename Done>
 bool WaitFor(Done done, std::chrono::milliseconds timeout) {

@@ -13,6 +13,7 @@
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "test_support.hpp"
+#include "dds_test_participant.hpp"
 
 namespace beatsync {
 namespace {
@@ -49,12 +50,7 @@ class SafetyMonitorOverDds : public ::testing::Test {
         std::vector<std::string>{"--set", "require_valid=[]", "--set", "watch=[robot/state]", "--set", "recovery_s=0.3"},
         std::vector<std::pair<std::string, std::string>>{{"BEATSYNC_DOMAIN", std::to_string(domain)},
                                                          {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
-    dds::ParticipantOptions o;
-    o.profiles_dir = testing::ConfigDir() + "/dds";
-    o.profile = "single_host";
-    o.domain = domain;
-    o.name = "safety-test";
-    participant_ = dds::Participant::Create(o);
+    participant_ = dds::Participant::Create(testing::TestParticipantOptions(domain, "safety-test", "single_host"));
     dds::ReaderOptions<idl::SafetyModePubSubType> ro;
     ro.on_sample = [this](const idl::SafetyMode& m, const dds::ReceiveInfo&) {
       std::lock_guard<std::mutex> lock(log_.mutex);

@@ -27,6 +27,7 @@
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/idl/topics.hpp"
 #include "test_support.hpp"
+#include "dds_test_participant.hpp"
 
 namespace beatsync {
 namespace {
@@ -88,10 +89,7 @@ class Security : public ::testing::Test {
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
   static dds::ParticipantOptions Options(const std::string& identity, const std::string& keystore = keystore_) {
-    dds::ParticipantOptions o;
-    o.profiles_dir = testing::ConfigDir() + "/dds";
-    o.domain = kDomainSecurity;
-    o.name = identity;
+    dds::ParticipantOptions o = testing::TestParticipantOptions(kDomainSecurity, identity);
     o.security_dir = keystore;
     return o;
   }

@@ -284,6 +284,24 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
   auto deadline_of = [&](const std::string& topic) { return facts.deadline_s.count(topic) ? facts.deadline_s.at(topic) : 0.0; };
   auto line_of = [&](const std::string& topic) { return facts.line_s.count(topic) ? facts.line_s.at(topic) : 0.0; };
 
+  // The monitor named `topic`, silent from `node` since `ta` (a kill, a stop, a silence, held
+  // writes), in m: detected within the topic's line plus its deadline plus detection_extra_s of
+  // the node's last sample of it published by then (at most ta: a held sample is stamped
+  // before it is released).
+  auto judge_silence_detected = [&](const std::string& step, const std::string& node, const std::string& topic, double ta,
+                                    const ModeRow& m) {
+    const auto& times = published[{topic, node}];
+    auto it = std::upper_bound(times.begin(), times.end(), m.decided_s);
+    const double last = it == times.begin() ? ta : std::min(ta, *(it - 1));
+    const double ms = 1e3 * (m.decided_s - last);
+    const double limit = 1e3 * (line_of(topic) + deadline_of(topic) + cr.detection_extra_s);
+    char d[300];
+    std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after %s's last %s sample: \"%s\"", m.mode.c_str(), m.decided_s, ms,
+                  node.c_str(), topic.c_str(), m.reason.c_str());
+    add({step, "detection", ms <= limit, ms, limit, "ms", d, in_stall(m.decided_s)});
+    judge_published(step, m);
+  };
+
   // The monitor's own name: the writer of safety/mode.
   const std::string monitor = modes.empty() ? std::string() : modes.front().source;
   std::set<std::string> acted;
@@ -419,17 +437,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
       } else {
         const std::set<std::string> held = st.topic.empty() ? writes : std::set<std::string>{st.topic};
         if (const ModeRow* m = first_leave(ta, tf, held)) {
-          // The time runs from the named stream's last sample stamped before the decision.
-          const auto& times = published[{m->trigger, st.node}];
-          auto it = std::upper_bound(times.begin(), times.end(), m->decided_s);
-          const double last = it == times.begin() ? ta : std::min(ta, *(it - 1));
-          const double ms = 1e3 * (m->decided_s - last);
-          const double limit = 1e3 * (line_of(m->trigger) + deadline_of(m->trigger) + cr.detection_extra_s);
-          char d[300];
-          std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after %s's last %s sample: \"%s\"", m->mode.c_str(), m->decided_s,
-                        ms, st.node.c_str(), m->trigger.c_str(), m->reason.c_str());
-          add({name, "detection", ms <= limit, ms, limit, "ms", d, in_stall(m->decided_s)});
-          judge_published(name, *m);
+          judge_silence_detected(name, st.node, m->trigger, ta, *m);  // from the named stream's last sample
         } else {
           std::string list;
           for (const auto& t : held) list += (list.empty() ? "" : ", ") + t;
@@ -456,16 +464,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         } else if (const ModeRow* m = first_leave(ta, tf, {})) {
           // Any stream may be named first: a silent robot/state also silences the commands the
           // controllers write on it. The time runs from the silenced topic's last sample.
-          const auto& times = published[{topic, st.node}];
-          auto it = std::upper_bound(times.begin(), times.end(), m->decided_s);
-          const double last = it == times.begin() ? ta : std::min(ta, *(it - 1));
-          const double ms = 1e3 * (m->decided_s - last);
-          const double limit = 1e3 * (line_of(topic) + deadline_of(topic) + cr.detection_extra_s);
-          char d[300];
-          std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after %s's last %s sample: \"%s\"", m->mode.c_str(), m->decided_s, ms,
-                        st.node.c_str(), topic.c_str(), m->reason.c_str());
-          add({name, "detection", ms <= limit, ms, limit, "ms", d, in_stall(m->decided_s)});
-          judge_published(name, *m);
+          judge_silence_detected(name, st.node, topic, ta, *m);
         } else {
           add({name, "detection", false, std::nan(""), std::nan(""), "ms",
                "the monitor did not name " + topic + " by t = " + Sec(tf) + " s"});
@@ -626,20 +625,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
           add({name, "detection", false, std::nan(""), std::nan(""), "ms",
                "the monitor did not name " + st.node + "'s streams (" + list + ") by t = " + Sec(tw) + " s"});
         } else {
-          const auto& times = published[{hit->trigger, st.node}];
-          auto it = std::upper_bound(times.begin(), times.end(), hit->decided_s);
-          const double last = it == times.begin() ? ta : *(it - 1);
-          const double ms = 1e3 * (hit->decided_s - last);
-          const double limit = 1e3 * ((facts.line_s.count(hit->trigger) ? facts.line_s.at(hit->trigger) : 0.0) +
-                                      (facts.deadline_s.count(hit->trigger) ? facts.deadline_s.at(hit->trigger) : 0.0) +
-                                      cr.detection_extra_s);
-          char d[300];
-          std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after %s's last %s sample: \"%s\"", hit->mode.c_str(),
-                        hit->decided_s, ms, st.node.c_str(), hit->trigger.c_str(), hit->reason.c_str());
-          add({name, "detection", ms <= limit, ms, limit, "ms", d, in_stall(hit->decided_s)});
-          const double pub_ms = 1e3 * (hit->received_s - hit->decided_s);
-          add({name, "mode_published", pub_ms <= cr.mode_publish_ms, pub_ms, cr.mode_publish_ms, "ms",
-               "the recorder received the new mode this long after the monitor decided it", in_stall(hit->received_s)});
+          judge_silence_detected(name, st.node, hit->trigger, ta, *hit);
         }
       } else if (st.node == monitor) {
         // The monitor itself: the robot retracts on its own when safety/mode falls silent.

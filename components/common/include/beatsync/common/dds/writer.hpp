@@ -81,11 +81,12 @@ class Writer {
   // topic (a node started with --faults) drops the write: nothing is stamped or sent.
   // A drill's block of the topic's writes holds the stamped sample until the block ends.
   bool Write(Sample& sample) {
-    if (NodeFaults() != nullptr && NodeFaultSilenced(topic_name_)) return true;
+    const bool faults = NodeFaults() != nullptr;  // a normal run has none: no lookups
+    if (faults && NodeFaultSilenced(topic_name_)) return true;
     sample.header().seq(next_seq_++);
     sample.header().source_id(options_.source_id);
     sample.header().stamp_published_ns(clock_.SystemNowNs());
-    if (NodeFaults() != nullptr) NodeFaultWaitOutWriteBlock(topic_name_);
+    if (faults) NodeFaultWaitOutWriteBlock(topic_name_);
     return writer_->write(&sample);
   }
 
