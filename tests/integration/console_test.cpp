@@ -206,7 +206,11 @@ TEST(Console, AClientThatStopsReadingLosesDataWhileTheConsolesMemoryStaysFlatAnd
   const int port = ConsolePort(*console);
   ASSERT_GT(port, 0) << console->AllOutput();
   FoxgloveClient steady_client(port);
-  FoxgloveClient stalled(port, 4096);
+  // Its receive buffer 256 KiB: a few loopback segments (64 KiB). One smaller than a segment
+  // (4 KiB here once) never advertises an open window by itself: the console's kernel sent
+  // only on its zero-window probes (40 KB/s), whose backoff during the stall outlasted the
+  // 10 s after Resume (a failure 1 run in 4 on a loaded machine).
+  FoxgloveClient stalled(port, 256 * 1024);
   steady_client.Subscribe(1, "sim/truth");
   steady_client.Subscribe(2, "console/nodes");
   stalled.Subscribe(1, "us/frame");
