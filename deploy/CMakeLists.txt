@@ -1,5 +1,5 @@
 # beatsync_launch: running a deployment manifest (used by beatsync-launch and beatsync-live).
-beatsync_add_library(beatsync_launch SOURCES launcher/src/manifest.cpp launcher/src/launcher.cpp launcher/src/cart_link.cpp DEPS beatsync_common)
+beatsync_add_library(beatsync_launch SOURCES launcher/src/manifest.cpp launcher/src/launcher.cpp launcher/src/cart_link.cpp launcher/src/thread_report.cpp DEPS beatsync_common)
 target_include_directories(beatsync_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/launcher/include)
 target_compile_definitions(beatsync_launch PRIVATE BEATSYNC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # beatsync-launch: starts the nodes of a manifest, forwards their output, stops them cleanly.

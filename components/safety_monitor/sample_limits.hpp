@@ -24,17 +24,10 @@ namespace beatsync {
 
 class SampleLimits {
  public:
-  // The tool-tissue check reads the newest valid motion/predicted through `limits`.
+  // The tool-tissue check reads the newest valid motion/predicted, kept by `forecast`.
   SampleLimits(safety::Limits& limits, safety::ForecastWatch& forecast, const RunClock& run)
       : limits_(limits), forecast_(forecast), run_(run) {
-    // Within the horizon only: beyond it PredictionHorizon::At extrapolates the last slope, and
-    // a dead predictor's last horizon, extrapolated 0.6 s, once put the predicted POI 1.6 mm
-    // behind a retracting tool (a false ESTOP in deploy/drills/kill-predictor.yaml).
-    limits_.SetPrediction([this](double t_s) -> std::optional<double> {
-      const double offset = NsToSeconds(run_.ToSystemNs(t_s) - t0_ns_);
-      if (offset > horizon_->dt_s * static_cast<double>(horizon_->values.size() - 1) + 1e-9) return std::nullopt;
-      return horizon_->At(offset);
-    });
+    limits_.SetPrediction([this](double t_s) { return forecast_.NewestAt(t_s); });
   }
 
   // A sample of `topic` received at `now` (run seconds), written on a clock `source_offset_ns`
@@ -50,7 +43,7 @@ class SampleLimits {
     const double stamp = local_s(h.stamp_acquired_ns());
     if constexpr (std::is_same_v<Sample, idl::RobotState>) {
       if (auto v = check(stamp, {s.position_m(), s.velocity_m_s(), s.current_a(), s.command_current_a()})) return v;
-      return horizon_ ? limits_.OnToolPosition(now, stamp, s.position_m()) : std::nullopt;
+      return forecast_.has_forecast() ? limits_.OnToolPosition(now, stamp, s.position_m()) : std::nullopt;
     } else if constexpr (std::is_same_v<Sample, idl::RobotCommand>) {
       if (auto v = check(stamp, {s.current_a(), s.reference_m()})) return v;
       return limits_.OnCommand(h.source_id(), now, stamp, s.current_a());
@@ -58,11 +51,8 @@ class SampleLimits {
       for (double x : s.poi_m())
         if (!std::isfinite(x)) return check(stamp, {x});
       if (auto v = check(stamp, {s.dt_s()})) return v;
-      if (s.valid() && !s.poi_m().empty() && s.dt_s() > 0) {
-        horizon_ = control::PredictionHorizon{s.dt_s(), s.poi_m()};
-        t0_ns_ = s.t0_ns() - source_offset_ns;
-        forecast_.OnForecast(run_.ToSeconds(t0_ns_), *horizon_);
-      }
+      if (s.valid() && !s.poi_m().empty() && s.dt_s() > 0)
+        forecast_.OnForecast(local_s(s.t0_ns()), control::PredictionHorizon{s.dt_s(), s.poi_m()});
       return std::nullopt;
     } else if constexpr (std::is_same_v<Sample, idl::SurgeonCommand>) {
       if (auto v = check(stamp, {s.offset_m(), s.offset_velocity_m_s()})) return v;
@@ -86,8 +76,6 @@ class SampleLimits {
   safety::Limits& limits_;
   safety::ForecastWatch& forecast_;
   const RunClock& run_;
-  std::optional<control::PredictionHorizon> horizon_;  // the newest valid motion/predicted
-  std::int64_t t0_ns_ = 0;
 };
 
 }  // namespace beatsync

@@ -80,6 +80,7 @@ int Run(const DrillOptions& o) {
 
   launch::LaunchOptions lo;
   lo.duration_s = script.duration_s;
+  lo.diagnostics_dir = dir;
   lo.vars = bench::SimulatedSiteVars(sc, o.config_dir, sys.method, dir);
   lo.vars["SCENARIO"] = script.scenario;
   lo.vars["SIM_DURATION"] = std::to_string(static_cast<int>(std::ceil(script.duration_s + 15.0)));

@@ -88,6 +88,7 @@ int Run(const LiveOptions& o) {
   launch::LaunchOptions lo;
   for (const auto& rc : o.role_commands) lo.role_command.insert(launch::ParseRoleCommand(rc, "--role-command"));
   lo.duration_s = o.duration_s;
+  lo.diagnostics_dir = dir;
   // A host whose clock disagrees, for tests: each beatsync node of the role gets a fault plan
   // (beatsync/common/fault_injection.hpp) whose clock step comes before the run's start.
   for (const auto& co : o.clock_offsets) {

@@ -15,4 +15,9 @@ double PredictionHorizon::At(double offset_s) const {
   return values[i] + f * (values[i + 1] - values[i]);
 }
 
+std::optional<double> PredictionHorizon::AtWithin(double offset_s) const {
+  if (values.empty() || offset_s > dt_s * static_cast<double>(values.size() - 1) + 1e-9) return std::nullopt;
+  return At(offset_s);
+}
+
 }  // namespace beatsync::control

@@ -36,11 +36,14 @@ std::optional<double> ForecastWatch::ForecastAt(double t_s) const {
     if (it->t0_s > t_s) continue;
     const double offset = t_s - it->t0_s;
     if (offset > config_.max_forecast_age_s) return std::nullopt;
-    const double span = it->horizon.dt_s * static_cast<double>(it->horizon.values.size() - 1);
-    if (offset > span + 1e-9) return std::nullopt;
-    return it->horizon.At(offset);
+    return it->horizon.AtWithin(offset);
   }
   return std::nullopt;
+}
+
+std::optional<double> ForecastWatch::NewestAt(double t_s) const {
+  if (forecasts_.empty()) return std::nullopt;
+  return forecasts_.back().horizon.AtWithin(t_s - forecasts_.back().t0_s);
 }
 
 void ForecastWatch::OnMeasurement(double acquired_s, double poi_m, double now_s) {

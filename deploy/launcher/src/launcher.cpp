@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -20,6 +21,7 @@
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/process.hpp"
 #include "beatsync/common/shm_ports.hpp"
+#include "beatsync/launcher/thread_report.hpp"
 
 namespace beatsync::launch {
 namespace {
@@ -36,6 +38,9 @@ struct Running {
   // crash's own message (an assertion, an uncaught exception) is otherwise lost among the
   // other nodes' output.
   std::deque<std::string> last_stderr;
+  std::int64_t started_steady_ns = 0;  // when this process was started
+  bool wrote = false;                  // it has written a line since
+  bool hang_reported = false;
 };
 
 constexpr std::size_t kLastStderrLines = 20;
@@ -64,6 +69,7 @@ class ParticipantIdBlocks {
 
 void Forward(Running& r, std::chrono::milliseconds timeout) {
   for (auto& [is_err, line] : r.process->ReadLines(timeout)) {
+    r.wrote = true;
     std::FILE* out = is_err ? stderr : stdout;
     std::fprintf(out, "[%s] %s\n", r.entry->name.c_str(), line.c_str());
     std::fflush(out);
@@ -194,6 +200,9 @@ ActionRecord DoAction(std::vector<Running>& nodes, const NodeAction& a, const Re
       SpawnOptions spawn = r->spawn;
       spawn.env.emplace_back("BEATSYNC_PARTICIPANT_ID_BASE", std::to_string(ids.Take(a.node)));
       r->process = ChildProcess::Spawn(spawn);
+      r->started_steady_ns = clock.SteadyNowNs();
+      r->wrote = false;
+      r->hang_reported = false;
       r->status.reset();
       r->died = false;
       r->ended_by_action = false;
@@ -204,6 +213,48 @@ ActionRecord DoAction(std::vector<Running>& nodes, const NodeAction& a, const Re
     }
   }
   return rec;
+}
+
+// Reports a real-time node that has written nothing startup_watch_s after its start, with every
+// node's threads, from a thread of its own: reading CPU shares and stacks takes seconds, and
+// the launcher meanwhile keeps draining the nodes' pipes (a full pipe would block a node).
+void WatchStartups(std::vector<Running>& nodes, const LaunchOptions& options, const RealClock& clock,
+                   std::vector<std::thread>& reports) {
+  if (options.startup_watch_s <= 0) return;
+  std::vector<WatchedProcess> watched;
+  std::string hung;
+  const std::int64_t now = clock.SteadyNowNs();
+  for (auto& r : nodes) {
+    if (r.status) continue;
+    WatchedProcess w{r.entry->name, static_cast<int>(r.process->pid()), false};
+    if (r.entry->rt_priority > 0 && !r.wrote && !r.hang_reported &&
+        now - r.started_steady_ns > SecondsToNs(options.startup_watch_s)) {
+      r.hang_reported = true;
+      w.stacks = true;
+      hung += (hung.empty() ? "" : ", ") + r.entry->name;
+    }
+    watched.push_back(w);
+  }
+  if (hung.empty()) return;
+  const std::string path = options.diagnostics_dir.empty()
+                               ? std::string()
+                               : options.diagnostics_dir + "/hang-" + std::to_string(reports.size() + 1) + ".txt";
+  Report("launch: %s wrote nothing in %.1f s after its start: it hangs in its start; reading every node's threads%s%s\n",
+         hung.c_str(), options.startup_watch_s, path.empty() ? "" : " into ", path.c_str());
+  reports.emplace_back([watched, hung, path] {
+    const std::string text = "what the nodes were doing while " + hung + " hung in its start\n" +
+                             DescribeThreads(watched, std::chrono::milliseconds(1000));
+    if (!path.empty()) std::ofstream(path) << text;
+    std::istringstream lines(text);
+    int n = 0;
+    std::string out;
+    // On stderr the thread table (the stacks are long: they go only to the file, if any).
+    for (std::string l; std::getline(lines, l) && (path.empty() || l.rfind("stacks of", 0) != 0);) {
+      out += "launch: " + l + "\n";
+      if (!path.empty() && ++n > 60) break;
+    }
+    Report("%s", out.c_str());
+  });
 }
 
 }  // namespace
@@ -301,6 +352,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
   std::stable_sort(pending.begin(), pending.end(), [](const NodeAction& a, const NodeAction& b) { return a.at_s < b.at_s; });
   std::size_t next_action = 0;
   ParticipantIdBlocks participant_ids;
+  std::vector<std::thread> reports;  // hang reports under way (WatchStartups)
 
   // Shared-memory ports a killed participant left behind would swallow a new node's samples.
   RemoveStalePorts();
@@ -359,7 +411,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
       const std::int64_t until = clock.SteadyNowNs() + SecondsToNs(n->start_delay_s);
       while (!Shutdown::Requested() && clock.SteadyNowNs() < until) PumpOutput(nodes, std::chrono::milliseconds(20));
     }
-    Running r{n, spawn[i], ChildProcess::Spawn(spawn[i]), std::nullopt, false, false, 0, {}};
+    Running r{n, spawn[i], ChildProcess::Spawn(spawn[i]), std::nullopt, false, false, 0, {}, clock.SteadyNowNs()};
     Report("launch: started %s (pid %d)\n", n->name.c_str(), static_cast<int>(r.process->pid()));
     nodes.push_back(std::move(r));
   }
@@ -388,6 +440,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
       Report("launch: a required node died; stopping %s\n", manifest.name.c_str());
       break;
     }
+    WatchStartups(nodes, options, clock, reports);
   }
   result.stop_ns = clock.SystemNowNs();
 
@@ -406,12 +459,24 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
       if (ReapDead(nodes, &*it)) failed = true;
     }
     if (!it->status) {
-      Report("launch: node %s did not stop within the grace period; SIGKILL\n", it->entry->name.c_str());
+      // Where it hangs, before the SIGKILL takes it away.
+      const std::string text = DescribeThreads({{it->entry->name, static_cast<int>(it->process->pid()), true}},
+                                               std::chrono::milliseconds(200));
+      std::string where = "on stderr";
+      if (!options.diagnostics_dir.empty()) {
+        where = options.diagnostics_dir + "/stop-hang-" + it->entry->name + ".txt";
+        std::ofstream(where) << it->entry->name << " did not stop within " << manifest.stop_grace_s << " s of SIGTERM\n" << text;
+      } else {
+        Report("%s", text.c_str());
+      }
+      Report("launch: node %s did not stop within the grace period; its threads and stacks %s%s; SIGKILL\n",
+             it->entry->name.c_str(), options.diagnostics_dir.empty() ? "" : "in ", where.c_str());
       it->status = it->process->Stop(std::chrono::milliseconds(0));
       killed_any = true;
       failed = true;
     }
   }
+  for (auto& t : reports) t.join();
   // Drain what the nodes wrote before they ended (bounded: a grandchild may hold a pipe open).
   for (auto& r : nodes)
     for (int i = 0; i < 50 && !r.process->OutputClosed(); ++i) Forward(r, std::chrono::milliseconds(20));

@@ -24,6 +24,19 @@ TEST(PredictionHorizon, BeforeItsTimeTheFirstSamplePastItsEndTheLastSlope) {
   EXPECT_NEAR(p.At(0.025), 1.5, 1e-12);
 }
 
+TEST(PredictionHorizon, WithinItsHorizonOnlyNothingPastTheLastSample) {
+  const PredictionHorizon p{0.01, {1.0, 3.0, 2.0}};
+  EXPECT_DOUBLE_EQ(*p.AtWithin(-0.05), 1.0);  // before t0: the first sample, as At
+  EXPECT_NEAR(*p.AtWithin(0.0175), 2.25, 1e-12);
+  EXPECT_NEAR(*p.AtWithin(0.02), 2.0, 1e-12);  // the last sample itself
+  EXPECT_FALSE(p.AtWithin(0.021).has_value());
+  const PredictionHorizon none{0.01, {}};
+  EXPECT_FALSE(none.AtWithin(0.0).has_value());
+  const PredictionHorizon one{0.01, {4.2}};
+  EXPECT_DOUBLE_EQ(*one.AtWithin(0.0), 4.2);
+  EXPECT_FALSE(one.AtWithin(0.001).has_value());
+}
+
 TEST(PredictionHorizon, ASingleSampleIsHeld) {
   const PredictionHorizon p{0.0005, {4.2}};
   EXPECT_DOUBLE_EQ(p.At(0.0), 4.2);

@@ -1,1 +1,1 @@
-beatsync_add_test(launcher_unit_tests SOURCES manifest_test.cpp DEPS beatsync_launch)
+beatsync_add_test(launcher_unit_tests SOURCES manifest_test.cpp thread_report_test.cpp DEPS beatsync_launch)

@@ -36,6 +36,20 @@ TEST(ForecastWatch, AMeasurementFarFromTheForecastForItsAcquisitionBreaksItOnlyW
   EXPECT_EQ(w.breaks(), 1);
 }
 
+TEST(ForecastWatch, TheNewestForecastIsReadWithinItsHorizonOnlyWhateverItsAge) {
+  ForecastWatch w;
+  EXPECT_FALSE(w.has_forecast());
+  EXPECT_FALSE(w.NewestAt(1.0).has_value());
+  w.OnForecast(1.0, Rising());
+  w.OnForecast(1.01, Rising(0.002));
+  EXPECT_TRUE(w.has_forecast());
+  // The newest (made at 1.01 s), not the one whose t0 precedes the time asked for.
+  EXPECT_NEAR(*w.NewestAt(1.0), 0.002, 1e-12);
+  EXPECT_NEAR(*w.NewestAt(1.105), 0.0115, 1e-12);  // older than max_forecast_age_s: still read
+  EXPECT_NEAR(*w.NewestAt(1.21), 0.022, 1e-12);    // its last sample
+  EXPECT_FALSE(w.NewestAt(1.22).has_value());      // past its horizon
+}
+
 TEST(ForecastWatch, EachMeasurementIsJudgedAgainstTheForecastMadeByItsAcquisition) {
   ForecastWatch w;
   w.SetArmed(true);

@@ -4,6 +4,7 @@
 // bench's closed loop fills one from the estimator at every tick, so both run the same code.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 namespace beatsync::control {
@@ -15,6 +16,10 @@ struct PredictionHorizon {
   // The POI at t0 + offset_s: linear between samples; before t0, the first sample; past the
   // last one, the last segment's slope continued (a stale prediction, briefly). Needs a sample.
   double At(double offset_s) const;
+  // The same, but nullopt past the last sample: a stale prediction's extrapolated slope is not
+  // a forecast (a dead predictor's last horizon, extrapolated 0.6 s, once put the predicted POI
+  // 1.6 mm behind a retracting tool: a false ESTOP in deploy/drills/kill-predictor.yaml).
+  std::optional<double> AtWithin(double offset_s) const;
 };
 
 }  // namespace beatsync::control

@@ -18,7 +18,6 @@
 #include <deque>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "beatsync/common/config.hpp"
 #include "beatsync/controller/prediction.hpp"
@@ -47,6 +46,10 @@ class ForecastWatch {
   void OnForecast(double t0_s, const control::PredictionHorizon& horizon);
   // A valid POI measurement acquired at acquired_s, received at now_s.
   void OnMeasurement(double acquired_s, double poi_m, double now_s);
+  // The newest forecast's POI at t_s, within its horizon (the tool-tissue check's prediction);
+  // nullopt before any forecast or past the newest one's horizon.
+  std::optional<double> NewestAt(double t_s) const;
+  bool has_forecast() const { return !forecasts_.empty(); }
   // Whether the loop follows the forecast now (TRACKING).
   void SetArmed(bool armed) { armed_ = armed; }
 

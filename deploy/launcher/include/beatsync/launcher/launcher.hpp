@@ -64,6 +64,11 @@ struct LaunchOptions {
   // "exec", "imaging"}}: the node's executable and arguments follow it. The command must
   // exec the node (its pid is the one signalled).
   std::map<std::string, std::vector<std::string>> role_command;
+  // A real-time node logs its scheduling first thing; one that has written nothing this long
+  // after it started hangs in its start: every node's threads (state, priority, CPU share) and
+  // that node's stacks are reported, on stderr and in diagnostics_dir (0: never).
+  double startup_watch_s = 8.0;
+  std::string diagnostics_dir;  // where such a report goes as a file too (empty: stderr only)
 };
 
 struct NodeOutcome {
