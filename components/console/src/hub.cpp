@@ -18,19 +18,22 @@ std::uint32_t Hub::AddChannel(foxglove::Channel channel, double max_rate_hz) {
 }
 
 std::uint32_t Hub::ChannelOf(const std::string& topic) const {
+  std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& c : channels_)
     if (c.topic == topic) return c.id;
   return 0;
 }
 
 void Hub::OnOpen(ClientId client) {
+  std::vector<foxglove::Channel> channels;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     clients_[client];
+    channels = channels_;
   }
   const auto session = std::to_string(std::chrono::system_clock::now().time_since_epoch().count());
   send_(client, foxglove::ServerInfo(server_name_, {"time"}, metadata_, session), false, false);
-  send_(client, foxglove::Advertise(channels_), false, false);
+  send_(client, foxglove::Advertise(channels), false, false);
 }
 
 void Hub::OnText(ClientId client, const std::string& text) {
