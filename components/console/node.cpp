@@ -52,7 +52,7 @@ struct ConsoleConfig {
   std::vector<std::string> topics;     // topics to serve (empty: all but ping and clock/*)
   std::vector<std::string> exclude;    // topics not to serve
   std::vector<std::string> bulk_topics = {topics::kUsFrame.name};  // read on a participant of their own
-  int bulk_priority = 20;              // SCHED_FIFO priority of that participant's threads (when real-time)
+  int bulk_priority = 20;              // real-time (SCHED_RR) priority of that participant's threads (when real-time)
   double max_rate_hz = 100.0;          // each channel at most this many messages a second
   double frame_rate_hz = 30.0;         // us/frame at most this many a second
   int frame_max_width = 320;           // frames downscaled to this width, px
@@ -82,7 +82,7 @@ struct ConsoleConfig {
             "topics read on a second participant, so that encoding a frame never holds up the 100 Hz streams");
     s.Check("bulk_topics", [known](const ConsoleConfig& c) { return known(c.bulk_topics); });
     s.Field("bulk_priority", &ConsoleConfig::bulk_priority,
-            "SCHED_FIFO priority of the bulk participant's threads when the console runs real-time (below its "
+            "Real-time (SCHED_RR) priority of the bulk participant's threads when the console runs real-time (below its "
             "other threads: a frame's JPEG must not delay the small streams)",
             config::IntInRange(1, 99));
     s.Field("max_rate_hz", &ConsoleConfig::max_rate_hz, "each channel at most this many messages a second",
@@ -310,7 +310,7 @@ int RunLive(const NodeOptions& node, const ConsoleConfig& cfg) {
       })) {
     auto options = dds::ParticipantOptionsFor(node);
     options.name += ".bulk";
-    const ScopedFifoPriority priority(cfg.bulk_priority);  // its threads start now and inherit it
+    const ScopedRtPriority priority(cfg.bulk_priority);  // its threads start now and inherit it
     bulk_participant = dds::Participant::Create(options);
   }
   dds::HealthPublisher health(*participant, node.name);

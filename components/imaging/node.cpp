@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-imaging", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
-    // OpenCV's worker pool spins while it waits for work: under SCHED_FIFO on a small host the
+    // OpenCV's worker pool spins while it waits for work: under real-time scheduling on a small host the
     // spinning workers starve the threads they wait for (the first tracked frame took 350 ms).
     // One thread: a frame is a few ms of work, done in sequence.
     cv::setNumThreads(0);

@@ -31,7 +31,7 @@ struct RecorderConfig {
   std::vector<std::string> topics;   // topics to record (empty: every topic but ping)
   std::vector<std::string> exclude;  // topics not to record
   std::vector<std::string> bulk_topics = {topics::kUsFrame.name};  // topics received on a participant of their own
-  int bulk_priority = 32;            // SCHED_FIFO priority of that participant's threads (when real-time)
+  int bulk_priority = 32;            // real-time (SCHED_RR) priority of that participant's threads (when real-time)
   bool host_probe = true;            // record the host's stalls (HostStallProbe) into host_stalls
   int host_probe_priority = 90;      // the probe thread's SCHED_FIFO priority, above every node's
   double host_stall_ms = 2.0;        // a probe wake-up this late is a host stall, ms
@@ -52,7 +52,7 @@ struct RecorderConfig {
             "shared-memory reception thread: a frame's copies there would hold up the 100 Hz streams)");
     s.Check("bulk_topics", [known](const RecorderConfig& c) { return known(c.bulk_topics); });
     s.Field("bulk_priority", &RecorderConfig::bulk_priority,
-            "SCHED_FIFO priority of the bulk participant's threads when the recorder runs real-time (below "
+            "Real-time (SCHED_RR) priority of the bulk participant's threads when the recorder runs real-time (below "
             "the control loop's: a frame's copy must not delay the robot)",
             config::InRange(1, 99));
     s.Field("host_probe", &RecorderConfig::host_probe, "record the host's stalls into the host_stalls table");
@@ -83,7 +83,7 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   if (std::any_of(all_topics.begin(), all_topics.end(), [&](const std::string& t) { return records(t) && bulk(t); })) {
     auto options = dds::ParticipantOptionsFor(node);
     options.name += ".bulk";
-    const ScopedFifoPriority priority(cfg.bulk_priority);  // its threads start now and inherit it
+    const ScopedRtPriority priority(cfg.bulk_priority);  // its threads start now and inherit it
     bulk_participant = dds::Participant::Create(options);
   }
   // The recorder measures every other host's clock: the run report corrects their stamps by it.

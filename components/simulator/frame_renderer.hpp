@@ -18,18 +18,18 @@
 
 namespace beatsync {
 
-// Frames are rendered on a thread of their own below the loop (SCHED_FIFO render_priority in a
+// Frames are rendered on a thread of their own below the loop (real-time render_priority in a
 // real-time node, else normal scheduling), so the B-mode synthesis (a few ms a frame) never
 // delays the truth and the ECG, and published at their release time (sim::FrameQueue holds them
-// in between). At normal scheduling a node starting beside it (at kStartFifoPriority) starved
+// in between). At normal scheduling a node starting beside it (at kStartRtPriority) starved
 // it: frames 250 ms late, and the monitor retracted (docs/results.md, "Failover drills").
 class FrameRenderer {
  public:
   using Queue = sim::FrameQueue<idl::UsFrame>;
-  // fifo_priority: the renderer's SCHED_FIFO priority when the node runs real-time (0: normal).
-  FrameRenderer(const sim::Scenario& sc, RunClock& run, int fifo_priority)
+  // rt_priority: the renderer's real-time priority when the node runs real-time (0: normal).
+  FrameRenderer(const sim::Scenario& sc, RunClock& run, int rt_priority)
       : sc_(sc), run_(run), imager_(sc.image, static_cast<std::uint64_t>(sc.seed)) {
-    thread_ = std::thread([this, fifo_priority] { Loop(fifo_priority); });
+    thread_ = std::thread([this, rt_priority] { Loop(rt_priority); });
   }
   ~FrameRenderer() {
     {
@@ -59,9 +59,9 @@ class FrameRenderer {
   }
 
  private:
-  void Loop(int fifo_priority) {
+  void Loop(int rt_priority) {
     // Below the loop, so that a frame's synthesis (a few ms) never delays the truth and the ECG.
-    UseBackgroundPriority(fifo_priority);
+    UseBackgroundPriority(rt_priority);
     imager_.Render(0.0, sc_.image.poi_mean_mm, nullptr);  // first-frame set-up (speckle pool) before the run
     std::unique_lock<PiMutex> lock(mutex_);
     while (!stop_) {

@@ -52,7 +52,7 @@ struct SimulatorConfig {
   PoiSource poi_source = PoiSource::kImage;
   bool publish_ecg = true;        // publish ecg/samples
   int ecg_lead = 0;               // lead number written into ecg/samples
-  int render_priority = 2;        // SCHED_FIFO priority of the frame renderer when real-time (0: normal scheduling)
+  int render_priority = 2;        // real-time (SCHED_RR) priority of the frame renderer when real-time (0: normal scheduling)
 
   static void Describe(config::Schema<SimulatorConfig>& s) {
     s.Field("truth_rate_hz", &SimulatorConfig::truth_rate_hz, "sim/truth rate, Hz (0: the control rate)",
@@ -62,7 +62,7 @@ struct SimulatorConfig {
     s.Field("publish_ecg", &SimulatorConfig::publish_ecg, "publish ecg/samples");
     s.Field("ecg_lead", &SimulatorConfig::ecg_lead, "lead number in ecg/samples", config::IntInRange(0, 15));
     s.Field("render_priority", &SimulatorConfig::render_priority,
-            "SCHED_FIFO priority of the frame renderer when the simulator runs real-time: below every node's loop, "
+            "Real-time (SCHED_RR) priority of the frame renderer when the simulator runs real-time: below every node's loop, "
             "above a starting node's (beatsync/common/realtime_start.hpp), which at normal scheduling delayed frames "
             "by 250 ms (0: normal scheduling)",
             config::IntInRange(0, 99));
@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
   return RunProgram("beatsync-simulator", app, [&] {
     app.parse(argc, argv);
     StartNode(node);
-    // OpenCV's worker pool spins while it waits for work: under SCHED_FIFO on a small host the
+    // OpenCV's worker pool spins while it waits for work: under real-time scheduling on a small host the
     // spinning workers starve the threads they wait for (the first tracked frame took 350 ms).
     // One thread: a frame is a few ms of work, done in sequence.
     cv::setNumThreads(0);

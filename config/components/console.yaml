@@ -5,7 +5,7 @@ port: 8765  # HTTP and WebSocket port (0: any free one, logged)
 topics: []  # topics to serve (empty: all but ping and clock/*)
 exclude: []  # topics not to serve
 bulk_topics: [us/frame]  # topics read on a second participant, so that encoding a frame never holds up the 100 Hz streams
-bulk_priority: 20  # SCHED_FIFO priority of the bulk participant's threads when the console runs real-time (below its other threads: a frame's JPEG must not delay the small streams)
+bulk_priority: 20  # Real-time (SCHED_RR) priority of the bulk participant's threads when the console runs real-time (below its other threads: a frame's JPEG must not delay the small streams)
 max_rate_hz: 100.0  # each channel at most this many messages a second
 frame_rate_hz: 30.0  # us/frame at most this many a second
 frame_max_width: 320  # frames are downscaled to this width, px

@@ -3,7 +3,7 @@
 # monitor and the recorder. beatsync-live runs it and analyses the recording; beatsync-launch
 # runs it alone (beatsync-launch deploy/manifests/single-host.yaml --var RECORDING=run.sqlite).
 # Nodes stop in reverse order: the recorder and the safety monitor first, the robot last.
-# Every node runs SCHED_FIFO (rt_priority; the robot and the controllers highest): on a
+# Every node runs real-time, SCHED_RR (rt_priority; the robot and the controllers highest): on a
 # loaded 2-core host, a Fast DDS thread preempted while it holds a shared-memory port would
 # otherwise stall the writers on that port for milliseconds (docs/results.md). The recorder's
 # reception runs at 37, above the predictor, the surgeon and the safety monitor, so that its

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "beatsync/common/clock.hpp"
+#include "beatsync/common/realtime_start.hpp"
 #include "test_support.hpp"
 
 namespace beatsync {
@@ -87,9 +88,9 @@ TEST_F(PingPair, DeadlineOnStopAndLivelinessOnKill) {
   EXPECT_GE((*final_report)["summary"]["liveliness_lost"].get<int>(), 1);
 }
 
-// The SCHED_FIFO priority of every thread of `pid` that runs SCHED_FIFO (proc(5): rt_priority
-// is field 40 of /proc/PID/task/TID/stat, policy field 41).
-std::vector<int> FifoPriorities(int pid) {
+// The real-time priority of every thread of `pid` that runs kRealTimePolicy (proc(5):
+// rt_priority is field 40 of /proc/PID/task/TID/stat, policy field 41).
+std::vector<int> RtPriorities(int pid) {
   std::vector<int> out;
   for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
     std::ifstream in(task.path() / "stat");
@@ -99,12 +100,12 @@ std::vector<int> FifoPriorities(int pid) {
     std::istringstream fields(stat.substr(close + 2));  // from field 3 on
     std::vector<std::string> f((std::istream_iterator<std::string>(fields)), std::istream_iterator<std::string>());
     if (f.size() < 39) continue;
-    if (std::stoi(f[41 - 3]) == SCHED_FIFO) out.push_back(std::stoi(f[40 - 3]));
+    if (std::stoi(f[41 - 3]) == kRealTimePolicy) out.push_back(std::stoi(f[40 - 3]));
   }
   return out;
 }
 
-// A real-time node starts its threads at kStartFifoPriority and raises every one of them to its
+// A real-time node starts its threads at kStartRtPriority and raises every one of them to its
 // own priority once its endpoints stop matching (beatsync/common/realtime_start.hpp).
 TEST_F(PingPair, ARealTimeNodeRaisesEveryThreadToItsPriorityOnceItsDiscoverySettles) {
   NodeProcess sub("beatsync-ping", {"sub", "--events", "--name", "ping.sub", "--set", "report_period_s=0.1", "--rt-priority", "30"},
@@ -114,18 +115,18 @@ TEST_F(PingPair, ARealTimeNodeRaisesEveryThreadToItsPriorityOnceItsDiscoverySett
     const auto started = node->WaitForLogLine(
         [](const std::string& l) { return l.find("real-time scheduling") != std::string::npos; }, 10s);
     ASSERT_TRUE(started.has_value()) << node->AllOutput();
-    if (started->find("cannot use SCHED_FIFO") != std::string::npos) GTEST_SKIP() << *started;
+    if (started->find("cannot use SCHED_RR") != std::string::npos) GTEST_SKIP() << *started;
     EXPECT_NE(started->find("from 1 until its discovery settles"), std::string::npos) << *started;
   }
   for (auto [node, priority] : {std::pair{&sub, 30}, std::pair{&pub, 31}}) {
     const auto raised = node->WaitForLogLine(
-        [](const std::string& l) { return l.find("threads raised from SCHED_FIFO 1 to") != std::string::npos; }, 15s);
+        [](const std::string& l) { return l.find("threads raised from SCHED_RR 1 to") != std::string::npos; }, 15s);
     ASSERT_TRUE(raised.has_value()) << node->AllOutput();
     // The pair matched each other, so the raise waited for that, not for the latest time.
     EXPECT_NE(raised->find("discovery quiet for"), std::string::npos) << *raised;
-    const std::vector<int> threads = FifoPriorities(node->process().pid());
+    const std::vector<int> threads = RtPriorities(node->process().pid());
     ASSERT_GE(threads.size(), 3u) << "the main thread and Fast DDS's";
-    for (int p : threads) EXPECT_EQ(p, priority) << "a thread left at SCHED_FIFO " << p << " in " << *raised;
+    for (int p : threads) EXPECT_EQ(p, priority) << "a thread left at SCHED_RR " << p << " in " << *raised;
   }
   // Raised, the pair still talks.
   ASSERT_TRUE(sub.WaitForJson([](const nlohmann::json& j) { return j.value("received", 0) >= 20; }, 10s))

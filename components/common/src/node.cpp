@@ -43,8 +43,8 @@ std::string EnvOr(const char* name, const std::string& fallback) {
 }
 
 // The real-time start (realtime_start.hpp): when the node started, the last match or unmatch
-// of one of its endpoints (steady ns; 0: none yet), and the SCHED_FIFO priority its threads run
-// at outside a ScopedFifoPriority (kStartFifoPriority until the raise, then --rt-priority).
+// of one of its endpoints (steady ns; 0: none yet), and the real-time priority its threads run
+// at outside a ScopedRtPriority (kStartRtPriority until the raise, then --rt-priority).
 std::atomic<std::int64_t> g_start_ns{0};
 std::atomic<std::int64_t> g_last_discovery_ns{0};
 std::atomic<int> g_base_priority{0};
@@ -54,17 +54,20 @@ std::int64_t SteadyNs() {
       .count();
 }
 
-// The calling thread's SCHED_FIFO priority, 0 if it is not SCHED_FIFO. By system call: glibc's
-// pthread_getschedparam answers from a cache that the raise, done by thread id, never updates.
-int OwnFifoPriority() {
-  if (sched_getscheduler(0) != SCHED_FIFO) return 0;
+static_assert(kRealTimePolicy == SCHED_RR, "realtime_start.hpp names SCHED_RR by its value");
+
+// The calling thread's real-time priority, 0 if it is not real-time (kRealTimePolicy). By
+// system call: glibc's pthread_getschedparam answers from a cache that the raise, done by
+// thread id, never updates.
+int OwnRtPriority() {
+  if (sched_getscheduler(0) != kRealTimePolicy) return 0;
   sched_param p{};
   return sched_getparam(0, &p) == 0 ? p.sched_priority : 0;
 }
 
-// Sets every thread of this process that runs SCHED_FIFO `from` to SCHED_FIFO `to`; threads at
-// another priority (a bulk participant's, the host-stall probe's) or at normal scheduling keep
-// theirs. Repeats until a pass finds none, for a thread started during a pass. Returns how many.
+// Sets every thread of this process that runs kRealTimePolicy `from` to `to`; threads at another
+// priority (a bulk participant's) or policy (the host-stall probe's SCHED_FIFO, normal
+// scheduling) keep theirs. Repeats until a pass finds none, for a thread started during a pass. Returns how many.
 int RaiseThreads(int from, int to) {
   int raised = 0;
   for (int pass = 0; pass < 4; ++pass) {
@@ -73,11 +76,11 @@ int RaiseThreads(int from, int to) {
     int this_pass = 0;
     while (const dirent* e = readdir(dir)) {
       const int tid = std::atoi(e->d_name);
-      if (tid <= 0 || sched_getscheduler(tid) != SCHED_FIFO) continue;
+      if (tid <= 0 || sched_getscheduler(tid) != kRealTimePolicy) continue;
       sched_param p{};
       if (sched_getparam(tid, &p) != 0 || p.sched_priority != from) continue;
       p.sched_priority = to;
-      if (sched_setscheduler(tid, SCHED_FIFO, &p) == 0) ++this_pass;
+      if (sched_setscheduler(tid, kRealTimePolicy, &p) == 0) ++this_pass;
     }
     closedir(dir);
     raised += this_pass;
@@ -100,9 +103,9 @@ void RaiseWhenDiscoverySettles(int target) {
           last == 0 ? std::nullopt : std::optional<double>(1e-9 * static_cast<double>(now - last));
       if (!ShouldRaiseToRealTime(options, since_start_s, since_activity_s)) continue;
       g_base_priority = target;
-      const int raised = RaiseThreads(kStartFifoPriority, target);
-      spdlog::info("real-time scheduling: {} threads raised from SCHED_FIFO {} to {}, {:.0f} ms after the start ({})",
-                   raised, kStartFifoPriority, target, 1e3 * since_start_s,
+      const int raised = RaiseThreads(kStartRtPriority, target);
+      spdlog::info("real-time scheduling: {} threads raised from SCHED_RR {} to {}, {:.0f} ms after the start ({})",
+                   raised, kStartRtPriority, target, 1e3 * since_start_s,
                    since_activity_s ? fmt::format("discovery quiet for {:.0f} ms", 1e3 * *since_activity_s)
                                     : std::string("no endpoint matched yet"));
       return;
@@ -196,7 +199,7 @@ void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& defa
       ->check(CLI::ExistingDirectory)
       ->capture_default_str();
   app.add_flag("--print-config", options.print_config, "Print the resolved parameters (YAML, with descriptions) and exit");
-  app.add_option("--rt-priority", options.rt_priority, "SCHED_FIFO priority 1-99 for every thread (0: normal)")
+  app.add_option("--rt-priority", options.rt_priority, "Real-time (SCHED_RR) priority 1-99 for every thread (0: normal)")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
 }
@@ -249,20 +252,20 @@ void StartNode(const NodeOptions& options) {
   // on the first frames). The heap keeps what it has, and large blocks come from it.
   if (mallopt(M_TRIM_THRESHOLD, -1) != 1 || mallopt(M_MMAP_THRESHOLD, 32 << 20) != 1)
     spdlog::warn("--rt-priority {}: mallopt refused; the heap may trim and mmap", options.rt_priority);
-  // Every thread starts at kStartFifoPriority and is raised to --rt-priority once the node's
+  // Every thread starts at kStartRtPriority and is raised to --rt-priority once the node's
   // discovery has settled (realtime_start.hpp: a start at the node's own priority disturbed
-  // the loop it joined).
-  const int start_priority = std::min(kStartFifoPriority, options.rt_priority);
+  // the loop it joined; SCHED_RR, for Fast DDS's threads that spin).
+  const int start_priority = std::min(kStartRtPriority, options.rt_priority);
   sched_param p{};
   p.sched_priority = start_priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
-    spdlog::warn("--rt-priority {}: cannot use SCHED_FIFO ({}); running with normal scheduling", options.rt_priority,
+  if (sched_setscheduler(0, kRealTimePolicy, &p) != 0) {
+    spdlog::warn("--rt-priority {}: cannot use SCHED_RR ({}); running with normal scheduling", options.rt_priority,
                  std::strerror(errno));
     return;
   }
   g_start_ns = SteadyNs();
   g_base_priority = start_priority;
-  spdlog::info("real-time scheduling: SCHED_FIFO priority {}, from {} until its discovery settles", options.rt_priority,
+  spdlog::info("real-time scheduling: SCHED_RR priority {}, from {} until its discovery settles", options.rt_priority,
                start_priority);
   if (options.rt_priority > start_priority) RaiseWhenDiscoverySettles(options.rt_priority);
 }
@@ -282,36 +285,36 @@ void UseNormalScheduling() {
   sched_setscheduler(0, SCHED_OTHER, &p);  // this thread only (Linux), like the raise
 }
 
-void UseBackgroundPriority(int fifo_priority) {
-  if (fifo_priority <= 0 || OwnFifoPriority() == 0) {
+void UseBackgroundPriority(int rt_priority) {
+  if (rt_priority <= 0 || OwnRtPriority() == 0) {
     UseNormalScheduling();
     return;
   }
   sched_param p{};
-  p.sched_priority = fifo_priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0)
-    spdlog::warn("cannot set SCHED_FIFO priority {} ({}); staying at {}", fifo_priority, std::strerror(errno),
-                 OwnFifoPriority());
+  p.sched_priority = rt_priority;
+  if (sched_setscheduler(0, kRealTimePolicy, &p) != 0)
+    spdlog::warn("cannot set real-time priority {} ({}); staying at {}", rt_priority, std::strerror(errno),
+                 OwnRtPriority());
 }
 
-ScopedFifoPriority::ScopedFifoPriority(int priority) {
-  previous_ = OwnFifoPriority();
+ScopedRtPriority::ScopedRtPriority(int priority) {
+  previous_ = OwnRtPriority();
   if (previous_ == 0) return;
-  policy_ = SCHED_FIFO;
+  policy_ = kRealTimePolicy;
   // At the node's base priority, it returns to the base as it is then: the raise may come
   // while the scope lives, and skips a thread that is not at the start priority.
   at_base_ = previous_ == g_base_priority.load();
   sched_param p{};
   p.sched_priority = priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0)
-    spdlog::warn("cannot set SCHED_FIFO priority {}; staying at {}", priority, previous_);
+  if (sched_setscheduler(0, kRealTimePolicy, &p) != 0)
+    spdlog::warn("cannot set real-time priority {}; staying at {}", priority, previous_);
 }
 
-ScopedFifoPriority::~ScopedFifoPriority() {
-  if (policy_ != SCHED_FIFO) return;
+ScopedRtPriority::~ScopedRtPriority() {
+  if (policy_ != kRealTimePolicy) return;
   sched_param p{};
   p.sched_priority = at_base_ ? g_base_priority.load() : previous_;
-  sched_setscheduler(0, SCHED_FIFO, &p);
+  sched_setscheduler(0, kRealTimePolicy, &p);
 }
 
 int RunProgram(const std::string& name, CLI::App& app, const std::function<int()>& body) {

@@ -41,7 +41,7 @@ void NodeEntry::Describe(config::Schema<NodeEntry>& s) {
           "another node of the manifest that takes over its work (a hot standby): while that one runs, this "
           "one's death does not end the run");
   s.Field("pass_name", &NodeEntry::pass_name, "append --name <name> to its arguments");
-  s.Field("rt_priority", &NodeEntry::rt_priority, "SCHED_FIFO priority passed as --rt-priority (0: none)",
+  s.Field("rt_priority", &NodeEntry::rt_priority, "Real-time (SCHED_RR) priority passed as --rt-priority (0: none)",
           config::IntInRange(0, 99));
   s.Field("environment", &NodeEntry::environment, "environment variables for the node, NAME=value");
   s.Check("environment", [](const NodeEntry& n) { return AssignmentsProblem(n.environment, "environment"); });

@@ -1,6 +1,7 @@
 #include "beatsync/launcher/thread_report.hpp"
 
 #include <dirent.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -95,8 +96,33 @@ std::vector<ThreadSample> ReadThreads(int pid) {
   return out;
 }
 
+// While it lives, the calling thread (and what it starts: gdb) runs at SCHED_FIFO 99 where that
+// is allowed: a report of threads that starve the host must not be starved by them.
+class ReportPriority {
+ public:
+  ReportPriority() {
+    policy_ = sched_getscheduler(0);
+    sched_getparam(0, &previous_);
+    sched_param p{};
+    p.sched_priority = 99;
+    raised_ = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
+  }
+  ~ReportPriority() {
+    if (raised_) sched_setscheduler(0, policy_, &previous_);
+  }
+  ReportPriority(const ReportPriority&) = delete;
+  ReportPriority& operator=(const ReportPriority&) = delete;
+
+ private:
+  int policy_ = 0;
+  sched_param previous_{};
+  bool raised_ = false;
+};
+
 std::string DescribeThreads(const std::vector<WatchedProcess>& processes, std::chrono::milliseconds interval) {
+  const ReportPriority priority;
   std::map<int, long long> before;
+  const auto t0 = std::chrono::steady_clock::now();
   for (const auto& p : processes)
     for (const auto& t : ReadThreads(p.pid)) before[t.tid] = t.cpu_ticks;
   std::this_thread::sleep_for(interval);
@@ -107,7 +133,7 @@ std::string DescribeThreads(const std::vector<WatchedProcess>& processes, std::c
   };
   std::vector<Row> rows;
   const double ticks_per_s = static_cast<double>(sysconf(_SC_CLK_TCK));
-  const double seconds = std::chrono::duration<double>(interval).count();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& p : processes)
     for (const auto& t : ReadThreads(p.pid)) {
       const auto b = before.find(t.tid);
@@ -116,7 +142,8 @@ std::string DescribeThreads(const std::vector<WatchedProcess>& processes, std::c
     }
   std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.cpu > b.cpu; });
   std::ostringstream out;
-  out << "threads of " << processes.size() << " processes, CPU over " << interval.count() << " ms, busiest first:\n";
+  out << "threads of " << processes.size() << " processes, CPU over " << static_cast<long>(1e3 * seconds)
+      << " ms, busiest first:\n";
   char line[256];
   std::snprintf(line, sizeof line, "  %-20s %7s %7s %-16s %5s %-12s %4s %6s\n", "node", "pid", "tid", "thread", "state",
                 "policy", "cpu", "cpu %");
@@ -128,9 +155,16 @@ std::string DescribeThreads(const std::vector<WatchedProcess>& processes, std::c
                   r.thread.tid, r.thread.name.c_str(), r.thread.state, policy.c_str(), r.thread.processor, 100.0 * r.cpu);
     out << line;
   }
+  // The stacks asked for, and those of every process with a thread that kept a CPU busy: it is
+  // what the others wait for.
+  std::map<int, double> busiest;  // pid -> its busiest thread's share
+  for (const auto& r : rows) busiest[r.process->pid] = std::max(busiest[r.process->pid], r.cpu);
   for (const auto& p : processes) {
-    if (!p.stacks) continue;
-    out << "\nstacks of " << p.node << " (pid " << p.pid << "):\n";
+    const bool busy = busiest[p.pid] >= 0.5;
+    if (!p.stacks && !busy) continue;
+    out << "\nstacks of " << p.node << " (pid " << p.pid << ")";
+    if (busy) out << ", a thread of it at " << static_cast<int>(100.0 * busiest[p.pid]) << " % of a CPU";
+    out << ":\n";
     for (const auto& t : ReadThreads(p.pid)) {
       const std::string base = "/proc/" + std::to_string(p.pid) + "/task/" + std::to_string(t.tid);
       std::string wchan = ReadAll(base + "/wchan");

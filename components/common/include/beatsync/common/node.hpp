@@ -26,7 +26,7 @@ struct NodeOptions {
   std::string dds_profile;         // --dds-profile: participant profile name
   int domain = 0;                  // --domain: DDS domain id
   std::string log_level = "info";  // --log-level
-  int rt_priority = 0;             // --rt-priority: SCHED_FIFO priority (0: normal scheduling)
+  int rt_priority = 0;             // --rt-priority: real-time (SCHED_RR) priority (0: normal scheduling)
   bool print_config = false;       // --print-config: print the resolved parameters as YAML and exit
   std::string faults_file;         // --faults: a drill's fault plan for this node (beatsync/common/fault_injection.hpp)
   std::string security_dir;        // --security: a keystore (deploy/security/make-keystore.sh); empty: no DDS-Security
@@ -46,8 +46,8 @@ int DefaultDomain();
 // What every node does first, after parsing its command line and before it creates its
 // participant or any thread: logging, SIGINT/SIGTERM handling, a fatal signal's report (the
 // signal and the stack on stderr, then the default action), and with --rt-priority N > 0
-// real-time scheduling (SCHED_FIFO, memory locked) that every thread it starts inherits: at
-// kStartFifoPriority first, then every thread raised to N once the node's discovery has
+// real-time scheduling (kRealTimePolicy, SCHED_RR; memory locked) that every thread it starts
+// inherits: at kStartRtPriority first, then every thread raised to N once the node's discovery has
 // settled (realtime_start.hpp).
 // Without the privilege for that it warns and runs with normal scheduling. With --faults it
 // installs the drill's fault plan (it needs BEATSYNC_RUN_EPOCH_NS) and says what it will do.
@@ -57,20 +57,20 @@ void StartNode(const NodeOptions& options);
 void UseNormalScheduling();
 
 // For a thread of background work the loop still waits for (a simulator's frame renderer): in a
-// real-time node (the calling thread runs SCHED_FIFO), SCHED_FIFO `fifo_priority`, which should be
-// below every node's loop and above kStartFifoPriority (realtime_start.hpp) so that no node's
-// start delays it; normal scheduling when `fifo_priority` is 0 or the node is not real-time.
+// real-time node (the calling thread runs real-time), real-time `rt_priority`, which should be
+// below every node's loop and above kStartRtPriority (realtime_start.hpp) so that no node's
+// start delays it; normal scheduling when `rt_priority` is 0 or the node is not real-time.
 // The raise leaves it where it is.
-void UseBackgroundPriority(int fifo_priority);
+void UseBackgroundPriority(int rt_priority);
 
-// While it lives, the calling thread runs at SCHED_FIFO `priority` if it runs SCHED_FIFO at all
+// While it lives, the calling thread runs at real-time `priority` if it runs real-time at all
 // (else nothing changes); threads started meanwhile (a Fast DDS participant's) inherit that.
-class ScopedFifoPriority {
+class ScopedRtPriority {
  public:
-  explicit ScopedFifoPriority(int priority);
-  ~ScopedFifoPriority();
-  ScopedFifoPriority(const ScopedFifoPriority&) = delete;
-  ScopedFifoPriority& operator=(const ScopedFifoPriority&) = delete;
+  explicit ScopedRtPriority(int priority);
+  ~ScopedRtPriority();
+  ScopedRtPriority(const ScopedRtPriority&) = delete;
+  ScopedRtPriority& operator=(const ScopedRtPriority&) = delete;
 
  private:
   int policy_ = 0;
