@@ -497,7 +497,14 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
             add({name, "ridden_through", false, std::nan(""), std::nan(""), "mm",
                  "no second of tracking before the step to compare the tracking error with"});
           }
-        } else if (const ModeRow* m = first_leave(ta, tf, writes)) {
+        } else if (const ModeRow* m = first_leave(ta, tf, writes);
+                   m->reason.find("stamp") == std::string::npos && in_stall(m->decided_s)) {
+          // Named by a deadline or liveliness miss inside a measured host stall, not by a stamp:
+          // the stall's doing, not the step's. Reported apart, as the live report does.
+          add({name, "ridden_through", false, 1.0, 0, "non-TRACKING samples",
+               "first: " + m->mode + " at t = " + Sec(m->decided_s) + " s (" + m->reason + "), inside a measured host stall",
+               true});
+        } else if (m != nullptr) {
           const double ms = 1e3 * (m->decided_s - ta);
           const double limit = 1e3 * (deadline_of(m->trigger) + cr.detection_extra_s);
           char d[300];
