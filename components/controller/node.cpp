@@ -5,9 +5,10 @@
 // robot applies the strongest live writer's command. Both run the same law on the same inputs,
 // and their observers propagate with the input the robot reports it held, so the standby is in
 // step when it takes over. The law starts from the first measured position it receives. The
-// controller whose command the robot applied (the robot's state says whose; the primary
-// before any) also writes haptic/feedback for the surgeon, so the feedback survives a
-// takeover. In FEEDBACK_ONLY (the safety monitor's
+// controller whose command the robot applied (the robot's state says whose; while the robot
+// holds or retracts the tool itself, the last one it applied; the primary before any) also
+// writes haptic/feedback for the surgeon (control::FeedbackTurn), so the feedback survives a
+// takeover and a retraction. In FEEDBACK_ONLY (the safety monitor's
 // answer to an irregular rhythm) the prediction is off: the law holds the surgeon's offset from
 // the nearest approach of the measured POI (us/poi, in the robot frame) over the last 2 s
 // (controller/feedback_only.hpp), so the tool stays off the tissue through the irregular beats.
@@ -98,6 +99,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   // The primary writes below the standby's strength until its commands agree with the applied
   // ones (ownership_return.hpp), then at its profile's strength.
   control::OwnershipReturn ownership(node.name, cfg.ownership_return);
+  control::FeedbackTurn feedback_turn(node.name, primary);
   const std::uint32_t profile_strength = writer.raw()->get_qos().ownership_strength().value;
   const auto set_strength = [&](std::optional<int> strength) {
     eprosima::fastdds::dds::DataWriterQos q = writer.raw()->get_qos();
@@ -198,7 +200,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     command.reference_m(*surgeon_offset_m + poi_now);
     writer.Write(command);
     ownership.OnOwnCommand(u);
-    if (s.command_source() == node.name || (s.command_source().empty() && primary)) {
+    if (feedback_turn.OnState(s.command_source())) {
       // The surgeon feels the tool pressing past the POI (tool - POI > 0), and the safety mode.
       const double past_mm = 1e3 * (s.position_m() - poi_now);
       fb.header().stamp_acquired_ns(t_ns);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "beatsync/robot/supervisor.hpp"
+
 namespace beatsync::control {
 
 void OwnershipReturnConfig::Describe(config::Schema<OwnershipReturnConfig>& s) {
@@ -22,6 +24,11 @@ bool OwnershipReturn::OnState(const std::string& applied_source, double applied_
   agreeing_ = std::fabs(last_own_a_ - applied_a) <= config_.tolerance_a ? agreeing_ + 1 : 0;
   owning_ = agreeing_ >= config_.agree_cycles;
   return owning_;
+}
+
+bool FeedbackTurn::OnState(const std::string& applied_source) {
+  if (!applied_source.empty() && !robot::IsRobotsOwnCommandSource(applied_source)) last_controller_ = applied_source;
+  return last_controller_.empty() ? primary_ : last_controller_ == self_;
 }
 
 }  // namespace beatsync::control

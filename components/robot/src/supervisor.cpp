@@ -25,6 +25,10 @@ const char* ToString(RetractCause c) {
   return "?";
 }
 
+bool IsRobotsOwnCommandSource(const std::string& source) {
+  return source == kOwnCommandSource || source == kExcitationCommandSource;
+}
+
 Supervisor::Supervisor(const SupervisorConfig& config, const PlantConfig& plant, Backend& backend)
     : config_(config),
       input_limit_(plant.input_limit),
@@ -91,13 +95,13 @@ RobotStateOut Supervisor::Tick(double t) {
     case Phase::kIdle:
     case Phase::kRetracting:
       u_ = std::clamp(sign_ * kp_ * (hold_target_m_ - y), -input_limit_, input_limit_);
-      command_source_ = "robot";
+      command_source_ = kOwnCommandSource;
       backend_.Apply(u_);
       break;
     case Phase::kExcitation:
       if (excitation_start_ < 0) excitation_start_ = t;
       u_ = std::clamp(excitation_.CommandAt(t - excitation_start_, y, sign_), -input_limit_, input_limit_);
-      command_source_ = "excitation";
+      command_source_ = kExcitationCommandSource;
       backend_.Apply(u_);
       break;
     case Phase::kFollowing:

@@ -46,4 +46,22 @@ class OwnershipReturn {
   int agreeing_ = 0;
 };
 
+// Which controller writes haptic/feedback: the one whose command the robot applies, so the
+// surgeon's feedback survives a takeover. While the robot commands the tool itself (it holds
+// or retracts it: robot::IsRobotsOwnCommandSource), the controller whose command it applied
+// last goes on writing, so the surgeon feels the retraction and reads its mode; before the
+// robot has applied any controller's command, the primary writes.
+class FeedbackTurn {
+ public:
+  FeedbackTurn(std::string self, bool primary) : self_(std::move(self)), primary_(primary) {}
+  // A robot state's command source. Returns true when this controller writes the feedback.
+  bool OnState(const std::string& applied_source);
+  const std::string& last_controller() const { return last_controller_; }
+
+ private:
+  std::string self_;
+  bool primary_;
+  std::string last_controller_;  // the last controller whose command the robot applied
+};
+
 }  // namespace beatsync::control

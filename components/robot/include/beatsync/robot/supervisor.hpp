@@ -18,6 +18,14 @@
 namespace beatsync::robot {
 
 enum class Phase { kIdle, kFollowing, kRetracting, kExcitation };
+
+// robot/state's command_source while the robot commands the tool itself: holding or retracting
+// it on its own position loop, or running the sysid excitation. Any other source is a writer of
+// robot/command (a controller's source_id).
+inline constexpr const char* kOwnCommandSource = "robot";
+inline constexpr const char* kExcitationCommandSource = "excitation";
+bool IsRobotsOwnCommandSource(const std::string& source);
+
 const char* ToString(Phase p);
 
 // Why the robot retracted; the re-arm rule decides on this.
@@ -58,7 +66,7 @@ struct RobotStateOut {
   std::uint64_t command_seq = 0;
   std::int64_t command_received_ns = 0;
   bool retracting = false;
-  std::string command_source = "robot";
+  std::string command_source = kOwnCommandSource;
 };
 
 // A change of phase, for the node to log.
@@ -114,7 +122,7 @@ class Supervisor {
   bool safety_tracking_ = false;
   std::uint64_t command_seq_ = 0, commands_ = 0, stale_commands_ = 0;
   std::int64_t command_received_ns_ = 0;
-  std::string command_source_ = "robot";
+  std::string command_source_ = kOwnCommandSource;
   int retractions_ = 0;
   std::vector<Transition> transitions_;
 };
