@@ -12,6 +12,8 @@
 // answer to an irregular rhythm) the prediction is off: the law holds the surgeon's offset from
 // the nearest approach of the measured POI (us/poi, in the robot frame) over the last 2 s
 // (controller/feedback_only.hpp), so the tool stays off the tissue through the irregular beats.
+// After the robot has held or retracted the tool itself, the law closes in on the reference
+// from the tool's standoff at a bounded speed (controller/approach.hpp), not at its current limit.
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -26,6 +28,7 @@
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/run_clock.hpp"
 #include "beatsync/common/stats.hpp"
+#include "beatsync/controller/approach.hpp"
 #include "beatsync/controller/feedback_only.hpp"
 #include "beatsync/controller/ownership_return.hpp"
 #include "beatsync/controller/prediction.hpp"
@@ -36,6 +39,7 @@
 #include "beatsync/idl/SafetyPubSubTypes.h"
 #include "beatsync/idl/TeleopPubSubTypes.h"
 #include "beatsync/idl/topics.hpp"
+#include "beatsync/robot/supervisor.hpp"
 #include "beatsync/system/method.hpp"
 #include "beatsync/system/options.hpp"
 
@@ -47,6 +51,7 @@ struct ControllerConfig {
   double feedback_stiffness_n_per_mm = 0.2;  // haptic/feedback: force per mm of tool past the POI
   double max_prediction_age_s = 0.05;        // older predictions: the command goes out, with a warning
   double max_state_age_s = 0.2;              // a robot/state older than this on arrival gets no command
+  control::ApproachConfig approach;          // the approach after the robot re-engages the tool
   control::OwnershipReturnConfig ownership_return;  // primary: when it takes robot/command (back) from the standby
   int standby_strength = 10;                 // primary: its ownership strength until then (below the standby's)
 
@@ -62,6 +67,7 @@ struct ControllerConfig {
     s.Field("max_state_age_s", &ControllerConfig::max_state_age_s,
             "no command for a robot/state older than this on arrival (acquired by the robot), s",
             config::InRange(0.001, 10.0));
+    s.Group("approach", &ControllerConfig::approach, "the approach after the robot re-engages the tool (controller/approach.hpp)");
     s.Group("ownership_return", &ControllerConfig::ownership_return,
             "primary: when it takes robot/command (back) from the standby");
     s.Field("standby_strength", &ControllerConfig::standby_strength,
@@ -100,6 +106,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   // ones (ownership_return.hpp), then at its profile's strength.
   control::OwnershipReturn ownership(node.name, cfg.ownership_return);
   control::FeedbackTurn feedback_turn(node.name, primary);
+  control::Approach approach(cfg.approach);
   const std::uint32_t profile_strength = writer.raw()->get_qos().ownership_strength().value;
   const auto set_strength = [&](std::optional<int> strength) {
     eprosima::fastdds::dds::DataWriterQos q = writer.raw()->get_qos();
@@ -184,20 +191,24 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     in.surgeon_offset_m = *surgeon_offset_m;
     const std::optional<double> held = held_poi.Held();
     const bool feedback_only = mode == idl::MODE_FEEDBACK_ONLY && held;
-    if (feedback_only) {
-      ++feedback_only_cycles;
-      in.poi_m = [&](double) { return *held; };  // no prediction: the nearest approach, held
-    } else {
-      in.poi_m = [&](double offset_s) { return prediction->At(t_ns + SecondsToNs(offset_s)); };
-    }
+    if (feedback_only) ++feedback_only_cycles;
+    const auto poi_at = [&](double offset_s) {  // no prediction in FEEDBACK_ONLY: the nearest approach, held
+      return feedback_only ? *held : prediction->At(t_ns + SecondsToNs(offset_s));
+    };
+    const double poi_now = poi_at(0.0);
+    const double t_s = NsToSeconds(t_ns);
+    const bool robot_holds_tool = s.command_source().empty() || robot::IsRobotsOwnCommandSource(s.command_source());
+    approach.OnState(t_s, robot_holds_tool, s.position_m(), *surgeon_offset_m + poi_now);
+    in.poi_m = [&](double offset_s) { return poi_at(offset_s) - approach.StandoffAt(t_s + offset_s); };
     in.applied_last_input = s.command_current_a();
     const double u = law->Update(in);
-    const double poi_now = feedback_only ? *held : prediction->At(t_ns);
+    const double standoff = approach.StandoffAt(t_s);
     command.header().stamp_acquired_ns(t_ns);
     command.motion_seq(prediction->seq);
     command.state_seq(s.header().seq());
     command.current_a(u);
-    command.reference_m(*surgeon_offset_m + poi_now);
+    command.reference_m(*surgeon_offset_m + poi_now - standoff);
+    command.approach_standoff_m(standoff);
     writer.Write(command);
     ownership.OnOwnCommand(u);
     if (feedback_turn.OnState(s.command_source())) {

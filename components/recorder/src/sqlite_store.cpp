@@ -183,6 +183,13 @@ bool SqliteReader::HasTable(const std::string& name) const {
   return found;
 }
 
+bool SqliteReader::HasColumn(const std::string& table, const std::string& column) const {
+  bool found = false;
+  Query("SELECT name FROM pragma_table_info('" + table + "')",
+        [&](const std::vector<Value>& v) { found = found || AsText(v[0]) == column; });
+  return found;
+}
+
 namespace {
 void ReadRow(sqlite3_stmt* st, std::vector<Value>* values) {
   const int n = sqlite3_column_count(st);

@@ -14,10 +14,7 @@ StampCorrection::StampCorrection(const SqliteReader& db) {
       (AsText(v[0]) == "host" ? recorder_host_ : recorder) = AsText(v[1]);
     });
   if (recorder_host_.empty() || !db.HasTable("health")) return;
-  bool has_offsets = false;  // a recording from before the clock sync has no such column
-  db.Query("SELECT name FROM pragma_table_info('health')",
-           [&](const std::vector<Value>& v) { has_offsets = has_offsets || AsText(v[0]) == "clock_offsets"; });
-  if (!has_offsets) return;
+  if (!db.HasColumn("health", "clock_offsets")) return;  // a recording from before the clock sync
   db.Query("SELECT node, host FROM health WHERE host != '' GROUP BY node, host",
            [&](const std::vector<Value>& v) { host_of_[AsText(v[0])] = AsText(v[1]); });
   // The recorder's own estimates, from its health samples' clock_offsets

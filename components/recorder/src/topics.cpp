@@ -180,7 +180,8 @@ TopicBinding<idl::RobotCommandPubSubType> RobotCommandTopic() {
       .Int("state_seq", [](const S& s) { return static_cast<std::int64_t>(s.state_seq()); })
       .Real("current_a", [](const S& s) { return s.current_a(); })
       .Real("reference_m", [](const S& s) { return s.reference_m(); })
-      .Text("law", [](const S& s) { return s.law(); });
+      .Text("law", [](const S& s) { return s.law(); })
+      .Real("approach_standoff_m", [](const S& s) { return s.approach_standoff_m(); });
   return b;
 }
 

@@ -147,6 +147,7 @@ TEST(CdrRoundTrip, RobotStateAndCommand) {
   c.current_a(-0.7);
   c.reference_m(0.009);
   c.law("gpc");
+  c.approach_standoff_m(0.004);
   ExpectRoundTrip<RobotCommandPubSubType>(c);
 }
 

@@ -242,5 +242,58 @@ TEST(SequenceCount, LostIsWhatIsMissingBetweenTheFirstAndTheLastSeen) {
   EXPECT_EQ(c.lost(), 3u) << "8, 10 and 11";
 }
 
+// Ten seconds of states tracking the truth exactly but for a retraction (5.0-5.5 s, the tool
+// 10 mm back) and the law's approach after it (5.5-6.0 s, under commands with a standoff, the
+// tool that far short): "while following" leaves out both.
+TEST(RunReport, TheApproachAfterARetractionIsNeitherRetractingNorFollowing) {
+  const std::string path = testing::WriteTempFile("approach.sqlite", "");
+  std::filesystem::remove(path);
+  const std::int64_t epoch = 1'000'000'000'000;
+  auto ns = [&](double t) { return epoch + static_cast<std::int64_t>(t * 1e9); };
+  {
+    SqliteStore store(path);
+    const int run = store.AddTable("run", {{"key", ColumnType::kText}, {"value", ColumnType::kText}});
+    store.Enqueue({run, {std::string("epoch_ns"), std::to_string(epoch)}});
+    const int truth = store.AddTable("sim_truth", {{"stamp_acquired_ns", ColumnType::kInteger}, {"poi_m", ColumnType::kReal},
+                                                   {"source_id", ColumnType::kText}});
+    const int surgeon = store.AddTable("surgeon_command", {{"stamp_acquired_ns", ColumnType::kInteger},
+                                                           {"offset_m", ColumnType::kReal}, {"source_id", ColumnType::kText}});
+    const int state = store.AddTable("robot_state", {{"stamp_acquired_ns", ColumnType::kInteger},
+                                                     {"position_m", ColumnType::kReal},
+                                                     {"retracting", ColumnType::kInteger},
+                                                     {"source_id", ColumnType::kText},
+                                                     {"command_source", ColumnType::kText},
+                                                     {"command_seq", ColumnType::kInteger},
+                                                     {"seq", ColumnType::kInteger},
+                                                     {"stamp_published_ns", ColumnType::kInteger},
+                                                     {"command_received_ns", ColumnType::kInteger}});
+    const int command = store.AddTable("robot_command", {{"seq", ColumnType::kInteger}, {"source_id", ColumnType::kText},
+                                                         {"approach_standoff_m", ColumnType::kReal},
+                                                         {"state_seq", ColumnType::kInteger},
+                                                         {"stamp_published_ns", ColumnType::kInteger}});
+    store.Enqueue({surgeon, {ns(0), -0.003, std::string("haptic-master")}});
+    for (int k = 0; k <= 1000; ++k) {
+      const double t = 0.01 * k;
+      const double poi = 0.005 * std::sin(2 * M_PI * t);
+      const bool retracting = k >= 500 && k < 550;
+      const double standoff = k >= 550 && k < 600 ? 0.01 * (600 - k) / 50.0 : 0.0;
+      store.Enqueue({truth, {ns(t), poi, std::string("simulator")}});
+      store.Enqueue({command, {std::int64_t{k}, std::string("controller-primary"), standoff, std::int64_t{k}, ns(t) + 200'000}});
+      store.Enqueue({state, {ns(t), poi - 0.003 - (retracting ? 0.01 : standoff), std::int64_t{retracting},
+                             std::string("robot"), std::string(retracting ? "robot" : "controller-primary"),
+                             std::int64_t{retracting ? 0 : k}, std::int64_t{k}, ns(t) + 50'000, ns(t) + 300'000}});
+    }
+  }
+  ReportOptions options;
+  options.tracking_start_s = 0.0;
+  const RunReport r = AnalyseRecording(path, options);
+  EXPECT_EQ(r.retracting_states, 50);
+  EXPECT_EQ(r.approaching_states, 50);
+  EXPECT_GT(r.tracking.mae, 0.5) << "all the states: the retraction and the approach are errors";
+  EXPECT_NEAR(r.tracking_following.mae, 0.0, 1e-9);
+  EXPECT_EQ(r.tracking_following.count, 1001u - 100u);
+  EXPECT_NE(FormatReport(r).find("the law closing in after a re-engagement in 50"), std::string::npos) << FormatReport(r);
+}
+
 }  // namespace
 }  // namespace beatsync::recorder

@@ -60,7 +60,7 @@ struct RunReport {
   double first_s = 0, last_s = 0;          // the robot's first and last state, run time
   double window_start_s = 0, window_end_s = 0;
   ErrorMetrics tracking;                   // mm
-  ErrorMetrics tracking_following;         // mm, the states in which the robot was not retracting
+  ErrorMetrics tracking_following;         // mm, the states in which the robot was neither retracting nor approaching
   std::vector<double> error_t_s, error_mm; // the trace the metrics come from
   std::vector<double> past_mm;             // ... and tool - true POI there, mm (> 0: beyond the tissue surface)
   std::vector<bool> error_retracting;      // ... and whether the robot was retracting there
@@ -75,8 +75,11 @@ struct RunReport {
   // Per host other than the recorder's: the median of the recorder's estimates of its clock
   // against the recorder's (ns; every other stamp above is corrected by them), and how many.
   std::map<std::string, std::pair<std::int64_t, std::size_t>> clock_offsets;
-  int retracting_states = 0;
-  int states_without_truth = 0;            // robot states in the window left out: no sim/truth around them               // robot/state samples with retracting set in the window
+  int retracting_states = 0;               // robot/state samples with retracting set in the window
+  // ... and under a command the law computed short of the reference, closing in after the robot
+  // re-engaged the tool (robot/command's approach_standoff_m > 0: controller/approach.hpp)
+  int approaching_states = 0;
+  int states_without_truth = 0;            // robot states in the window left out: no sim/truth around them
   std::string host_probe;                  // how the recorder's stall probe ran ("": no probe)
   std::vector<HostStallSeen> host_stalls;  // the whole recording
   double stall_margin_s = 0;               // ReportOptions::stall_margin_s

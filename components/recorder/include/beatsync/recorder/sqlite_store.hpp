@@ -114,6 +114,8 @@ class SqliteReader {
   explicit SqliteReader(const std::string& path);
   ~SqliteReader();
   bool HasTable(const std::string& name) const;
+  // Whether `table` has `column` (a recording from an older version may lack a newer one).
+  bool HasColumn(const std::string& table, const std::string& column) const;
   // Runs a query; the callback gets each row's values (integers, reals, text, blobs).
   void Query(const std::string& sql, const std::function<void(const std::vector<Value>&)>& row) const;
   std::unique_ptr<SqliteCursor> Open(const std::string& sql) const { return std::make_unique<SqliteCursor>(db_, sql, path_); }
