@@ -243,10 +243,12 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     double back = std::nan("");
     bool tracking = at_from == "TRACKING";
     bool left = false;
+    const ModeRow* last_leave = nullptr;  // the last change that took the monitor out of TRACKING
     for (const auto& m : modes) {
       if (m.decided_s <= from) continue;
       if (m.decided_s > std::min(from + limit_s, next)) break;
       if (m.mode != "TRACKING") {
+        if (tracking) last_leave = &m;
         tracking = false;
         left = true;
       } else if (!tracking) {
@@ -257,10 +259,17 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
     }
     if (at_from == "TRACKING" && !left) back = 0.0;
     const bool ok = tracking && std::isfinite(back);
+    // Back in TRACKING after the step, then out of it again inside a measured host stall (the
+    // monitor's answer to the machine freezing): that failure is the stall's, reported apart.
+    const bool stall_left = !ok && last_leave != nullptr && in_stall(last_leave->decided_s);
     add({step, "recovery", ok, back, limit_s, "s",
          ok ? (back == 0.0 ? "the monitor was TRACKING throughout" : "TRACKING again with no manual step")
             : "not TRACKING within " + Sec(std::min(limit_s, next - from)) + " s (mode then: " + at_from +
-                  (next < from + limit_s ? "; the next step came first" : "") + ")"});
+                  (next < from + limit_s ? "; the next step came first" : "") + ")" +
+                  (stall_left ? "; it left TRACKING at t = " + Sec(last_leave->decided_s) + " s, inside a host stall (" +
+                                    last_leave->reason + ")"
+                              : ""),
+         stall_left});
   };
   // The monitor's first non-TRACKING decision in (a, b) that names one of `topics` (any, if empty).
   auto first_leave = [&](double a, double b, const std::set<std::string>& topics) -> const ModeRow* {
