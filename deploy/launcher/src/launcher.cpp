@@ -219,7 +219,7 @@ ActionRecord DoAction(std::vector<Running>& nodes, const NodeAction& a, const Re
 // node's threads, from a thread of its own: reading CPU shares and stacks takes seconds, and
 // the launcher meanwhile keeps draining the nodes' pipes (a full pipe would block a node).
 void WatchStartups(std::vector<Running>& nodes, const LaunchOptions& options, const RealClock& clock,
-                   std::vector<std::thread>& reports) {
+                   std::vector<std::jthread>& reports) {
   if (options.startup_watch_s <= 0) return;
   std::vector<WatchedProcess> watched;
   std::string hung;
@@ -352,7 +352,7 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
   std::stable_sort(pending.begin(), pending.end(), [](const NodeAction& a, const NodeAction& b) { return a.at_s < b.at_s; });
   std::size_t next_action = 0;
   ParticipantIdBlocks participant_ids;
-  std::vector<std::thread> reports;  // hang reports under way (WatchStartups)
+  std::vector<std::jthread> reports;  // hang reports under way (WatchStartups); joined however the run ends
 
   // Shared-memory ports a killed participant left behind would swallow a new node's samples.
   RemoveStalePorts();
