@@ -83,6 +83,57 @@ TEST(Drill, KillThePrimaryTheStandbyTakesOverAndTheCommandReturns) {
   ASSERT_FALSE(back.is_null()) << "the primary never took the command back\n" << r.report.dump(2) << LaunchLines(r.output);
   EXPECT_TRUE(back["pass"].get<bool>()) << back.dump();
   EXPECT_FALSE(Criterion(r.report, "run", "loss").is_null());
+
+  // Judged again from its folder (--rejudge): the same criteria and verdict, beside the run's
+  // own report; with a criterion tightened past what the run did, that one fails.
+  const std::string dir = r.report["recording"].get<std::string>().substr(0, r.report["recording"].get<std::string>().rfind('/'));
+  const std::string script = testing::SourceDir() + "/deploy/drills/kill-primary.yaml";
+  NodeProcess again("beatsync-drill", {script, "--rejudge", dir, "--no-plots"}, {{"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
+  auto st = again.WaitExit(60s);
+  ASSERT_TRUE(st.has_value());
+  EXPECT_EQ(st->code, 0) << again.AllOutput();
+  std::ifstream in(dir + "/rejudged-report.json");
+  ASSERT_TRUE(in.good()) << again.AllOutput();
+  const nlohmann::json rejudged = nlohmann::json::parse(in);
+  EXPECT_EQ(rejudged["verdict"], r.report["verdict"]);
+  EXPECT_EQ(rejudged["criteria"], r.report["criteria"]);
+  NodeProcess strict("beatsync-drill", {script, "--rejudge", dir, "--no-plots", "--set", "criteria.takeover_periods=0.5"},
+                     {{"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
+  auto st2 = strict.WaitExit(60s);
+  ASSERT_TRUE(st2.has_value());
+  std::ifstream in2(dir + "/rejudged-report.json");
+  const auto strict_takeover = Criterion(nlohmann::json::parse(in2), "kill controller-primary", "takeover");
+  ASSERT_FALSE(strict_takeover.is_null());
+  EXPECT_DOUBLE_EQ(strict_takeover["limit"].get<double>(), 5.0) << "half a control period of 10 ms";
+  if (!takeover["in_host_stall"].get<bool>()) {
+    EXPECT_FALSE(strict_takeover["pass"].get<bool>()) << strict_takeover.dump();
+    EXPECT_EQ(st2->code, 1) << strict.AllOutput();
+  }
+}
+
+TEST(Drill, JudgingAgainAFolderWithoutARunIsAClearError) {
+  const std::string script = testing::SourceDir() + "/deploy/drills/kill-primary.yaml";
+  const std::string keep = testing::WriteTempFile("keep", "");
+  const std::string dir = keep.substr(0, keep.rfind('/'));
+  NodeProcess none("beatsync-drill", {script, "--rejudge", dir, "--no-plots"}, {{"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
+  auto st = none.WaitExit(30s);
+  ASSERT_TRUE(st.has_value());
+  EXPECT_NE(st->code, 0);
+  EXPECT_NE(none.AllOutput().find("--rejudge " + dir + ": no recording.sqlite there"), std::string::npos) << none.AllOutput();
+  testing::WriteTempFile("recording.sqlite", "");
+  testing::WriteTempFile("report.json", R"({"drill": "kill-primary", "steps": [{"t_s": 12.0, "action": "kill"}]})");
+  NodeProcess bad("beatsync-drill", {script, "--rejudge", dir, "--no-plots"}, {{"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
+  auto st2 = bad.WaitExit(30s);
+  ASSERT_TRUE(st2.has_value());
+  EXPECT_NE(st2->code, 0);
+  EXPECT_NE(bad.AllOutput().find(dir + "/report.json: steps[0]"), std::string::npos) << bad.AllOutput();
+  EXPECT_NE(bad.AllOutput().find("node"), std::string::npos) << bad.AllOutput();
+  testing::WriteTempFile("report.json", R"({"drill": "frames", "steps": []})");
+  NodeProcess other("beatsync-drill", {script, "--rejudge", dir, "--no-plots"}, {{"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
+  auto st3 = other.WaitExit(30s);
+  ASSERT_TRUE(st3.has_value());
+  EXPECT_NE(st3->code, 0);
+  EXPECT_NE(other.AllOutput().find("drill 'frames', not this script's 'kill-primary'"), std::string::npos) << other.AllOutput();
 }
 
 TEST(Drill, KillThePredictorTheMonitorRetractsAndTheSystemRecovers) {

@@ -346,10 +346,37 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
       if (key.second == st.node && !times.empty()) writes.insert(key.first);
     const auto standby = facts.standby.count(st.node) ? facts.standby.at(st.node) : std::string();
 
-    // Whose command the robot applied when the step came.
+    // Whose command the robot applied when the step came: the last writer of robot/command it
+    // applied, also while it held the tool itself since (a retraction).
     std::string owner;
     for (const auto& s : states)
-      if (s.t_s < ta) owner = s.source;
+      if (s.t_s < ta && published.count({std::string(topics::kRobotCommand.name), s.source})) owner = s.source;
+    // The monitor out of TRACKING when the step came, since a change inside a measured host
+    // stall: the step meets a system the machine's freeze retracted, and what the step was to
+    // show (a takeover while tracking) cannot be judged there.
+    const ModeRow* stall_retraction = [&]() -> const ModeRow* {
+      bool tracking = false;
+      const ModeRow* leave = nullptr;
+      for (const auto& m : modes) {
+        if (m.decided_s > ta) break;
+        if (m.mode != "TRACKING") {
+          if (tracking) leave = &m;
+          tracking = false;
+        } else {
+          tracking = true;
+        }
+      }
+      return !tracking && leave != nullptr && in_stall(leave->decided_s) ? leave : nullptr;
+    }();
+    // The takeover criteria of a step that met such a system: failed, reported apart.
+    auto handover_not_judged = [&](const std::string& step) {
+      const std::string d = "not judged: the monitor was out of TRACKING when the step came, since t = " +
+                            Sec(stall_retraction->decided_s) + " s, inside a measured host stall (" + stall_retraction->reason + ")";
+      add({step, "takeover", false, std::nan(""), cr.takeover_periods * 1e3 * facts.control_period_s, "ms", d, true});
+      add({step, "command_jump", false, std::nan(""), std::nan(""), "A", d, true});
+      add({step, "takeover_error", false, std::nan(""), std::nan(""), "mm", d, true});
+      add({step, "mode_kept", false, std::nan(""), 0, "non-TRACKING samples", d, true});
+    };
     if (st.action == "link_partition" || st.action == "link_loss" || st.action == "link_delay") {
       const double end = ta + st.duration_s;
       const double tf = std::min(end + cr.judge_window_s, next);
@@ -441,8 +468,12 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
       const std::string command(topics::kRobotCommand.name);
       if (owner == st.node && !standby.empty() && (st.topic.empty() || st.topic == command)) {
         // The owner's commands stop as a stopped owner's do: the standby takes over.
-        judge_handover(name, st.node, standby, ta, std::min(end, next), true);
-        judge_mode_kept(name, ta, std::min(end, next), "the monitor stayed TRACKING through the takeover");
+        if (stall_retraction) {
+          handover_not_judged(name);
+        } else {
+          judge_handover(name, st.node, standby, ta, std::min(end, next), true);
+          judge_mode_kept(name, ta, std::min(end, next), "the monitor stayed TRACKING through the takeover");
+        }
       } else {
         const std::set<std::string> held = st.topic.empty() ? writes : std::set<std::string>{st.topic};
         if (const ModeRow* m = first_leave(ta, tf, held)) {
@@ -488,7 +519,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
         if (std::fabs(after) < std::fabs(before)) {
           // A step back towards the true time: the stamps run on from it.
           judge_recovery(name, ta, cr.recovery_s, next);
-        } else if (const ModeRow* none = first_leave(ta, tf, writes); none == nullptr) {
+        } else if (const ModeRow* m = first_leave(ta, tf, writes); m == nullptr) {
           // Not named: then the node's clock must not matter to the loop (a controller stamps its
           // command with the robot state's own stamp): the tracking error stays as it was.
           // The error's p99 over the 10 s before, while tracking (from 1 s after the last return to TRACKING).
@@ -506,25 +537,19 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
             add({name, "ridden_through", false, std::nan(""), std::nan(""), "mm",
                  "no second of tracking before the step to compare the tracking error with"});
           }
-        } else if (const ModeRow* m = first_leave(ta, tf, writes);
-                   m->reason.find("stamp") == std::string::npos && in_stall(m->decided_s)) {
+        } else if (m->reason.find("stamp") == std::string::npos && in_stall(m->decided_s)) {
           // Named by a deadline or liveliness miss inside a measured host stall, not by a stamp:
           // the stall's doing, not the step's. Reported apart, as the live report does.
           add({name, "ridden_through", false, 1.0, 0, "non-TRACKING samples",
                "first: " + m->mode + " at t = " + Sec(m->decided_s) + " s (" + m->reason + "), inside a measured host stall",
                true});
-        } else if (m != nullptr) {
+        } else {
           const double ms = 1e3 * (m->decided_s - ta);
           const double limit = 1e3 * (deadline_of(m->trigger) + cr.detection_extra_s);
           char d[300];
           std::snprintf(d, sizeof d, "%s at t = %.3f s, %.1f ms after the step: \"%s\"", m->mode.c_str(), m->decided_s, ms, m->reason.c_str());
           add({name, "detection", ms <= limit, ms, limit, "ms", d, in_stall(m->decided_s)});
           judge_published(name, *m);
-        } else {
-          std::string list;
-          for (const auto& t : writes) list += (list.empty() ? "" : ", ") + t;
-          add({name, "detection", false, std::nan(""), std::nan(""), "ms",
-               "the monitor did not name " + st.node + "'s streams (" + list + ") by t = " + Sec(tf) + " s"});
         }
       } else if (st.action == "freeze_frames" || st.action == "corrupt_frames") {
         // Imaging marks every frame of the fault invalid: the first one too (within one frame).
@@ -602,7 +627,9 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
       continue;
     }
     if (st.action == "kill" || st.action == "term" || st.action == "stop") {
-      if (owner == st.node && !standby.empty()) {
+      if (owner == st.node && !standby.empty() && stall_retraction) {
+        handover_not_judged(name);
+      } else if (owner == st.node && !standby.empty()) {
         judge_handover(name, st.node, standby, ta, tw, true);
         judge_mode_kept(name, ta, tw, "the monitor stayed TRACKING through the takeover");
       } else if (!standby.empty()) {

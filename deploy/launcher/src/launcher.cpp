@@ -215,6 +215,20 @@ ActionRecord DoAction(std::vector<Running>& nodes, const NodeAction& a, const Re
   return rec;
 }
 
+// A thread report (DescribeThreads) into `path` when there is one, with its thread table (not
+// the long stacks) on stderr; all of it on stderr when there is no path.
+void ShowThreadReport(const std::string& text, const std::string& path) {
+  if (!path.empty()) std::ofstream(path) << text;
+  std::istringstream lines(text);
+  int n = 0;
+  std::string out;
+  for (std::string l; std::getline(lines, l) && (path.empty() || l.rfind("stacks of", 0) != 0);) {
+    out += "launch: " + l + "\n";
+    if (!path.empty() && ++n > 60) break;
+  }
+  Report("%s", out.c_str());
+}
+
 // Reports a real-time node that has written nothing startup_watch_s after its start, with every
 // node's threads, from a thread of its own: reading CPU shares and stacks takes seconds, and
 // the launcher meanwhile keeps draining the nodes' pipes (a full pipe would block a node).
@@ -242,18 +256,9 @@ void WatchStartups(std::vector<Running>& nodes, const LaunchOptions& options, co
   Report("launch: %s wrote nothing in %.1f s after its start: it hangs in its start; reading every node's threads%s%s\n",
          hung.c_str(), options.startup_watch_s, path.empty() ? "" : " into ", path.c_str());
   reports.emplace_back([watched, hung, path] {
-    const std::string text = "what the nodes were doing while " + hung + " hung in its start\n" +
-                             DescribeThreads(watched, std::chrono::milliseconds(1000));
-    if (!path.empty()) std::ofstream(path) << text;
-    std::istringstream lines(text);
-    int n = 0;
-    std::string out;
-    // On stderr the thread table (the stacks are long: they go only to the file, if any).
-    for (std::string l; std::getline(lines, l) && (path.empty() || l.rfind("stacks of", 0) != 0);) {
-      out += "launch: " + l + "\n";
-      if (!path.empty() && ++n > 60) break;
-    }
-    Report("%s", out.c_str());
+    ShowThreadReport("what the nodes were doing while " + hung + " hung in its start\n" +
+                         DescribeThreads(watched, std::chrono::milliseconds(1000)),
+                     path);
   });
 }
 
@@ -460,17 +465,16 @@ LaunchResult RunManifest(const Manifest& manifest, const LaunchOptions& options)
     }
     if (!it->status) {
       // Where it hangs, before the SIGKILL takes it away.
-      const std::string text = DescribeThreads({{it->entry->name, static_cast<int>(it->process->pid()), true}},
-                                               std::chrono::milliseconds(200));
-      std::string where = "on stderr";
-      if (!options.diagnostics_dir.empty()) {
-        where = options.diagnostics_dir + "/stop-hang-" + it->entry->name + ".txt";
-        std::ofstream(where) << it->entry->name << " did not stop within " << manifest.stop_grace_s << " s of SIGTERM\n" << text;
-      } else {
-        Report("%s", text.c_str());
-      }
+      const std::string path =
+          options.diagnostics_dir.empty() ? std::string() : options.diagnostics_dir + "/stop-hang-" + it->entry->name + ".txt";
+      char grace[32];
+      std::snprintf(grace, sizeof grace, "%.1f", manifest.stop_grace_s);
+      ShowThreadReport(it->entry->name + " did not stop within " + grace + " s of SIGTERM\n" +
+                           DescribeThreads({{it->entry->name, static_cast<int>(it->process->pid()), true}},
+                                           std::chrono::milliseconds(200)),
+                       path);
       Report("launch: node %s did not stop within the grace period; its threads and stacks %s%s; SIGKILL\n",
-             it->entry->name.c_str(), options.diagnostics_dir.empty() ? "" : "in ", where.c_str());
+             it->entry->name.c_str(), path.empty() ? "on stderr" : "in ", path.c_str());
       it->status = it->process->Stop(std::chrono::milliseconds(0));
       killed_any = true;
       failed = true;
