@@ -122,7 +122,9 @@ void ExpectACleanRunThatTracksLikeTheBench(const std::string& json_path, const s
               << " deadline misses; the robot retracted in " << j["retracting_states"] << " states; safety "
               << j["safety_changes"].dump() << "\n";
     const double following_mae = j["tracking_following"]["mae_mm"].get<double>();
-    EXPECT_GT(j["tracking_following"]["samples"].get<long>(), 250);  // over half the 5 s window
+    // A stall's retraction costs the recovery (1 s clean, then 2 beats) and the law's approach
+    // after it (controller/approach.hpp, under 1 s): about 3 s of the 5 s window at most.
+    EXPECT_GT(j["tracking_following"]["samples"].get<long>(), 100);
     EXPECT_LT(following_mae, 2.0 * bench_mae) << "live while following " << following_mae << " mm vs bench " << bench_mae;
   }
   // Per-hop latency is measured for all four stages.

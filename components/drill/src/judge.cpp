@@ -426,14 +426,16 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
           // The clean link: the bench's loop on the same heart over the same window (the live
           // system on a clean link tracks as the bench does, docs/results.md).
           // The live error while the robot followed: a retraction in the window is the monitor's
-          // answer to something it saw, judged by the criteria of safety, not of tracking.
+          // answer to something it saw, judged by the criteria of safety, not of tracking, and
+          // so is the law's approach after it (controller/approach.hpp).
           std::vector<double> clean, lossy;
           for (std::size_t k = 0; k < facts.bench_t_s.size(); ++k)
             if (facts.bench_t_s[k] >= ta && facts.bench_t_s[k] < end) clean.push_back(std::fabs(facts.bench_error_mm[k]));
-          int retracting = 0;
+          int retracting = 0, approaching = 0;
           for (std::size_t k = 0; k < run.error_t_s.size(); ++k) {
             if (run.error_t_s[k] < ta || run.error_t_s[k] >= end) continue;
             if (run.error_retracting[k]) ++retracting;
+            else if (run.error_approaching[k]) ++approaching;
             else lossy.push_back(std::fabs(run.error_mm[k]));
           }
           if (clean.size() < 100 || lossy.size() < 100) {
@@ -449,9 +451,9 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
             const double ratio = mae(lossy) / mae(clean);
             char d[300];
             std::snprintf(d, sizeof d,
-                          "tracking MAE %.3f mm during the loss while following (%d retracting states left out); the bench's "
-                          "(same scenario, seed, method) over it %.3f mm",
-                          mae(lossy), retracting, mae(clean));
+                          "tracking MAE %.3f mm during the loss while following (%d retracting and %d approaching states left "
+                          "out); the bench's (same scenario, seed, method) over it %.3f mm",
+                          mae(lossy), retracting, approaching, mae(clean));
             add({name, "tracking", ratio <= cr.loss_error_factor, ratio, cr.loss_error_factor, "x", d});
           }
         }

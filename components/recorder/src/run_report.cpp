@@ -104,6 +104,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
     if (!s.retracting && !s.approaching) errors_following.push_back(e_mm);
     r.error_t_s.push_back(s.t);
     r.error_retracting.push_back(s.retracting);
+    r.error_approaching.push_back(s.approaching);
     r.error_mm.push_back(e_mm);
     r.past_mm.push_back(1e3 * (s.y - poi));
     r.retracting_states += s.retracting;

@@ -64,6 +64,7 @@ struct RunReport {
   std::vector<double> error_t_s, error_mm; // the trace the metrics come from
   std::vector<double> past_mm;             // ... and tool - true POI there, mm (> 0: beyond the tissue surface)
   std::vector<bool> error_retracting;      // ... and whether the robot was retracting there
+  std::vector<bool> error_approaching;     // ... or the law closing in after a re-engagement (approaching_states)
   // The furthest the tool came past the true POI in the window (tool - POI, mm; above 0 is
   // beyond the tissue surface), and when.
   double max_past_tissue_mm = -1e300, max_past_tissue_t_s = 0;
