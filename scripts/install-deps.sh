@@ -14,6 +14,8 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev libsqlite3-dev sqlite3 nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the stacks of a node or a test that hangs (the launcher's start-up report, HangWatch)
+  gdb
   # fuzzing the parsers (libFuzzer comes with clang's runtime)
   clang libclang-rt-14-dev
   # plots

@@ -196,6 +196,8 @@ TEST_F(Security, TenParticipantsStartedAtOnceAllAuthenticateEachOther) {
                                                "recorder"};
   const int others = static_cast<int>(identities.size()) - 1;
   for (int round = 1; round <= 3; ++round) {
+    // Made, authenticated and deleted within 2 minutes, or the stacks show where it waits.
+    const testing::HangWatch watch("round " + std::to_string(round), std::chrono::minutes(2));
     std::vector<std::unique_ptr<dds::Participant>> participants(identities.size());
     std::vector<std::thread> starts;
     for (std::size_t i = 0; i < identities.size(); ++i)

@@ -1,5 +1,7 @@
 #include "test_support.hpp"
 
+#include "beatsync/launcher/thread_report.hpp"
+
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -14,9 +16,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <condition_variable>
 #include <fstream>
+#include <mutex>
+#include <thread>
+#include <set>
 #include <sstream>
 
+#include <sys/prctl.h>
 #include <sys/wait.h>
 
 namespace beatsync::testing {
@@ -146,10 +153,48 @@ std::string WriteTempFile(const std::string& name, const std::string& text) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   fs::path dir = fs::temp_directory_path() / "beatsync-tests" /
                  (info ? std::string(info->test_suite_name()) + "." + info->name() : std::string("global"));
+  // The folder is emptied on the test's first write: what an earlier run of the same test left
+  // there (a machine's /tmp outlives a checkout) must not be read as this run's.
+  static std::mutex mutex;
+  static std::set<std::string> emptied;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (emptied.insert(dir.string()).second) fs::remove_all(dir);
+  }
   fs::create_directories(dir);
   fs::path p = dir / name;
   std::ofstream(p, std::ios::binary) << text;
   return p.string();
+}
+
+struct HangWatch::State {
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool done = false;
+  std::thread watcher;
+};
+
+HangWatch::HangWatch(std::string what, std::chrono::milliseconds timeout) : state_(std::make_shared<State>()) {
+  state_->watcher = std::thread([state = state_, what = std::move(what), timeout] {
+    std::unique_lock<std::mutex> lock(state->mutex);
+    if (state->cv.wait_for(lock, timeout, [&] { return state->done; })) return;
+    prctl(PR_SET_PTRACER, PR_SET_PTRACER_ANY);  // gdb, not a parent of this process, may attach
+    std::fprintf(stderr, "HangWatch: %s did not end within %lld ms; the threads of this process:\n%s", what.c_str(),
+                 static_cast<long long>(timeout.count()),
+                 launch::DescribeThreads({{"test", static_cast<int>(getpid()), true}}, std::chrono::milliseconds(500))
+                     .c_str());
+    std::fflush(stderr);
+    std::abort();
+  });
+}
+
+HangWatch::~HangWatch() {
+  {
+    std::lock_guard<std::mutex> lock(state_->mutex);
+    state_->done = true;
+  }
+  state_->cv.notify_all();
+  state_->watcher.join();
 }
 
 std::string DecodeBase64(const std::string& text) {

@@ -83,7 +83,24 @@ class TwoCartLink {
   launch::CartLink link_;
 };
 
-// Writes `text` to a fresh file under the test's temporary folder and returns its path.
+// A part of a test that must end within `timeout` (a participant's creation, a round of
+// discovery). If it has not when the time is up, the stacks of every thread of the test
+// process (kernel stacks, and gdb's where gdb is installed) go to stderr, which ctest keeps,
+// and the process aborts: a hang is a failure that shows where it waits, not a silent timeout.
+class HangWatch {
+ public:
+  HangWatch(std::string what, std::chrono::milliseconds timeout);
+  ~HangWatch();  // disarms it
+  HangWatch(const HangWatch&) = delete;
+  HangWatch& operator=(const HangWatch&) = delete;
+
+ private:
+  struct State;
+  std::shared_ptr<State> state_;
+};
+
+// Writes `text` to a fresh file under the test's temporary folder and returns its path. The
+// folder is emptied on the test's first call, so it holds only this run's files.
 std::string WriteTempFile(const std::string& name, const std::string& text);
 
 // Standard base64 (RFC 4648) to bytes: images in JSON (the console's frames, DevTools' screenshots).

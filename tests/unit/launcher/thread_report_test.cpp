@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "beatsync/common/process.hpp"
+#include "test_support.hpp"
 
 namespace beatsync::launch {
 namespace {
@@ -79,6 +80,23 @@ TEST(ThreadReport, TheStacksOfAWaitingProcessShowWhereItWaits) {
     // sleep(1) waits in clock_nanosleep (or nanosleep), by gdb's reading of its stack.
     EXPECT_NE(text.find("nanosleep"), std::string::npos) << text;
   }
+}
+
+// The tests' HangWatch (test_support.hpp) reports with DescribeThreads: a watched part that
+// does not end aborts the process with the stacks of its threads, here one that sleeps.
+TEST(ThreadReport, AHangWatchThatRunsOutAbortsWithTheStacksOfTheTestsThreads) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  std::string report = "HangWatch: the sleeping part did not end within 200 ms(.|\n)*stacks of test(.|\n)*kernel stack";
+  if (!FindExecutable("gdb").empty()) report += "(.|\n)*nanosleep";  // gdb's reading of the sleeper
+  EXPECT_DEATH(
+      {
+        const testing::HangWatch watch("the sleeping part", std::chrono::milliseconds(200));
+        std::this_thread::sleep_for(std::chrono::seconds(120));
+      },
+      report);
+  const auto t0 = std::chrono::steady_clock::now();
+  { const testing::HangWatch watch("a quick part", std::chrono::seconds(30)); }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30)) << "disarmed, it does not wait";
 }
 
 }  // namespace

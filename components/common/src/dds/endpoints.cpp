@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <mutex>
 #include <sstream>
 
 #include "beatsync/common/clock.hpp"
@@ -13,6 +14,7 @@
 #include "beatsync/common/dds/writer.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/realtime_start.hpp"
+#include "profiles_lock.hpp"
 
 namespace beatsync::dds::detail {
 
@@ -56,8 +58,10 @@ std::int64_t ToNs(const eprosima::fastrtps::rtps::Time_t& t) {
 eprosima::fastdds::dds::DataWriter* CreateWriter(Participant& participant, eprosima::fastdds::dds::Topic* topic,
                                                  const std::string& profile,
                                                  eprosima::fastdds::dds::DataWriterListener* listener) {
+  std::unique_lock<std::mutex> profiles(ProfileManagerMutex());  // reads the profile maps
   auto* w = participant.publisher()->create_datawriter_with_profile(topic, profile, listener,
                                                                     eprosima::fastdds::dds::StatusMask::all());
+  profiles.unlock();
   if (w == nullptr)
     throw DdsError("cannot create a writer on topic '" + topic->get_name() + "': no usable data_writer profile '" +
                    profile + "' in " + participant.options().profiles_dir);
@@ -67,8 +71,10 @@ eprosima::fastdds::dds::DataWriter* CreateWriter(Participant& participant, epros
 eprosima::fastdds::dds::DataReader* CreateReader(Participant& participant, eprosima::fastdds::dds::Topic* topic,
                                                  const std::string& profile,
                                                  eprosima::fastdds::dds::DataReaderListener* listener) {
+  std::unique_lock<std::mutex> profiles(ProfileManagerMutex());  // reads the profile maps
   auto* r = participant.subscriber()->create_datareader_with_profile(topic, profile, listener,
                                                                      eprosima::fastdds::dds::StatusMask::all());
+  profiles.unlock();
   if (r == nullptr)
     throw DdsError("cannot create a reader on topic '" + topic->get_name() + "': no usable data_reader profile '" +
                    profile + "' in " + participant.options().profiles_dir);

@@ -18,11 +18,22 @@
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/security_matching_guard.hpp"
 #include "beatsync/common/dds/security_session_keys.hpp"
+#include "profiles_lock.hpp"
 
 namespace beatsync::dds {
 
 using eprosima::fastdds::dds::DomainParticipantFactory;
 using eprosima::fastrtps::types::ReturnCode_t;
+
+std::mutex& ProfileManagerMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+namespace {
+// LoadProfiles with ProfileManagerMutex() held.
+void LoadProfilesLocked(const std::string& dir);
+}  // namespace
 
 ParticipantOptions ParticipantOptionsFor(const NodeOptions& node) {
   ParticipantOptions p;
@@ -36,10 +47,14 @@ ParticipantOptions ParticipantOptionsFor(const NodeOptions& node) {
 }
 
 void LoadProfiles(const std::string& dir) {
+  std::lock_guard<std::mutex> lock(ProfileManagerMutex());
+  LoadProfilesLocked(dir);
+}
+
+namespace {
+void LoadProfilesLocked(const std::string& dir) {
   // The profile manager is process-wide; loading a file twice would redefine its profiles.
-  static std::mutex mutex;
   static std::set<std::string> loaded;
-  std::lock_guard<std::mutex> lock(mutex);
 
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -60,9 +75,11 @@ void LoadProfiles(const std::string& dir) {
     loaded.insert(canonical);
   }
 }
+}  // namespace
 
 std::optional<double> ReaderProfileDeadlineS(const std::string& dir, const std::string& profile) {
-  LoadProfiles(dir);
+  std::lock_guard<std::mutex> lock(ProfileManagerMutex());
+  LoadProfilesLocked(dir);
   eprosima::fastrtps::SubscriberAttributes atts;
   if (eprosima::fastrtps::xmlparser::XMLProfileManager::fillSubscriberAttributes(profile, atts, false) !=
       eprosima::fastrtps::xmlparser::XMLP_ret::XML_OK)
@@ -176,17 +193,14 @@ void AddSecurity(const std::string& dir, const std::string& identity,
   if (!fs::is_regular_file(file, ec))
     throw DdsError("keystore '" + dir + "' has no identity '" + identity + "' (no " + file.string() +
                    "; make one with deploy/security/make-keystore.sh node " + dir + " " + identity + ")");
-  static std::mutex mutex;
+  // (called with ProfileManagerMutex() held)
   static std::set<std::string> loaded;
   auto* factory = DomainParticipantFactory::get_instance();
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    const std::string canonical = fs::weakly_canonical(file).string();
-    if (!loaded.count(canonical)) {
-      if (factory->load_XML_profiles_file(canonical) != ReturnCode_t::RETCODE_OK)
-        throw DdsError("security profile '" + canonical + "' does not parse (Fast DDS's log above says where)");
-      loaded.insert(canonical);
-    }
+  const std::string canonical = fs::weakly_canonical(file).string();
+  if (!loaded.count(canonical)) {
+    if (factory->load_XML_profiles_file(canonical) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("security profile '" + canonical + "' does not parse (Fast DDS's log above says where)");
+    loaded.insert(canonical);
   }
   eprosima::fastdds::dds::DomainParticipantQos secure;
   const std::string profile = "security:" + identity;
@@ -238,23 +252,32 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   SetFastDdsVerbosity();
   if (options.domain < 0 || options.domain > 232)
     throw DdsError("DDS domain " + std::to_string(options.domain) + " is outside 0..232");
-  LoadProfiles(options.profiles_dir);
-  // No intraprocess delivery between the participants of one process (the recorder's bulk one,
-  // the tests'): they talk over the transports, as the nodes of a system do. With it, Fast DDS
-  // 2.9 deadlocked two participants' event threads: each one's liveliness writer delivering into
-  // the other's liveliness reader under the reader's lock (seen hung in a fresh-clone run of
-  // clock_sync_test). It also meant in-process security tests bypassed encryption.
-  eprosima::fastrtps::LibrarySettingsAttributes library;
-  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   std::unique_ptr<Participant> p(new Participant(options));
   auto* factory = DomainParticipantFactory::get_instance();
   eprosima::fastdds::dds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK)
-    throw DdsError("no participant profile '" + options.profile + "' in " + options.profiles_dir);
+  {  // the profile manager, under its lock (profiles_lock.hpp)
+    std::unique_lock<std::mutex> profiles(ProfileManagerMutex());
+    LoadProfilesLocked(options.profiles_dir);
+    // No intraprocess delivery between the participants of one process (the recorder's bulk one,
+    // the tests'): they talk over the transports, as the nodes of a system do. With it, Fast DDS
+    // 2.9 deadlocked two participants' event threads: each one's liveliness writer delivering into
+    // the other's liveliness reader under the reader's lock (seen hung in a fresh-clone run of
+    // clock_sync_test). It also meant in-process security tests bypassed encryption.
+    // Set once, before any participant of the process reads it.
+    static bool library_set = false;
+    if (!library_set) {
+      eprosima::fastrtps::LibrarySettingsAttributes library;
+      library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+      eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+      library_set = true;
+    }
+    if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("no participant profile '" + options.profile + "' in " + options.profiles_dir);
+    if (!options.security_dir.empty())
+      AddSecurity(options.security_dir, options.identity.empty() ? options.name : options.identity, qos);
+  }
   if (!options.name.empty()) qos.name(options.name);
   if (!options.security_dir.empty()) {
-    AddSecurity(options.security_dir, options.identity.empty() ? options.name : options.identity, qos);
     // Without the guard, Fast DDS 2.9.1 can leave a pair of participants unauthenticated for good.
     const SecurityMatchingGuardStatus guard = SecurityMatchingGuard();
     if (!guard.installed)
