@@ -267,6 +267,25 @@ TEST(DdsProfile, SampleAndEventsFlowInProcess) {
   EXPECT_TRUE(deadline);
 }
 
+// A sample Fast DDS refuses is reported on its topic as a writer's event; its number stays used,
+// so readers see the gap.
+TEST(DdsProfile, ARefusedWriteIsAWritersEventOnItsTopic) {
+  StreamEventQueue events;
+  detail::WriterEventListener listener("health", events.Callback());
+  listener.OnWriteRefused(27);
+  listener.OnWriteRefused(28);
+  const auto raised = events.Drain();
+  ASSERT_EQ(raised.size(), 2u);
+  for (std::size_t i = 0; i < raised.size(); ++i) {
+    EXPECT_EQ(raised[i].kind, StreamEventKind::kWriteRefused);
+    EXPECT_EQ(raised[i].topic, "health");
+    EXPECT_FALSE(raised[i].on_reader);
+    EXPECT_EQ(raised[i].total_count, static_cast<std::int32_t>(i + 1));
+    EXPECT_EQ(raised[i].count_change, 1);
+  }
+  EXPECT_STREQ(ToString(StreamEventKind::kWriteRefused), "write_refused");
+}
+
 // A node's sample handler that throws (a tracker's OpenCV assertion, say) does not take the
 // process down inside Fast DDS: the node is told to stop, with exit code 1, and the reader
 // and its participant still close cleanly.

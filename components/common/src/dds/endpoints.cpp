@@ -89,6 +89,18 @@ void WriterEventListener::Emit(StreamEvent e) {
   if (cb_) Guarded(topic_, "the writer's event handler", [&] { cb_(e); });
 }
 
+void WriterEventListener::OnWriteRefused(std::uint64_t seq) {
+  const std::int32_t total = ++refused_;
+  if (total <= 5 || total % 100 == 0)
+    spdlog::warn("topic '{}': Fast DDS refused the write of sample {} (lost; {} refused on this writer so far)",
+                 topic_, seq, total);
+  StreamEvent e;
+  e.kind = StreamEventKind::kWriteRefused;
+  e.total_count = total;
+  e.count_change = 1;
+  Emit(e);
+}
+
 void WriterEventListener::on_publication_matched(eprosima::fastdds::dds::DataWriter* writer,
                                                  const eprosima::fastdds::dds::PublicationMatchedStatus& s) {
   matched = s.current_count;

@@ -11,6 +11,7 @@ const char* ToString(StreamEventKind kind) {
     case StreamEventKind::kUnmatched: return "unmatched";
     case StreamEventKind::kSampleLost: return "sample_lost";
     case StreamEventKind::kIncompatibleQos: return "incompatible_qos";
+    case StreamEventKind::kWriteRefused: return "write_refused";
   }
   return "unknown";
 }

@@ -19,6 +19,7 @@ enum class StreamEventKind {
   kUnmatched,          // a matched endpoint left
   kSampleLost,         // reader: samples the writer sent never arrived
   kIncompatibleQos,    // an endpoint on the topic has QoS this one cannot match
+  kWriteRefused,       // writer: Fast DDS refused a sample; it is numbered (header.seq) and lost
 };
 
 const char* ToString(StreamEventKind kind);

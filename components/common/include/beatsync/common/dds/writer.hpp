@@ -38,10 +38,15 @@ class WriterEventListener : public eprosima::fastdds::dds::DataWriterListener {
                                    const eprosima::fastdds::dds::OfferedIncompatibleQosStatus& s) override;
   void on_liveliness_lost(eprosima::fastdds::dds::DataWriter*,
                           const eprosima::fastdds::dds::LivelinessLostStatus& s) override;
+  // Fast DDS refused sample `seq` (write() returned false): logged with the topic (the first
+  // five, then every hundredth) and raised as a kWriteRefused event. Its number stays used, so
+  // that readers see the gap: the sample was due and never went out.
+  void OnWriteRefused(std::uint64_t seq);
   std::atomic<int> matched{0};
 
  private:
   void Emit(StreamEvent e);
+  std::atomic<std::int32_t> refused_{0};
   std::string topic_;
   StreamEventCallback cb_;
 };
@@ -87,7 +92,9 @@ class Writer {
     sample.header().source_id(options_.source_id);
     sample.header().stamp_published_ns(clock_.SystemNowNs());
     if (faults) NodeFaultWaitOutWriteBlock(topic_name_);
-    return writer_->write(&sample);
+    const bool written = writer_->write(&sample);
+    if (!written) listener_.OnWriteRefused(sample.header().seq());
+    return written;
   }
 
   const std::string& topic() const { return topic_name_; }
