@@ -8,6 +8,10 @@ target_compile_definitions(beatsync_test_support PRIVATE
   BEATSYNC_TEST_CONFIG_DIR="${BEATSYNC_DEFAULT_CONFIG_DIR}"
   BEATSYNC_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# Recordings built by hand through the recorder's own tables, for what reads recordings.
+add_library(beatsync_recording_test_support STATIC support/synthetic_recording.cpp)
+target_link_libraries(beatsync_recording_test_support PUBLIC beatsync_test_support beatsync_recorder PRIVATE beatsync_warnings)
+
 # A WebSocket client for the console's tests (C++17: websocketpp 0.8 does not compile as C++20).
 add_library(beatsync_ws_test_client STATIC support/ws_client.cpp)
 target_include_directories(beatsync_ws_test_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)

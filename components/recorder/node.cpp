@@ -19,6 +19,7 @@
 #include "beatsync/common/logging.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/run_clock.hpp"
+#include "beatsync/recorder/recorder_tables.hpp"
 #include "beatsync/recorder/sequence_loss.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
 #include "beatsync/recorder/topics.hpp"
@@ -92,17 +93,10 @@ int Run(const NodeOptions& node, const RecorderConfig& cfg, const std::string& o
   dds::HealthPublisher health(*participant, node.name, 2.0, clock_sync);
   using recorder::Column;
   using recorder::ColumnType;
-  const int events_table = store.AddTable("events", {{"steady_ns", ColumnType::kInteger}, {"system_ns", ColumnType::kInteger},
-                                                     {"topic", ColumnType::kText}, {"kind", ColumnType::kText},
-                                                     {"side", ColumnType::kText}, {"total_count", ColumnType::kInteger},
-                                                     {"count_change", ColumnType::kInteger}, {"alive_count", ColumnType::kInteger},
-                                                     {"matched_count", ColumnType::kInteger}});
-  const int run_table = store.AddTable("run", {{"key", ColumnType::kText}, {"value", ColumnType::kText}});
-  const int stats_table = store.AddTable("topic_stats", {{"topic", ColumnType::kText}, {"source_id", ColumnType::kText},
-                                                         {"received", ColumnType::kInteger}, {"first_seq", ColumnType::kInteger},
-                                                         {"last_seq", ColumnType::kInteger}, {"lost", ColumnType::kInteger}});
-  const int stalls_table = store.AddTable("host_stalls", {{"due_system_ns", ColumnType::kInteger}, {"late_ms", ColumnType::kReal},
-                                                          {"cpu", ColumnType::kInteger}});
+  const int events_table = store.AddTable(recorder::kEventsTable, recorder::EventsColumns());
+  const int run_table = store.AddTable(recorder::kRunTable, recorder::RunColumns());
+  const int stats_table = store.AddTable(recorder::kTopicStatsTable, recorder::TopicStatsColumns());
+  const int stalls_table = store.AddTable(recorder::kHostStallsTable, recorder::HostStallsColumns());
   auto put = [&](const std::string& k, const std::string& v) { store.Enqueue({run_table, {k, v}}); };
   put("epoch_ns", std::to_string(run.epoch_ns()));
   put("epoch_from", run.from_environment() ? "BEATSYNC_RUN_EPOCH_NS" : "recorder start");

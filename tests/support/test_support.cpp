@@ -154,12 +154,17 @@ std::string WriteTempFile(const std::string& name, const std::string& text) {
   fs::path dir = fs::temp_directory_path() / "beatsync-tests" /
                  (info ? std::string(info->test_suite_name()) + "." + info->name() : std::string("global"));
   // The folder is emptied on the test's first write: what an earlier run of the same test left
-  // there (a machine's /tmp outlives a checkout) must not be read as this run's.
+  // there (a machine's /tmp outlives a checkout) must not be read as this run's. It is kept
+  // beside, as NAME.previous, for a failure that a run since would otherwise have erased.
   static std::mutex mutex;
   static std::set<std::string> emptied;
   {
     std::lock_guard<std::mutex> lock(mutex);
-    if (emptied.insert(dir.string()).second) fs::remove_all(dir);
+    if (emptied.insert(dir.string()).second && fs::exists(dir)) {
+      const fs::path previous = dir.string() + ".previous";
+      fs::remove_all(previous);
+      fs::rename(dir, previous);
+    }
   }
   fs::create_directories(dir);
   fs::path p = dir / name;

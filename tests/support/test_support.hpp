@@ -99,8 +99,9 @@ class HangWatch {
   std::shared_ptr<State> state_;
 };
 
-// Writes `text` to a fresh file under the test's temporary folder and returns its path. The
-// folder is emptied on the test's first call, so it holds only this run's files.
+// Writes `text` to a fresh file under the test's temporary folder and returns its path. On the
+// test's first call the folder's earlier contents move to NAME.previous, so it holds only this
+// run's files, and the run before is still there to read.
 std::string WriteTempFile(const std::string& name, const std::string& text);
 
 // Standard base64 (RFC 4648) to bytes: images in JSON (the console's frames, DevTools' screenshots).

@@ -1,1 +1,1 @@
-beatsync_add_test(recorder_unit_tests SOURCES recorder_test.cpp stamp_correction_test.cpp DEPS beatsync_recorder)
+beatsync_add_test(recorder_unit_tests SOURCES recorder_test.cpp stamp_correction_test.cpp DEPS beatsync_recorder beatsync_recording_test_support)

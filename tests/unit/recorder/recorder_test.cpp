@@ -9,6 +9,7 @@
 #include "beatsync/recorder/sequence_loss.hpp"
 #include "beatsync/recorder/sqlite_store.hpp"
 #include "beatsync/recorder/topics.hpp"
+#include "synthetic_recording.hpp"
 #include "test_support.hpp"
 
 namespace beatsync::recorder {
@@ -118,63 +119,45 @@ TEST(RunReport, ARecordingWithoutTheRunTablesIsAClearError) {
 // t = 6 s (20 ms late), two robot/state deadline misses, one 50 ms into the stall and one at
 // t = 8 s, far from any stall (and one before the run started), and the safety monitor's modes.
 std::string RecordingWithAStall() {
-  const std::string path = testing::WriteTempFile("stall.sqlite", "");
-  std::filesystem::remove(path);
-  const std::int64_t epoch = 1'000'000'000'000;
-  auto ns = [&](double t) { return epoch + static_cast<std::int64_t>(t * 1e9); };
-  SqliteStore store(path);
-  const int run = store.AddTable("run", {{"key", ColumnType::kText}, {"value", ColumnType::kText}});
-  store.Enqueue({run, {std::string("epoch_ns"), std::to_string(epoch)}});
-  store.Enqueue({run, {std::string("topics"), std::string("robot/state")}});
-  store.Enqueue({run, {std::string("host_probe"), std::string("2 threads, SCHED_FIFO 90")}});
-  // Every table has the header's source_id, as the recorder writes it.
-  const int truth = store.AddTable("sim_truth", {{"stamp_acquired_ns", ColumnType::kInteger}, {"poi_m", ColumnType::kReal},
-                                                 {"source_id", ColumnType::kText}});
-  const int surgeon = store.AddTable("surgeon_command", {{"stamp_acquired_ns", ColumnType::kInteger}, {"offset_m", ColumnType::kReal},
-                                                         {"source_id", ColumnType::kText}});
-  const int state = store.AddTable("robot_state", {{"stamp_acquired_ns", ColumnType::kInteger},
-                                                   {"position_m", ColumnType::kReal},
-                                                   {"retracting", ColumnType::kInteger},
-                                                   {"reception_ns", ColumnType::kInteger},
-                                                   {"stamp_published_ns", ColumnType::kInteger},
-                                                   {"source_id", ColumnType::kText}});
-  store.Enqueue({surgeon, {ns(0), -0.003, std::string("haptic-master")}});
+  testing::SyntheticRecording rec("stall.sqlite");
+  rec.Run("topics", "robot/state");
+  rec.Run("host_probe", "2 threads, SCHED_FIFO 90");
+  idl::SurgeonCommand surgeon;
+  surgeon.offset_m(-0.003);
+  rec.Add(SurgeonCommandTopic(), surgeon, "haptic-master", 0.0);
+  const auto truth_topic = SimTruthTopic();
+  const auto state_topic = RobotStateTopic();
   for (int k = 0; k <= 1000; ++k) {
     const double t = 0.01 * k;
     const double poi = 0.005 * std::sin(2 * M_PI * t);
-    store.Enqueue({truth, {ns(t), poi, std::string("simulator")}});
-    store.Enqueue({state, {ns(t), poi - 0.003, std::int64_t{0}, ns(t) + 100'000, ns(t) + 50'000, std::string("robot")}});
+    idl::SimTruth truth;
+    truth.poi_m(poi);
+    rec.Add(truth_topic, truth, "simulator", t);
+    idl::RobotState state;
+    state.position_m(poi - 0.003);
+    rec.Add(state_topic, state, "robot", t);
   }
-  const int stalls = store.AddTable("host_stalls", {{"due_system_ns", ColumnType::kInteger}, {"late_ms", ColumnType::kReal}});
-  store.Enqueue({stalls, {ns(6.0), 20.0}});
-  const int events = store.AddTable("events", {{"topic", ColumnType::kText},
-                                               {"system_ns", ColumnType::kInteger},
-                                               {"count_change", ColumnType::kInteger},
-                                               {"kind", ColumnType::kText},
-                                               {"side", ColumnType::kText}});
+  rec.HostStall(6.0, 20.0);
   // And one before the run started (t < 0: the nodes were starting and matching).
-  for (double t : {-1.5, 6.05, 8.0})
-    store.Enqueue({events, {std::string("robot/state"), ns(t), std::int64_t{1}, std::string("deadline_missed"),
-                            std::string("reader")}});
+  for (double t : {-1.5, 6.05, 8.0}) rec.Event("robot/state", t, "deadline_missed");
   // The safety monitor retracted twice after tracking: at the stall, and at 9 s (no stall).
-  const int safety = store.AddTable("safety_mode", {{"stamp_published_ns", ColumnType::kInteger},
-                                                    {"mode", ColumnType::kText},
-                                                    {"reason", ColumnType::kText},
-                                                    {"source_id", ColumnType::kText}});
-  const std::vector<std::tuple<double, const char*, const char*>> modes = {
-      {-1.0, "RETRACT", "waiting for robot/state"},
-      {2.0, "TRACKING", "every stream alive and in deadline"},
-      {6.03, "RETRACT", "robot/state: deadline missed at t = 6.03 s"},
-      {6.5, "RETRACT", "recovering: robot/state: deadline missed at t = 6.03 s; clean since t = 6.5 s"},
-      {7.5, "TRACKING", "every stream alive and in deadline"},
-      {9.0, "RETRACT", "robot/command: deadline missed at t = 9 s"}};
-  for (const auto& [t, mode, reason] : modes)
-    store.Enqueue({safety, {ns(t), std::string(mode), std::string(reason), std::string("safety-monitor")}});
+  const std::vector<std::tuple<double, idl::SafetyModeKind, const char*>> modes = {
+      {-1.0, idl::MODE_RETRACT, "waiting for robot/state"},
+      {2.0, idl::MODE_TRACKING, "every stream alive and in deadline"},
+      {6.03, idl::MODE_RETRACT, "robot/state: deadline missed at t = 6.03 s"},
+      {6.5, idl::MODE_RETRACT, "recovering: robot/state: deadline missed at t = 6.03 s; clean since t = 6.5 s"},
+      {7.5, idl::MODE_TRACKING, "every stream alive and in deadline"},
+      {9.0, idl::MODE_RETRACT, "robot/command: deadline missed at t = 9 s"}};
+  const auto mode_topic = SafetyModeTopic();
+  for (const auto& [t, mode, reason] : modes) {
+    idl::SafetyMode m;
+    m.mode(mode);
+    m.reason(reason);
+    rec.Add(mode_topic, m, "safety-monitor", t);
+  }
   // A writer-side event is not a reader's deadline miss.
-  store.Enqueue({events, {std::string("robot/state"), ns(7.0), std::int64_t{1}, std::string("deadline_missed"),
-                          std::string("writer")}});
-  store.Flush();
-  return path;
+  rec.Event("robot/state", 7.0, "deadline_missed", "writer");
+  return rec.Finish();
 }
 
 TEST(RunReport, DeadlineMissesNearAHostStallAreTheStalls) {
@@ -246,44 +229,34 @@ TEST(SequenceCount, LostIsWhatIsMissingBetweenTheFirstAndTheLastSeen) {
 // 10 mm back) and the law's approach after it (5.5-6.0 s, under commands with a standoff, the
 // tool that far short): "while following" leaves out both.
 TEST(RunReport, TheApproachAfterARetractionIsNeitherRetractingNorFollowing) {
-  const std::string path = testing::WriteTempFile("approach.sqlite", "");
-  std::filesystem::remove(path);
-  const std::int64_t epoch = 1'000'000'000'000;
-  auto ns = [&](double t) { return epoch + static_cast<std::int64_t>(t * 1e9); };
-  {
-    SqliteStore store(path);
-    const int run = store.AddTable("run", {{"key", ColumnType::kText}, {"value", ColumnType::kText}});
-    store.Enqueue({run, {std::string("epoch_ns"), std::to_string(epoch)}});
-    const int truth = store.AddTable("sim_truth", {{"stamp_acquired_ns", ColumnType::kInteger}, {"poi_m", ColumnType::kReal},
-                                                   {"source_id", ColumnType::kText}});
-    const int surgeon = store.AddTable("surgeon_command", {{"stamp_acquired_ns", ColumnType::kInteger},
-                                                           {"offset_m", ColumnType::kReal}, {"source_id", ColumnType::kText}});
-    const int state = store.AddTable("robot_state", {{"stamp_acquired_ns", ColumnType::kInteger},
-                                                     {"position_m", ColumnType::kReal},
-                                                     {"retracting", ColumnType::kInteger},
-                                                     {"source_id", ColumnType::kText},
-                                                     {"command_source", ColumnType::kText},
-                                                     {"command_seq", ColumnType::kInteger},
-                                                     {"seq", ColumnType::kInteger},
-                                                     {"stamp_published_ns", ColumnType::kInteger},
-                                                     {"command_received_ns", ColumnType::kInteger}});
-    const int command = store.AddTable("robot_command", {{"seq", ColumnType::kInteger}, {"source_id", ColumnType::kText},
-                                                         {"approach_standoff_m", ColumnType::kReal},
-                                                         {"state_seq", ColumnType::kInteger},
-                                                         {"stamp_published_ns", ColumnType::kInteger}});
-    store.Enqueue({surgeon, {ns(0), -0.003, std::string("haptic-master")}});
-    for (int k = 0; k <= 1000; ++k) {
-      const double t = 0.01 * k;
-      const double poi = 0.005 * std::sin(2 * M_PI * t);
-      const bool retracting = k >= 500 && k < 550;
-      const double standoff = k >= 550 && k < 600 ? 0.01 * (600 - k) / 50.0 : 0.0;
-      store.Enqueue({truth, {ns(t), poi, std::string("simulator")}});
-      store.Enqueue({command, {std::int64_t{k}, std::string("controller-primary"), standoff, std::int64_t{k}, ns(t) + 200'000}});
-      store.Enqueue({state, {ns(t), poi - 0.003 - (retracting ? 0.01 : standoff), std::int64_t{retracting},
-                             std::string("robot"), std::string(retracting ? "robot" : "controller-primary"),
-                             std::int64_t{retracting ? 0 : k}, std::int64_t{k}, ns(t) + 50'000, ns(t) + 300'000}});
-    }
+  testing::SyntheticRecording rec("approach.sqlite");
+  idl::SurgeonCommand surgeon;
+  surgeon.offset_m(-0.003);
+  rec.Add(SurgeonCommandTopic(), surgeon, "haptic-master", 0.0);
+  const auto truth_topic = SimTruthTopic();
+  const auto state_topic = RobotStateTopic();
+  const auto command_topic = RobotCommandTopic();
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = 0.01 * k;
+    const double poi = 0.005 * std::sin(2 * M_PI * t);
+    const bool retracting = k >= 500 && k < 550;
+    const double standoff = k >= 550 && k < 600 ? 0.01 * (600 - k) / 50.0 : 0.0;
+    idl::SimTruth truth;
+    truth.poi_m(poi);
+    rec.Add(truth_topic, truth, "simulator", t);
+    idl::RobotCommand command;  // header.seq k
+    command.approach_standoff_m(standoff);
+    command.state_seq(static_cast<std::uint64_t>(k));
+    rec.Add(command_topic, command, "controller-primary", t);
+    idl::RobotState state;  // header.seq k
+    state.position_m(poi - 0.003 - (retracting ? 0.01 : standoff));
+    state.retracting(retracting);
+    state.command_source(retracting ? "robot" : "controller-primary");
+    state.command_seq(retracting ? 0 : static_cast<std::uint64_t>(k));
+    state.command_received_ns(rec.Ns(t) + 300'000);
+    rec.Add(state_topic, state, "robot", t);
   }
+  const std::string path = rec.Finish();
   ReportOptions options;
   options.tracking_start_s = 0.0;
   const RunReport r = AnalyseRecording(path, options);

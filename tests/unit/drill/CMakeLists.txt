@@ -1,0 +1,1 @@
+beatsync_add_test(drill_unit_tests SOURCES judge_test.cpp DEPS beatsync_drill beatsync_recording_test_support)
