@@ -201,6 +201,7 @@ int Run(const LiveOptions& o) {
   j["samples_lost"] = report.samples_lost;
   j["retracting_states"] = report.retracting_states;
   j["approaching_states"] = report.approaching_states;
+  j["holding_states"] = report.holding_states;
   j["states_without_truth"] = report.states_without_truth;
   j["tool_past_tissue"] = {{"max_mm", report.max_past_tissue_mm}, {"t_s", report.max_past_tissue_t_s}};
   j["deadline_misses_unexplained"] = report.deadline_misses_unexplained();

@@ -200,14 +200,20 @@ TEST(LiveSystem, TwoCartsOverTheCartLinkTrackLikeTheBenchAlsoWithTheirClocksApar
   ASSERT_TRUE(apart["clock_offsets_ms"].contains("imaging-cart")) << apart["clock_offsets_ms"].dump();
   EXPECT_NEAR(same["clock_offsets_ms"]["imaging-cart"].get<double>(), 0.0, 1.0);
   EXPECT_NEAR(apart["clock_offsets_ms"]["imaging-cart"].get<double>(), 40.0, 1.0);
-  // Within 10 % of the run without the offset: over the whole window when neither run was
-  // retracted by a host stall (such a run is judged against the bench above, and reported).
-  const bool stalled = same["safety_retractions"].get<long>() > 0 || apart["safety_retractions"].get<long>() > 0;
+  // Within 10 % of the run without the offset: over the whole window when the robot followed
+  // through it in both runs. A run a host stall retracted, or whose first engagement host stalls
+  // before the window put off into it (the robot holding the tool, then the approach), is
+  // judged against the bench above, while following, and reported.
+  auto interrupted = [](const nlohmann::json& r) {
+    return r["safety_retractions"].get<long>() > 0 || r["retracting_states"].get<long>() > 0 ||
+           r["holding_states"].get<long>() > 0 || r["approaching_states"].get<long>() > 0;
+  };
+  const bool stalled = interrupted(same) || interrupted(apart);
   const double mae_same = same["tracking"]["mae_mm"].get<double>(), mae_apart = apart["tracking"]["mae_mm"].get<double>();
   if (!stalled)
     EXPECT_LT(mae_apart, 1.1 * mae_same) << "clocks 40 ms apart " << mae_apart << " mm vs together " << mae_same << " mm";
   else
-    std::cerr << "a host stall retracted the robot in a run; MAE clocks apart " << mae_apart << " mm, together " << mae_same
+    std::cerr << "a host stall retracted the robot, or put off its first engagement, in a run; MAE clocks apart " << mae_apart << " mm, together " << mae_same
               << " mm, not compared\n";
 }
 

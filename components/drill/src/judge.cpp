@@ -434,7 +434,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
           int retracting = 0, approaching = 0;
           for (std::size_t k = 0; k < run.error_t_s.size(); ++k) {
             if (run.error_t_s[k] < ta || run.error_t_s[k] >= end) continue;
-            if (run.error_retracting[k]) ++retracting;
+            if (run.error_retracting[k] || run.error_holding[k]) ++retracting;
             else if (run.error_approaching[k]) ++approaching;
             else lossy.push_back(std::fabs(run.error_mm[k]));
           }
@@ -451,7 +451,7 @@ DrillVerdict JudgeDrill(const std::string& recording, const std::vector<DoneStep
             const double ratio = mae(lossy) / mae(clean);
             char d[300];
             std::snprintf(d, sizeof d,
-                          "tracking MAE %.3f mm during the loss while following (%d retracting and %d approaching states left "
+                          "tracking MAE %.3f mm during the loss while following (%d retracting or held and %d approaching states left "
                           "out); the bench's (same scenario, seed, method) over it %.3f mm",
                           mae(lossy), retracting, approaching, mae(clean));
             add({name, "tracking", ratio <= cr.loss_error_factor, ratio, cr.loss_error_factor, "x", d});

@@ -62,19 +62,27 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
   if (db.HasTable("robot_command") && db.HasColumn("robot_command", "approach_standoff_m"))
     db.Query("SELECT source_id, seq FROM robot_command WHERE approach_standoff_m > 0",
              [&](const std::vector<Value>& v) { approach_commands.insert({S(v[0]), I(v[1])}); });
+  // The controllers: the writers of robot/command. A state under another source's command (the
+  // robot's own) is the robot holding the tool itself, not following.
+  std::set<std::string> controllers;
+  if (db.HasTable("robot_command"))
+    db.Query("SELECT DISTINCT source_id FROM robot_command", [&](const std::vector<Value>& v) { controllers.insert(S(v[0])); });
   struct State {
     double t;
     double y;
     bool retracting;
     bool approaching;
+    bool holding;
   };
   std::vector<State> states;
-  const std::string applied = approach_commands.empty() ? "" : ", command_source, command_seq";
+  const bool with_sources = !controllers.empty() && db.HasColumn("robot_state", "command_source");
+  const std::string applied = with_sources ? ", command_source, command_seq" : "";
   db.Query("SELECT stamp_acquired_ns, position_m, retracting, source_id" + applied + " FROM robot_state ORDER BY stamp_acquired_ns",
            [&](const std::vector<Value>& v) {
              const bool retracting = I(v[2]) != 0;
              const bool approaching = !retracting && v.size() > 4 && approach_commands.count({S(v[4]), I(v[5])}) > 0;
-             states.push_back({run_s(local(v[3], v[0])), D(v[1]), retracting, approaching});
+             const bool holding = !retracting && v.size() > 4 && controllers.count(S(v[4])) == 0;
+             states.push_back({run_s(local(v[3], v[0])), D(v[1]), retracting, approaching, holding});
            });
   if (states.empty()) throw InputError(path + ": robot_state is empty");
   r.first_s = states.front().t;
@@ -101,14 +109,16 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
       r.max_past_tissue_t_s = s.t;
     }
     errors.push_back(e_mm);
-    if (!s.retracting && !s.approaching) errors_following.push_back(e_mm);
+    if (!s.retracting && !s.approaching && !s.holding) errors_following.push_back(e_mm);
     r.error_t_s.push_back(s.t);
     r.error_retracting.push_back(s.retracting);
     r.error_approaching.push_back(s.approaching);
+    r.error_holding.push_back(s.holding);
     r.error_mm.push_back(e_mm);
     r.past_mm.push_back(1e3 * (s.y - poi));
     r.retracting_states += s.retracting;
     r.approaching_states += s.approaching;
+    r.holding_states += s.holding;
   }
   if (errors.empty())
     throw InputError(path + ": no robot state between t = " + std::to_string(r.window_start_s) + " s and " +
@@ -262,9 +272,10 @@ std::string FormatReport(const RunReport& r) {
       get("scenario").c_str(), get("seed").c_str(), get("method").c_str(), r.window_start_s, r.window_end_s);
   add("  %8s %8s %8s %8s %8s\n", "MAE", "ISE", "peak", "RMS", "samples");
   add("  %8.3f %8.3f %8.3f %8.3f %8zu\n", r.tracking.mae, r.tracking.ise, r.tracking.peak, r.tracking.rms, r.tracking.count);
-  if (r.retracting_states > 0 || r.approaching_states > 0) {
-    add("  (the robot was retracting in %d of those states, and the law closing in after a re-engagement in %d; the others:)\n",
-        r.retracting_states, r.approaching_states);
+  if (r.retracting_states > 0 || r.approaching_states > 0 || r.holding_states > 0) {
+    add("  (the robot was retracting in %d of those states, holding the tool itself in %d, and the law closing in after a "
+        "re-engagement in %d; the others:)\n",
+        r.retracting_states, r.holding_states, r.approaching_states);
     const ErrorMetrics& f = r.tracking_following;
     add("  %8.3f %8.3f %8.3f %8.3f %8zu  while following\n", f.mae, f.ise, f.peak, f.rms, f.count);
   }

@@ -225,9 +225,10 @@ TEST(SequenceCount, LostIsWhatIsMissingBetweenTheFirstAndTheLastSeen) {
   EXPECT_EQ(c.lost(), 3u) << "8, 10 and 11";
 }
 
-// Ten seconds of states tracking the truth exactly but for a retraction (5.0-5.5 s, the tool
+// Ten seconds of states tracking the truth exactly but for the robot holding the tool before
+// the first engagement (0-0.2 s), a retraction (5.0-5.5 s, the tool
 // 10 mm back) and the law's approach after it (5.5-6.0 s, under commands with a standoff, the
-// tool that far short): "while following" leaves out both.
+// tool that far short): "while following" leaves out all three.
 TEST(RunReport, TheApproachAfterARetractionIsNeitherRetractingNorFollowing) {
   testing::SyntheticRecording rec("approach.sqlite");
   idl::SurgeonCommand surgeon;
@@ -240,6 +241,7 @@ TEST(RunReport, TheApproachAfterARetractionIsNeitherRetractingNorFollowing) {
     const double t = 0.01 * k;
     const double poi = 0.005 * std::sin(2 * M_PI * t);
     const bool retracting = k >= 500 && k < 550;
+    const bool holding = k < 20;  // before the first engagement: the robot holds the tool 20 mm back
     const double standoff = k >= 550 && k < 600 ? 0.01 * (600 - k) / 50.0 : 0.0;
     idl::SimTruth truth;
     truth.poi_m(poi);
@@ -249,10 +251,10 @@ TEST(RunReport, TheApproachAfterARetractionIsNeitherRetractingNorFollowing) {
     command.state_seq(static_cast<std::uint64_t>(k));
     rec.Add(command_topic, command, "controller-primary", t);
     idl::RobotState state;  // header.seq k
-    state.position_m(poi - 0.003 - (retracting ? 0.01 : standoff));
+    state.position_m(poi - 0.003 - (retracting ? 0.01 : holding ? 0.02 : standoff));
     state.retracting(retracting);
-    state.command_source(retracting ? "robot" : "controller-primary");
-    state.command_seq(retracting ? 0 : static_cast<std::uint64_t>(k));
+    state.command_source(retracting || holding ? "robot" : "controller-primary");
+    state.command_seq(retracting || holding ? 0 : static_cast<std::uint64_t>(k));
     state.command_received_ns(rec.Ns(t) + 300'000);
     rec.Add(state_topic, state, "robot", t);
   }
@@ -262,9 +264,10 @@ TEST(RunReport, TheApproachAfterARetractionIsNeitherRetractingNorFollowing) {
   const RunReport r = AnalyseRecording(path, options);
   EXPECT_EQ(r.retracting_states, 50);
   EXPECT_EQ(r.approaching_states, 50);
-  EXPECT_GT(r.tracking.mae, 0.5) << "all the states: the retraction and the approach are errors";
+  EXPECT_EQ(r.holding_states, 20) << "under the robot's own command, not retracting";
+  EXPECT_GT(r.tracking.mae, 0.5) << "all the states: the hold, the retraction and the approach are errors";
   EXPECT_NEAR(r.tracking_following.mae, 0.0, 1e-9);
-  EXPECT_EQ(r.tracking_following.count, 1001u - 100u);
+  EXPECT_EQ(r.tracking_following.count, 1001u - 120u);
   EXPECT_NE(FormatReport(r).find("the law closing in after a re-engagement in 50"), std::string::npos) << FormatReport(r);
 }
 

@@ -60,11 +60,12 @@ struct RunReport {
   double first_s = 0, last_s = 0;          // the robot's first and last state, run time
   double window_start_s = 0, window_end_s = 0;
   ErrorMetrics tracking;                   // mm
-  ErrorMetrics tracking_following;         // mm, the states in which the robot was neither retracting nor approaching
+  ErrorMetrics tracking_following;         // mm, the states in which the robot was neither retracting, holding nor approaching
   std::vector<double> error_t_s, error_mm; // the trace the metrics come from
   std::vector<double> past_mm;             // ... and tool - true POI there, mm (> 0: beyond the tissue surface)
   std::vector<bool> error_retracting;      // ... and whether the robot was retracting there
   std::vector<bool> error_approaching;     // ... or the law closing in after a re-engagement (approaching_states)
+  std::vector<bool> error_holding;         // ... or the robot holding the tool itself (holding_states)
   // The furthest the tool came past the true POI in the window (tool - POI, mm; above 0 is
   // beyond the tissue surface), and when.
   double max_past_tissue_mm = -1e300, max_past_tissue_t_s = 0;
@@ -80,6 +81,10 @@ struct RunReport {
   // ... and under a command the law computed short of the reference, closing in after the robot
   // re-engaged the tool (robot/command's approach_standoff_m > 0: controller/approach.hpp)
   int approaching_states = 0;
+  // ... and under no controller's command, not retracting: the robot holding the tool itself
+  // (before the first engagement, or after a retraction until a controller's command comes),
+  // its command_source not a writer of robot/command
+  int holding_states = 0;
   int states_without_truth = 0;            // robot states in the window left out: no sim/truth around them
   std::string host_probe;                  // how the recorder's stall probe ran ("": no probe)
   std::vector<HostStallSeen> host_stalls;  // the whole recording
