@@ -14,6 +14,8 @@
 // (controller/feedback_only.hpp), so the tool stays off the tissue through the irregular beats.
 // After the robot has held or retracted the tool itself, the law closes in on the reference
 // from the tool's standoff at a bounded speed (controller/approach.hpp), not at its current limit.
+// A cycle spans the control periods since the state last acted on, from the states' stamps
+// (controller/state_cadence.hpp): a robot's late tick and the one served with it are one cycle.
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -32,6 +34,7 @@
 #include "beatsync/controller/feedback_only.hpp"
 #include "beatsync/controller/ownership_return.hpp"
 #include "beatsync/controller/prediction.hpp"
+#include "beatsync/controller/state_cadence.hpp"
 #include "beatsync/controller/tracking_law.hpp"
 #include "beatsync/idl/ImagingPubSubTypes.h"
 #include "beatsync/idl/MotionPubSubTypes.h"
@@ -51,6 +54,7 @@ struct ControllerConfig {
   double feedback_stiffness_n_per_mm = 0.2;  // haptic/feedback: force per mm of tool past the POI
   double max_prediction_age_s = 0.05;        // older predictions: the command goes out, with a warning
   double max_state_age_s = 0.2;              // a robot/state older than this on arrival gets no command
+  int max_held_periods = 5;                  // the longest gap between states the observer propagates with the held input
   control::ApproachConfig approach;          // the approach after the robot re-engages the tool
   control::OwnershipReturnConfig ownership_return;  // primary: when it takes robot/command (back) from the standby
   int standby_strength = 10;                 // primary: its ownership strength until then (below the standby's)
@@ -67,6 +71,11 @@ struct ControllerConfig {
     s.Field("max_state_age_s", &ControllerConfig::max_state_age_s,
             "no command for a robot/state older than this on arrival (acquired by the robot), s",
             config::InRange(0.001, 10.0));
+    // The robot's watchdog (robot.yaml) retracts after 50 ms without a command: up to then it
+    // holds the last one, and a state after such a gap is one cycle over it (state_cadence.hpp).
+    s.Field("max_held_periods", &ControllerConfig::max_held_periods,
+            "the longest gap between robot states, in control periods, that the law's observer propagates with the held input",
+            config::IntInRange(1, 100));
     s.Group("approach", &ControllerConfig::approach, "the approach after the robot re-engages the tool (controller/approach.hpp)");
     s.Group("ownership_return", &ControllerConfig::ownership_return,
             "primary: when it takes robot/command (back) from the standby");
@@ -107,6 +116,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   control::OwnershipReturn ownership(node.name, cfg.ownership_return);
   control::FeedbackTurn feedback_turn(node.name, primary);
   control::Approach approach(cfg.approach);
+  control::StateCadence cadence(dt, cfg.max_held_periods);
   const std::uint32_t profile_strength = writer.raw()->get_qos().ownership_strength().value;
   const auto set_strength = [&](std::optional<int> strength) {
     eprosima::fastdds::dds::DataWriterQos q = writer.raw()->get_qos();
@@ -201,6 +211,13 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     approach.OnState(t_s, robot_holds_tool, s.position_m(), *surgeon_offset_m + poi_now);
     in.poi_m = [&](double offset_s) { return poi_at(offset_s) - approach.StandoffAt(t_s + offset_s); };
     in.applied_last_input = s.command_current_a();
+    in.periods = cadence.PeriodsAt(t_ns);
+    if (in.periods == 0) {  // a late tick's companion: no new cycle, the command in force stays
+      if (cadence.skipped() < 5 || cadence.skipped() % 100 == 0)
+        spdlog::info("robot/state seq {} under half a control period after the last one acted on: no cycle for it ({} so far)",
+                     s.header().seq(), cadence.skipped());
+      return;
+    }
     const double u = law->Update(in);
     const double standoff = approach.StandoffAt(t_s);
     command.header().stamp_acquired_ns(t_ns);
@@ -237,6 +254,8 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
   const Summary c = Summarize(compute_us), a = Summarize(age_ms);
   spdlog::info("{} cycles ({} in FEEDBACK_ONLY); compute p50 {:.0f} us p99 {:.0f} us; prediction age p50 {:.2f} ms p99 {:.2f} ms", cycles, feedback_only_cycles,
                c.p50, c.p99, a.p50, a.p99);
+  if (cadence.skipped() > 0)
+    spdlog::info("{} robot/state samples under half a control period after the one before: no cycle for them", cadence.skipped());
   if (old_states > 0) spdlog::warn("{} robot/state samples arrived older than max_state_age_s: no command for them", old_states);
   return 0;
 }

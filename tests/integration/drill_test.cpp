@@ -8,6 +8,7 @@
 // report's verdict and criteria are checked.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -58,6 +59,33 @@ std::string LaunchLines(const std::string& output) {
   return lines;
 }
 
+// What a failed verdict needs, compact enough to survive a CI log's cut: each failed criterion
+// on a line, where the tool came closest to the tissue, the safety mode's changes (one line per
+// change of mode, the first 40), and the launcher's lines. The whole report is in the folder.
+std::string Summary(const DrillRun& r) {
+  std::ostringstream out;
+  out << "\nfailed criteria:\n";
+  for (const auto& c : r.report["criteria"])
+    if (!c["pass"].get<bool>())
+      out << "  " << c["step"].get<std::string>() << " | " << c["criterion"].get<std::string>() << " = " << c["value"].dump()
+          << " (limit " << c["limit"].dump() << (c["in_host_stall"].get<bool>() ? ", in a host stall" : "") << "): "
+          << c["detail"].get<std::string>() << "\n";
+  out << "tool past the tissue at most " << r.report["tool_past_tissue"].dump() << "; host stalls " << r.report["host_stalls"].dump()
+      << "; tracking " << r.report["tracking"].dump() << "\nsafety mode changes:\n";
+  std::string last;
+  int shown = 0;
+  for (const auto& m : r.report["safety_changes"]) {
+    const std::string mode = m["mode"].get<std::string>();
+    if (mode == last) continue;
+    last = mode;
+    if (++shown > 40) break;
+    char t[32];
+    std::snprintf(t, sizeof t, "%8.3f", m["t_s"].get<double>());
+    out << "  " << t << " " << mode << ": " << m["reason"].get<std::string>().substr(0, 160) << "\n";
+  }
+  return out.str() + LaunchLines(r.output);
+}
+
 // The criterion `name` of the step whose name starts with `step`.
 nlohmann::json Criterion(const nlohmann::json& report, const std::string& step, const std::string& name) {
   for (const auto& c : report["criteria"])
@@ -68,10 +96,10 @@ nlohmann::json Criterion(const nlohmann::json& report, const std::string& step, 
 TEST(Drill, KillThePrimaryTheStandbyTakesOverAndTheCommandReturns) {
   const DrillRun r = RunDrill("kill-primary.yaml", "158");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
+  EXPECT_EQ(r.report["verdict"], "PASS") << Summary(r);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const auto takeover = Criterion(r.report, "kill controller-primary", "takeover");
-  ASSERT_FALSE(takeover.is_null()) << r.report.dump(2) << LaunchLines(r.output);
+  ASSERT_FALSE(takeover.is_null()) << Summary(r);
   // The time itself is the criterion's (a miss inside a measured host stall is reported apart,
   // as the verdict does); the test checks it was judged against 3 control periods.
   EXPECT_TRUE(takeover["pass"].get<bool>() || takeover["in_host_stall"].get<bool>()) << takeover.dump();
@@ -80,7 +108,7 @@ TEST(Drill, KillThePrimaryTheStandbyTakesOverAndTheCommandReturns) {
     EXPECT_FALSE(Criterion(r.report, "kill controller-primary", c).is_null()) << c;
   // After its restart the primary takes the command back without a step.
   const auto back = Criterion(r.report, "restart controller-primary", "command_jump");
-  ASSERT_FALSE(back.is_null()) << "the primary never took the command back\n" << r.report.dump(2) << LaunchLines(r.output);
+  ASSERT_FALSE(back.is_null()) << "the primary never took the command back\n" << Summary(r);
   EXPECT_TRUE(back["pass"].get<bool>()) << back.dump();
   EXPECT_FALSE(Criterion(r.report, "run", "loss").is_null());
 
@@ -139,9 +167,9 @@ TEST(Drill, JudgingAgainAFolderWithoutARunIsAClearError) {
 TEST(Drill, KillThePredictorTheMonitorRetractsAndTheSystemRecovers) {
   const DrillRun r = RunDrill("kill-predictor.yaml", "159");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
+  EXPECT_EQ(r.report["verdict"], "PASS") << Summary(r);
   const auto detection = Criterion(r.report, "kill motion-predictor", "detection");
-  ASSERT_FALSE(detection.is_null()) << r.report.dump(2) << LaunchLines(r.output);
+  ASSERT_FALSE(detection.is_null()) << Summary(r);
   EXPECT_NE(detection["detail"].get<std::string>().find("motion/predicted"), std::string::npos) << detection.dump();
   // The line for motion/predicted (150 ms) plus its 20 ms deadline.
   EXPECT_DOUBLE_EQ(detection["limit"].get<double>(), 170.0);
@@ -155,12 +183,12 @@ TEST(Drill, KillThePredictorTheMonitorRetractsAndTheSystemRecovers) {
 TEST(Drill, AShortFreezeOfThePredictorIsRiddenThroughALongOneRetracts) {
   const DrillRun r = RunDrill("stop-predictor.yaml", "160");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
+  EXPECT_EQ(r.report["verdict"], "PASS") << Summary(r);
   const auto ridden = Criterion(r.report, "stop motion-predictor at 10.", "ridden_through");
-  ASSERT_FALSE(ridden.is_null()) << "the 100 ms freeze is judged as one to ride through\n" << r.report.dump(2) << LaunchLines(r.output);
+  ASSERT_FALSE(ridden.is_null()) << "the 100 ms freeze is judged as one to ride through\n" << Summary(r);
   EXPECT_TRUE(ridden["pass"].get<bool>()) << ridden.dump();
   const auto detection = Criterion(r.report, "stop motion-predictor at 16.", "detection");
-  ASSERT_FALSE(detection.is_null()) << "the 400 ms freeze must be detected\n" << r.report.dump(2) << LaunchLines(r.output);
+  ASSERT_FALSE(detection.is_null()) << "the 400 ms freeze must be detected\n" << Summary(r);
   EXPECT_TRUE(detection["pass"].get<bool>()) << detection.dump();
   const auto recovery = Criterion(r.report, "cont motion-predictor at 16.", "recovery");
   ASSERT_FALSE(recovery.is_null());
@@ -180,7 +208,7 @@ void ExpectJudged(const nlohmann::json& report, const std::string& step, std::in
 TEST(Drill, FrozenAndCorruptedFramesAreInvalidThePredictorCoastsThenTheMonitorRetracts) {
   const DrillRun r = RunDrill("frames.yaml", "161");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
+  EXPECT_EQ(r.report["verdict"], "PASS") << Summary(r);
   // A 150 ms freeze: every frozen frame invalid, coasted through on the forecast.
   ExpectJudged(r.report, "freeze_frames by simulator at 10.", {"frames_invalid", "predictor_coast", "tissue"});
   EXPECT_EQ(Criterion(r.report, "freeze_frames by simulator at 10.", "detection"), nullptr) << "nothing to detect";
@@ -200,7 +228,7 @@ TEST(Drill, FrozenAndCorruptedFramesAreInvalidThePredictorCoastsThenTheMonitorRe
 TEST(Drill, AClockStepIsCaughtWhereItsStampsMatterAndRiddenThroughWhereTheyDoNot) {
   const DrillRun r = RunDrill("clock-step.yaml", "162");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
+  EXPECT_EQ(r.report["verdict"], "PASS") << Summary(r);
   ExpectJudged(r.report, "clock_step +50.0 ms of motion-predictor", {"detection", "mode_published", "tissue"});
   EXPECT_NE(Criterion(r.report, "clock_step +50.0 ms of motion-predictor", "detection")["detail"].get<std::string>().find("future"),
             std::string::npos);
@@ -213,7 +241,7 @@ TEST(Drill, AClockStepIsCaughtWhereItsStampsMatterAndRiddenThroughWhereTheyDoNot
 TEST(Drill, AnArrhythmiaEpisodeDropsThePredictionAndTrackingReturnsAfterIt) {
   const DrillRun r = RunDrill("arrhythmia.yaml", "163");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
+  EXPECT_EQ(r.report["verdict"], "PASS") << Summary(r);
   ExpectJudged(r.report, "arrhythmia by simulator", {"rhythm_detected", "mode_published", "recovery", "tissue"});
   EXPECT_NE(Criterion(r.report, "arrhythmia by simulator", "rhythm_detected")["detail"].get<std::string>().find("FEEDBACK_ONLY"),
             std::string::npos);
@@ -222,7 +250,7 @@ TEST(Drill, AnArrhythmiaEpisodeDropsThePredictionAndTrackingReturnsAfterIt) {
 TEST(Drill, ASilencedTopicIsRiddenThroughWhenShortAndRetractedWhenLong) {
   const DrillRun r = RunDrill("silence-poi.yaml", "164");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
+  EXPECT_EQ(r.report["verdict"], "PASS") << Summary(r);
   ExpectJudged(r.report, "silence us/poi of imaging at 10.", {"ridden_through", "tissue"});
   ExpectJudged(r.report, "silence us/poi of imaging at 14.", {"detection", "mode_published", "recovery", "tissue"});
   // us/poi's line (its 100 ms deadline) plus that deadline.
@@ -238,7 +266,7 @@ TEST(Drill, ASilencedTopicIsRiddenThroughWhenShortAndRetractedWhenLong) {
 TEST(Drill, AWriteThatWaitsHoldsUpNeitherTheRobotsLoopNorTheCommand) {
   const DrillRun r = RunDrill("blocked-writes.yaml", "166");
   ASSERT_FALSE(r.report.is_null()) << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
+  EXPECT_EQ(r.report["verdict"], "PASS") << Summary(r);
   ExpectJudged(r.report, "block_writes (every topic) of robot at 10.", {"detection", "mode_published", "recovery", "tissue"});
   ExpectJudged(r.report, "block_writes (every topic) of controller-primary at 18.",
                {"takeover", "command_jump", "takeover_error", "mode_kept", "recovery", "tissue"});
@@ -259,7 +287,7 @@ TEST(Drill, TheCartLinkLossyAndCutIsJudgedAsTheTwoCartsTargetsSay) {
   }
   const DrillRun r = RunDrill("two-carts-link.yaml", "165", {"criteria.loss_error_factor=1.25"});
   ASSERT_FALSE(r.report.is_null()) << "exit " << r.exit_code << "\n" << r.output;
-  EXPECT_EQ(r.report["verdict"], "PASS") << r.report.dump(2) << LaunchLines(r.output);
+  EXPECT_EQ(r.report["verdict"], "PASS") << Summary(r);
   ExpectJudged(r.report, "link_loss 1 % at 6.", {"no_estop", "tracking", "recovery", "tissue"});
   ExpectJudged(r.report, "link_partition at 20.", {"detection", "mode_published", "recovery", "tissue"});
   ExpectJudged(r.report, "link_loss 5 % at 28.", {"no_estop", "recovery", "tissue"});

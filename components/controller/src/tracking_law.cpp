@@ -119,8 +119,9 @@ double TrackingLaw::Update(const LawInputs& in) {
       break;
     }
     case LawKind::kRhmpc: {
-      // x^(k|k-1) from the input the robot held over the last period, then the correction.
-      if (observer_predict_pending_) observer_->Predict(in.applied_last_input.value_or(last_u_));
+      // x^(k|k-n) from the input the robot held over the last n periods, then the correction.
+      if (observer_predict_pending_)
+        for (int i = 0; i < std::max(1, in.periods); ++i) observer_->Predict(in.applied_last_input.value_or(last_u_));
       const Eigen::VectorXd& x = observer_->Correct(in.measured_position_m);
       for (std::size_t j = 0; j < reference_.size(); ++j) reference_[j] = reference(static_cast<int>(j));
       u = mpc_->Update(x, reference_);

@@ -1,1 +1,1 @@
-beatsync_add_test(controller_unit_tests SOURCES gpc_test.cpp feedback_test.cpp rhmpc_test.cpp prediction_test.cpp tracking_law_test.cpp feedback_only_test.cpp ownership_return_test.cpp approach_test.cpp DEPS beatsync_control beatsync_robot)
+beatsync_add_test(controller_unit_tests SOURCES gpc_test.cpp feedback_test.cpp rhmpc_test.cpp prediction_test.cpp tracking_law_test.cpp feedback_only_test.cpp ownership_return_test.cpp approach_test.cpp state_cadence_test.cpp DEPS beatsync_control beatsync_robot)

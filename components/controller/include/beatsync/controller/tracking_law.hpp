@@ -46,6 +46,11 @@ struct LawInputs {
   // The input the robot actually held over the last period, if it reports one (the observer
   // propagates with it, so a robot that ignored commands, e.g. retracting, does not mislead it).
   std::optional<double> applied_last_input;
+  // Control periods since the state of the previous Update (>= 1; StateCadence counts them).
+  // After a robot's stalled tick the state comes n periods after the last one, the input held
+  // all along: LQ-MPC's observer propagates over all n with it. The other laws take every
+  // Update as one period.
+  int periods = 1;
 };
 
 class TrackingLaw {
