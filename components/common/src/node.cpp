@@ -23,6 +23,7 @@
 #include <dirent.h>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "beatsync/common/logging.hpp"
@@ -158,8 +159,14 @@ int DefaultDomain() {
   try {
     std::size_t used = 0;
     const int domain = std::stoi(domain_env, &used);
-    if (used == domain_env.size()) return domain;
-  } catch (const std::exception&) {
+    if (used == domain_env.size()) {
+      // Fast DDS maps a domain to UDP ports up to 232 (participant.cpp checks it again).
+      if (domain < 0 || domain > 232)
+        throw CLI::ValidationError("BEATSYNC_DOMAIN", "'" + domain_env + "' is outside the DDS domains 0..232");
+      return domain;
+    }
+  } catch (const std::invalid_argument&) {
+  } catch (const std::out_of_range&) {
   }
   throw CLI::ValidationError("BEATSYNC_DOMAIN", "'" + domain_env + "' is not an integer");
 }

@@ -40,7 +40,8 @@ struct NodeOptions {
 // BEATSYNC_DOMAIN (0), BEATSYNC_SECURITY_DIR (none), so a launcher or test can move a whole system with the environment.
 void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& default_name);
 
-// BEATSYNC_DOMAIN (0 when unset); throws CLI::ValidationError naming it when it is not an integer.
+// BEATSYNC_DOMAIN (0 when unset); throws CLI::ValidationError naming it when it is not an integer
+// or not a DDS domain (0..232).
 int DefaultDomain();
 
 // What every node does first, after parsing its command line and before it creates its
