@@ -11,6 +11,10 @@
     single_host_observer, robot_cart_observer
                   a participant that only watches (the console, deploy/manifests/console.yaml):
                   the same as single_host or robot_cart without shared memory, over UDPv4 alone.
+    single_host_controller, robot_cart_controller, robot_cart_ds_controller
+                  the primary and standby controllers: the same without shared memory, so that
+                  a controller killed at any moment leaves no port lock for the other's inputs
+                  to wait on.
     imaging_cart_ds, robot_cart_ds
                   the carts discovering through two Fast DDS discovery servers, one per cart
                   (deploy/manifests/*-cart-ds.yaml start them), instead of simple discovery.
@@ -148,6 +152,34 @@
       </rtps>
     </participant>
 
+    <!-- single_host_controller: the controllers' (each the other's hot standby), over UDP on
+         127.0.0.1 alone. A process killed while one of its threads holds the lock of one of its
+         shared-memory ports leaves the lock taken, and every write that delivers to that port
+         waits out the lock's 1000 ms timeout, holding its participant's other writes behind it
+         (docs/results.md, "A write that waits"). Every input of the standby (robot/state,
+         motion/predicted, us/poi, surgeon/command, safety/mode) comes from a writer that also
+         delivers to the primary: with shared-memory ports, the primary killed at the wrong moment
+         held the standby's inputs for that second, and the takeover with them. A controller
+         without shared memory has no port to leave locked. -->
+    <participant profile_name="single_host_controller">
+      <rtps>
+        <userTransports>
+          <transport_id>udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
     <participant profile_name="imaging_cart">
       <rtps>
         <userTransports>
@@ -193,6 +225,27 @@
       <rtps>
         <userTransports>
           <transport_id>shm_large</transport_id>
+          <transport_id>udp_robot_cart</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- robot_cart_controller: the controllers on the robot cart, over the cart link's UDP
+         alone (why: single_host_controller). -->
+    <participant profile_name="robot_cart_controller">
+      <rtps>
+        <userTransports>
           <transport_id>udp_robot_cart</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -305,6 +358,40 @@
       <rtps>
         <userTransports>
           <transport_id>shm_large</transport_id>
+          <transport_id>udp_robot_cart</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+          <discoveryServersList>
+            <!-- fastdds discovery -i 0 -l 10.42.0.1 -p 11811, on the imaging cart -->
+            <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+              <metatrafficUnicastLocatorList>
+                <locator><udpv4><address>10.42.0.1</address><port>11811</port></udpv4></locator>
+              </metatrafficUnicastLocatorList>
+            </RemoteServer>
+            <!-- fastdds discovery -i 1 -l 10.42.0.2 -p 11811, on the robot cart -->
+            <RemoteServer prefix="44.53.01.5f.45.50.52.4f.53.49.4d.41">
+              <metatrafficUnicastLocatorList>
+                <locator><udpv4><address>10.42.0.2</address><port>11811</port></udpv4></locator>
+              </metatrafficUnicastLocatorList>
+            </RemoteServer>
+          </discoveryServersList>
+            <!-- How often a client pings a server it has not yet heard from. -->
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>100000000</nanosec></clientAnnouncementPeriod>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- robot_cart_ds_controller: robot_cart_ds for the controllers, over the cart link's UDP
+         alone (why: single_host_controller). -->
+    <participant profile_name="robot_cart_ds_controller">
+      <rtps>
+        <userTransports>
           <transport_id>udp_robot_cart</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

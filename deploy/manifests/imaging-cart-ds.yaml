@@ -8,6 +8,7 @@ base: imaging-cart.yaml
 variables:
   - IMAGING_CART_DDS_PROFILE=imaging_cart_ds
   - FRAMES_DDS_PROFILE=imaging_cart_ds_frames
+  - CONTROLLER_DDS_PROFILE=robot_cart_ds_controller
 nodes:  # started before the base's, stopped after them
   - name: discovery-server-imaging
     executable: fast-discovery-server

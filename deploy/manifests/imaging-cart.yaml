@@ -16,5 +16,8 @@ variables:
   - IMAGING_CART_DDS_PROFILE=imaging_cart
   # The frame writer's (the simulator's) profile; robot-cart.yaml names it too.
   - FRAMES_DDS_PROFILE=imaging_cart_frames
+  # The controllers' profile (robot-cart.yaml's): this cart runs no controller, but the carts'
+  # manifests run together share their variables.
+  - CONTROLLER_DDS_PROFILE=robot_cart_controller
   - IMAGING_CART_HOST=imaging-cart
   - MANIFEST=two-carts

@@ -7,6 +7,7 @@ description: beatsync's robot cart, discovery through the two carts' discovery s
 base: robot-cart.yaml
 variables:
   - ROBOT_CART_DDS_PROFILE=robot_cart_ds
+  - CONTROLLER_DDS_PROFILE=robot_cart_ds_controller
   - FRAMES_DDS_PROFILE=imaging_cart_ds_frames
 nodes:  # started before the base's, stopped after them
   - name: discovery-server-robot

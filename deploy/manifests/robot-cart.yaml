@@ -19,3 +19,6 @@ variables:
   # The imaging cart's frame writer's profile: manifests run together share their variables,
   # so both carts name it (this cart runs no frame writer).
   - FRAMES_DDS_PROFILE=imaging_cart_frames
+  # The controllers' profile: the cart's, without shared memory (single-host.yaml says why);
+  # imaging-cart.yaml names it too.
+  - CONTROLLER_DDS_PROFILE=robot_cart_controller

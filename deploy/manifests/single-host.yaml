@@ -46,6 +46,10 @@ variables:
   # The participant profile of the node that writes us/frame (the simulator): a shared-memory
   # segment large enough for a killed reader's queue of frames (config/dds/participants.xml).
   - FRAMES_DDS_PROFILE=single_host_frames
+  # The controllers' participant profile: UDP alone, no shared memory, so that the primary
+  # killed at any moment leaves no shared-memory port lock for the standby's inputs to wait on
+  # (config/dds/participants.xml, single_host_controller).
+  - CONTROLLER_DDS_PROFILE=single_host_controller
 nodes:
   - name: robot
     executable: beatsync-robot
@@ -75,14 +79,14 @@ nodes:
     rt_priority: 35
   - name: controller-primary
     executable: beatsync-controller
-    args: [--system, "${SYSTEM}", --method, "${METHOD}", --role, primary]
+    args: [--system, "${SYSTEM}", --method, "${METHOD}", --role, primary, --dds-profile, "${CONTROLLER_DDS_PROFILE}"]
     role: robot-cart
     rt_priority: 38
     # Each controller is the other's hot standby: one of them dying does not end the run.
     standby: controller-backup
   - name: controller-backup
     executable: beatsync-controller
-    args: [--system, "${SYSTEM}", --method, "${METHOD}", --role, backup]
+    args: [--system, "${SYSTEM}", --method, "${METHOD}", --role, backup, --dds-profile, "${CONTROLLER_DDS_PROFILE}"]
     role: robot-cart
     rt_priority: 38
     standby: controller-primary

@@ -154,6 +154,35 @@ TEST(DdsProfile, AFramesProfileIsItsBaseWithALargerSegment) {
   }
 }
 
+// A controller's profile is its base profile without shared memory: a controller killed while
+// one of its threads holds one of its shared-memory ports' locks would hold every write to that
+// port, the other controller's inputs among them, for the lock's 1 s timeout. The same UDP
+// transport and discovery otherwise.
+TEST(DdsProfile, AControllersProfileIsItsBaseWithoutSharedMemory) {
+  LoadProfiles(testing::ConfigDir() + "/dds");
+  auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
+  for (const std::string base : {"single_host", "robot_cart", "robot_cart_ds"}) {
+    SCOPED_TRACE(base);
+    eprosima::fastdds::dds::DomainParticipantQos base_qos, controller_qos;
+    ASSERT_EQ(factory->get_participant_qos_from_profile(base, base_qos), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+    ASSERT_EQ(factory->get_participant_qos_from_profile(base + "_controller", controller_qos),
+              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+    std::vector<std::shared_ptr<rtps::UDPv4TransportDescriptor>> base_udp, controller_udp;
+    for (const auto& t : base_qos.transport().user_transports)
+      if (auto u = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(t)) base_udp.push_back(u);
+    for (const auto& t : controller_qos.transport().user_transports) {
+      EXPECT_EQ(std::dynamic_pointer_cast<rtps::SharedMemTransportDescriptor>(t), nullptr) << "shared memory in a controller's profile";
+      if (auto u = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(t)) controller_udp.push_back(u);
+    }
+    ASSERT_EQ(controller_udp.size(), 1u);
+    ASSERT_EQ(base_udp.size(), 1u);
+    EXPECT_EQ(controller_qos.transport().user_transports.size(), 1u);
+    EXPECT_EQ(controller_udp[0]->interfaceWhiteList, base_udp[0]->interfaceWhiteList);
+    EXPECT_FALSE(controller_qos.transport().use_builtin_transports);
+    EXPECT_TRUE(base_qos.wire_protocol().builtin.discovery_config == controller_qos.wire_protocol().builtin.discovery_config);
+  }
+}
+
 TEST(DdsProfile, TopicQosComesFromXml) {
   RealClock clock;
   auto p = Participant::Create(SingleHost(kDomainQos, "qos"));

@@ -96,6 +96,20 @@ TEST(Manifest, SeveralRunAsOneAndANodeTwiceIsRefused) {
                   .at("FRAMES_DDS_PROFILE"),
               "imaging_cart_ds_frames");
   EXPECT_EQ(RunVariables(LoadManifest(Manifests() + "single-host.yaml"), {}).at("FRAMES_DDS_PROFILE"), "single_host_frames");
+  // The controllers' profile (UDP alone, no shared-memory port) is the robot cart's in either
+  // order: single-host's single_host_controller, bound to 127.0.0.1, would share no transport
+  // with the robot cart's other nodes.
+  for (const auto& order : {std::vector<std::string>{"imaging-cart.yaml", "robot-cart.yaml"},
+                            std::vector<std::string>{"robot-cart.yaml", "imaging-cart.yaml"}})
+    EXPECT_EQ(RunVariables(CombineManifests({LoadManifest(Manifests() + order[0]), LoadManifest(Manifests() + order[1])}), {})
+                  .at("CONTROLLER_DDS_PROFILE"),
+              "robot_cart_controller");
+  for (const auto& order : {std::vector<std::string>{"imaging-cart-ds.yaml", "robot-cart-ds.yaml"},
+                            std::vector<std::string>{"robot-cart-ds.yaml", "imaging-cart-ds.yaml"}})
+    EXPECT_EQ(RunVariables(CombineManifests({LoadManifest(Manifests() + order[0]), LoadManifest(Manifests() + order[1])}), {})
+                  .at("CONTROLLER_DDS_PROFILE"),
+              "robot_cart_ds_controller");
+  EXPECT_EQ(RunVariables(LoadManifest(Manifests() + "single-host.yaml"), {}).at("CONTROLLER_DDS_PROFILE"), "single_host_controller");
   try {
     CombineManifests({LoadManifest(Manifests() + "robot-cart.yaml"), LoadManifest(Manifests() + "single-host.yaml")});
     FAIL() << "the robot's node twice";
