@@ -174,7 +174,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     const double state_age_s = NsToSeconds(clock.SystemNowNs() - s.header().stamp_acquired_ns());
     std::lock_guard<std::mutex> lock(mutex);
     if (state_age_s > cfg.max_state_age_s) {
-      if (++old_states < 5 || old_states % 100 == 0)
+      if (LogNthOccurrence(++old_states))
         spdlog::warn("robot/state seq {} arrived {:.0f} ms after the robot acquired it (max_state_age_s {:.0f} ms): no command",
                      s.header().seq(), state_age_s * 1e3, cfg.max_state_age_s * 1e3);
       return;
@@ -194,7 +194,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     const std::int64_t t_ns = s.header().stamp_acquired_ns();
     const double age = NsToSeconds(t_ns - prediction->t0_ns);
     age_ms.push_back(age * 1e3);
-    if (age > cfg.max_prediction_age_s && (++stale < 5 || stale % 100 == 0))
+    if (age > cfg.max_prediction_age_s && LogNthOccurrence(++stale))
       spdlog::warn("prediction {:.0f} ms old at robot/state seq {}", age * 1e3, s.header().seq());
     control::LawInputs in;
     in.measured_position_m = s.position_m();
@@ -213,7 +213,7 @@ int Run(const NodeOptions& node, const ControllerConfig& cfg, const system::Syst
     in.applied_last_input = s.command_current_a();
     in.periods = cadence.PeriodsAt(t_ns);
     if (in.periods == 0) {  // a late tick's companion: no new cycle, the command in force stays
-      if (cadence.skipped() < 5 || cadence.skipped() % 100 == 0)
+      if (LogNthOccurrence(cadence.skipped()))
         spdlog::info("robot/state seq {} under half a control period after the last one acted on: no cycle for it ({} so far)",
                      s.header().seq(), cadence.skipped());
       return;

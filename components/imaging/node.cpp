@@ -98,7 +98,7 @@ class ImagingNode {
     poi_writer_.Write(m);
     ++frames_;
     invalid_ += r.valid ? 0 : 1;
-    if (!r.valid && (invalid_ < 5 || invalid_ % 100 == 0)) spdlog::warn("frame {}: no POI ({})", frame_seq, r.reason);
+    if (!r.valid && LogNthOccurrence(invalid_)) spdlog::warn("frame {}: no POI ({})", frame_seq, r.reason);
     health_.Set(r.valid ? dds::NodeStatus::kOk : dds::NodeStatus::kDegraded, r.valid ? "tracking" : r.reason);
   }
 

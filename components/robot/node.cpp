@@ -132,7 +132,7 @@ int Run(const NodeOptions& node, const RobotConfig& cfg, const std::optional<sys
     const std::uint64_t stale_before = robot.stale_commands();
     robot.OnCommand(run.ToSeconds(now),
                     {c.current_a(), c.header().seq(), now, c.header().stamp_acquired_ns(), c.header().source_id()});
-    if (robot.stale_commands() != stale_before && (robot.stale_commands() < 5 || robot.stale_commands() % 100 == 0))
+    if (robot.stale_commands() != stale_before && LogNthOccurrence(robot.stale_commands()))
       spdlog::warn("robot/command seq {} from {} not applied: computed on a state {:.0f} ms old (max_command_age_s {:.0f} ms)",
                    c.header().seq(), c.header().source_id(), 1e-6 * static_cast<double>(now - c.header().stamp_acquired_ns()),
                    cfg.max_command_age_s * 1e3);

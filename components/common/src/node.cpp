@@ -160,9 +160,9 @@ int DefaultDomain() {
     std::size_t used = 0;
     const int domain = std::stoi(domain_env, &used);
     if (used == domain_env.size()) {
-      // Fast DDS maps a domain to UDP ports up to 232 (participant.cpp checks it again).
-      if (domain < 0 || domain > 232)
-        throw CLI::ValidationError("BEATSYNC_DOMAIN", "'" + domain_env + "' is outside the DDS domains 0..232");
+      if (domain < 0 || domain > kMaxDdsDomain)
+        throw CLI::ValidationError("BEATSYNC_DOMAIN",
+                                   "'" + domain_env + "' is outside the DDS domains 0.." + std::to_string(kMaxDdsDomain));
       return domain;
     }
   } catch (const std::invalid_argument&) {
@@ -181,7 +181,7 @@ void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& defa
   app.add_option("--set", options.sets, "Override one parameter: path.to.key=value (repeatable)");
   app.add_option("--config-dir", options.config_dir, "Root of the config/ folder")->capture_default_str();
   app.add_option("--dds-profile", options.dds_profile, "Participant profile in config/dds")->capture_default_str();
-  app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, kMaxDdsDomain))->capture_default_str();
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error")->capture_default_str();
   const std::string rt_env = EnvOr("BEATSYNC_RT_PRIORITY", "0");
   try {

@@ -12,6 +12,7 @@
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/reader.hpp"
 #include "beatsync/common/dds/writer.hpp"
+#include "beatsync/common/logging.hpp"
 #include "beatsync/common/node.hpp"
 #include "beatsync/common/realtime_start.hpp"
 #include "profiles_lock.hpp"
@@ -91,7 +92,7 @@ void WriterEventListener::Emit(StreamEvent e) {
 
 void WriterEventListener::OnWriteRefused(std::uint64_t seq) {
   const std::int32_t total = ++refused_;
-  if (total <= 5 || total % 100 == 0)
+  if (LogNthOccurrence(static_cast<std::uint64_t>(total)))
     spdlog::warn("topic '{}': Fast DDS refused the write of sample {} (lost; {} refused on this writer so far)",
                  topic_, seq, total);
   StreamEvent e;

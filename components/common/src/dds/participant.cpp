@@ -250,8 +250,8 @@ void SetFastDdsVerbosity() {
 
 std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& options) {
   SetFastDdsVerbosity();
-  if (options.domain < 0 || options.domain > 232)
-    throw DdsError("DDS domain " + std::to_string(options.domain) + " is outside 0..232");
+  if (options.domain < 0 || options.domain > kMaxDdsDomain)
+    throw DdsError("DDS domain " + std::to_string(options.domain) + " is outside 0.." + std::to_string(kMaxDdsDomain));
   std::unique_ptr<Participant> p(new Participant(options));
   auto* factory = DomainParticipantFactory::get_instance();
   eprosima::fastdds::dds::DomainParticipantQos qos;

@@ -15,6 +15,10 @@
 
 namespace beatsync {
 
+// The largest DDS domain id: Fast DDS maps a domain to UDP ports (7400 + 250 x domain + ...)
+// that stay below 65536 only up to 232.
+inline constexpr int kMaxDdsDomain = 232;
+
 // The config/ folder: $BEATSYNC_CONFIG_DIR, else the source tree's config/ the build saw.
 std::string DefaultConfigDir();
 
@@ -41,7 +45,7 @@ struct NodeOptions {
 void AddNodeOptions(CLI::App& app, NodeOptions& options, const std::string& default_name);
 
 // BEATSYNC_DOMAIN (0 when unset); throws CLI::ValidationError naming it when it is not an integer
-// or not a DDS domain (0..232).
+// or not a DDS domain (0..kMaxDdsDomain).
 int DefaultDomain();
 
 // What every node does first, after parsing its command line and before it creates its

@@ -35,7 +35,7 @@ struct ParticipantOptions {
   std::string profiles_dir;
   // Participant profile (transports, discovery): "single_host", "imaging_cart", "robot_cart".
   std::string profile = "single_host";
-  // DDS domain id (0..232); tests run on their own domains.
+  // DDS domain id (0..kMaxDdsDomain); tests run on their own domains.
   int domain = 0;
   // Participant name as other participants see it, e.g. "controller.primary".
   std::string name;
