@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
+#include <utility>
 
 #include "beatsync/common/error.hpp"
 #include "beatsync/launcher/launcher.hpp"
@@ -20,6 +22,15 @@ std::vector<std::string> Names(const Manifest& m) {
 }
 
 std::string Manifests() { return testing::SourceDir() + "/deploy/manifests/"; }
+
+// A variable as the carts' two manifests run together set it, in both orders: {first, second}
+// and {second, first}. The carts share their variables, so each must name it alike.
+std::pair<std::string, std::string> CartsVariable(const std::string& first, const std::string& second, const std::string& key) {
+  const auto run = [&](const std::string& a, const std::string& b) {
+    return RunVariables(CombineManifests({LoadManifest(Manifests() + a), LoadManifest(Manifests() + b)}), {}).at(key);
+  };
+  return {run(first, second), run(second, first)};
+}
 
 TEST(Manifest, TheCartsSplitTheSingleHostSystemByRole) {
   const Manifest single = LoadManifest(Manifests() + "single-host.yaml");
@@ -86,29 +97,18 @@ TEST(Manifest, SeveralRunAsOneAndANodeTwiceIsRefused) {
   // are shared: a robot cart that left single-host's single_host_frames in force cut the
   // simulator off the cart link). Also with discovery servers, in either order.
   EXPECT_EQ(vars.at("FRAMES_DDS_PROFILE"), "imaging_cart_frames");
-  EXPECT_EQ(RunVariables(CombineManifests({LoadManifest(Manifests() + "robot-cart.yaml"),
-                                           LoadManifest(Manifests() + "imaging-cart.yaml")}),
-                         {}).at("FRAMES_DDS_PROFILE"),
-            "imaging_cart_frames");
-  for (const auto& order : {std::vector<std::string>{"imaging-cart-ds.yaml", "robot-cart-ds.yaml"},
-                            std::vector<std::string>{"robot-cart-ds.yaml", "imaging-cart-ds.yaml"}})
-    EXPECT_EQ(RunVariables(CombineManifests({LoadManifest(Manifests() + order[0]), LoadManifest(Manifests() + order[1])}), {})
-                  .at("FRAMES_DDS_PROFILE"),
-              "imaging_cart_ds_frames");
+  const std::pair<std::string, std::string> frames{"imaging_cart_frames", "imaging_cart_frames"},
+      frames_ds{"imaging_cart_ds_frames", "imaging_cart_ds_frames"};
+  EXPECT_EQ(CartsVariable("imaging-cart.yaml", "robot-cart.yaml", "FRAMES_DDS_PROFILE"), frames);
+  EXPECT_EQ(CartsVariable("imaging-cart-ds.yaml", "robot-cart-ds.yaml", "FRAMES_DDS_PROFILE"), frames_ds);
   EXPECT_EQ(RunVariables(LoadManifest(Manifests() + "single-host.yaml"), {}).at("FRAMES_DDS_PROFILE"), "single_host_frames");
   // The controllers' profile (UDP alone, no shared-memory port) is the robot cart's in either
   // order: single-host's single_host_controller, bound to 127.0.0.1, would share no transport
   // with the robot cart's other nodes.
-  for (const auto& order : {std::vector<std::string>{"imaging-cart.yaml", "robot-cart.yaml"},
-                            std::vector<std::string>{"robot-cart.yaml", "imaging-cart.yaml"}})
-    EXPECT_EQ(RunVariables(CombineManifests({LoadManifest(Manifests() + order[0]), LoadManifest(Manifests() + order[1])}), {})
-                  .at("CONTROLLER_DDS_PROFILE"),
-              "robot_cart_controller");
-  for (const auto& order : {std::vector<std::string>{"imaging-cart-ds.yaml", "robot-cart-ds.yaml"},
-                            std::vector<std::string>{"robot-cart-ds.yaml", "imaging-cart-ds.yaml"}})
-    EXPECT_EQ(RunVariables(CombineManifests({LoadManifest(Manifests() + order[0]), LoadManifest(Manifests() + order[1])}), {})
-                  .at("CONTROLLER_DDS_PROFILE"),
-              "robot_cart_ds_controller");
+  const std::pair<std::string, std::string> controller{"robot_cart_controller", "robot_cart_controller"},
+      controller_ds{"robot_cart_ds_controller", "robot_cart_ds_controller"};
+  EXPECT_EQ(CartsVariable("imaging-cart.yaml", "robot-cart.yaml", "CONTROLLER_DDS_PROFILE"), controller);
+  EXPECT_EQ(CartsVariable("imaging-cart-ds.yaml", "robot-cart-ds.yaml", "CONTROLLER_DDS_PROFILE"), controller_ds);
   EXPECT_EQ(RunVariables(LoadManifest(Manifests() + "single-host.yaml"), {}).at("CONTROLLER_DDS_PROFILE"), "single_host_controller");
   try {
     CombineManifests({LoadManifest(Manifests() + "robot-cart.yaml"), LoadManifest(Manifests() + "single-host.yaml")});
