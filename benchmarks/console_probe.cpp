@@ -3,7 +3,7 @@
 // then never read again (a browser that froze), and, with --page, the console's own page in
 // headless Chromium. For --seconds it samples, once a second, the page's redraws with new data
 // and its messages, and the console's own health (its memory, from console/nodes) and send
-// statistics; then prints one JSON object. scripts/console_cost.sh runs it beside the system.
+// statistics, and Chromium's CPU; then prints one JSON object. scripts/console_cost.sh runs it beside the system.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -106,11 +106,16 @@ int Run(const Options& o) {
     // Connected, subscribed, drawing.
     std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
   }
-  std::vector<double> update_hz, message_hz, rss_kb;
+  std::vector<double> update_hz, message_hz, rss_kb, chromium_cpu, handle_ms, redraw_ms;
   json last_console;
   json before;
   auto snap = [&] {
-    return browser ? browser->Evaluate("({u: beatsync.updates, m: beatsync.messages, t: performance.now()})") : json();
+    if (!browser) return json();
+    json j = browser->Evaluate(
+        "({u: beatsync.updates, m: beatsync.messages, t: performance.now(), h: beatsync.handleMsTotal, "
+        "r: beatsync.redrawMsTotal})");
+    j["cpu"] = browser->CpuSeconds();
+    return j;
   };
   before = snap();
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.seconds);
@@ -135,6 +140,9 @@ int Run(const Options& o) {
       if (dt > 0) {
         update_hz.push_back((now["u"].get<double>() - before["u"].get<double>()) / dt);
         message_hz.push_back((now["m"].get<double>() - before["m"].get<double>()) / dt);
+        chromium_cpu.push_back(100.0 * (now["cpu"].get<double>() - before["cpu"].get<double>()) / dt);
+        handle_ms.push_back((now["h"].get<double>() - before["h"].get<double>()) / dt);
+        redraw_ms.push_back((now["r"].get<double>() - before["r"].get<double>()) / dt);
       }
       before = now;
     }
@@ -146,6 +154,12 @@ int Run(const Options& o) {
     out["page_update_hz"] = Summary(update_hz);
     out["page_message_hz"] = Summary(message_hz);
     out["page_update_hz_per_second"] = update_hz;
+    // Chromium's processes' CPU, % of a core; and of it, what the page's script spent in its
+    // message handler and in its redraws, ms a second (the rest is Chromium's own: decoding,
+    // painting, compositing, the WebSocket).
+    out["chromium_cpu_percent"] = Summary(chromium_cpu);
+    out["page_handle_ms_per_s"] = Summary(handle_ms);
+    out["page_redraw_ms_per_s"] = Summary(redraw_ms);
   }
   std::cout << out.dump() << std::endl;
   return 0;

@@ -78,6 +78,9 @@ for i in range(1, rounds + 1):
         print(f"  page redraws with new data: mean {u.get('mean', 0):.1f} Hz, median {u.get('median', 0):.1f}, "
               f"lowest 1-s window {u.get('min', 0):.1f} over {u.get('samples', 0)} s; "
               f"{(p.get('page_message_hz') or {}).get('mean', 0):.0f} messages/s")
+        g = lambda k: (p.get(k) or {}).get('mean', 0)
+        print(f"  Chromium's processes: {g('chromium_cpu_percent'):.1f} % of a core (the page's script: "
+              f"{g('page_handle_ms_per_s'):.1f} ms/s on messages, {g('page_redraw_ms_per_s'):.1f} ms/s redrawing)")
         print(f"  console: {json.dumps(p.get('console'))}")
 if memory_minutes:
     m = load(f"{out}/memory-probe.json")

@@ -3,11 +3,15 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
+#include <map>
+#include <set>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 namespace beatsync::testing {
 
@@ -58,6 +62,39 @@ HeadlessChromium::HeadlessChromium(const std::string& executable, const std::str
   }
   if (url.empty()) throw std::runtime_error("headless Chromium (" + executable + ") gave no DevTools address in 30 s:\n" + output);
   devtools_ = std::make_unique<WsClient>(url, "", 10s);
+}
+
+double HeadlessChromium::CpuSeconds() const {
+  // /proc/PID/stat: the command in parentheses (it may hold spaces), then the state, the parent
+  // (field 4), and utime and stime (fields 14 and 15) in clock ticks.
+  std::map<pid_t, pid_t> parent_of;
+  std::map<pid_t, double> ticks_of;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(entry.path() / "stat");
+    std::string line;
+    if (!std::getline(in, line)) continue;  // ended since it was listed
+    const auto close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    std::string field;
+    std::vector<std::string> f;
+    while (rest >> field) f.push_back(field);
+    if (f.size() < 13) continue;
+    const pid_t pid = std::stoi(name);
+    parent_of[pid] = std::stoi(f[1]);
+    ticks_of[pid] = std::stod(f[11]) + std::stod(f[12]);
+  }
+  std::set<pid_t> tree = {process_->pid()};
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const auto& [pid, parent] : parent_of)
+      if (tree.count(parent) && tree.insert(pid).second) grew = true;
+  }
+  double ticks = 0;
+  for (pid_t pid : tree) ticks += ticks_of.count(pid) ? ticks_of[pid] : 0.0;
+  return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
 HeadlessChromium::~HeadlessChromium() {

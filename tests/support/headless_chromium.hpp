@@ -31,6 +31,9 @@ class HeadlessChromium {
   nlohmann::json Evaluate(const std::string& expression);
   // The tab as a PNG file's bytes.
   std::string ScreenshotPng();
+  // The CPU time (user and system) Chromium's processes have used so far, s: the browser and
+  // every process below it in /proc (renderers, GPU and utility processes).
+  double CpuSeconds() const;
 
  private:
   nlohmann::json Call(const std::string& method, const nlohmann::json& params, bool in_tab);

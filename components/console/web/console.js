@@ -7,6 +7,7 @@
 // host the page should spare (the page test); 25 by default.
 const REDRAW_HZ = Math.min(60, Math.max(1, Number(new URLSearchParams(location.search).get("redraw_hz")) || 25));
 const WINDOW_S = 5.0;        // the scrolling plots' span
+const FIGURES_HZ = 5;        // the figures as text (cardiac state, POI, error) redrawn at most this often
 const REDRAW_MS = 1000 / REDRAW_HZ;
 // The channels the page draws, each at most at this rate (0: every message). The browser pays
 // for every WebSocket message, drawn or not: what it draws at most once a redraw (the frame, the
@@ -229,17 +230,32 @@ function plot(canvas, now, series, opts = {}) {
   const pad = (hi - lo) * 0.1; lo -= pad; hi += pad;
   const x = (t) => ((t - (now - WINDOW_S)) / WINDOW_S) * w;
   const y = (v) => h - ((v - lo) / (hi - lo)) * h;
-  g.strokeStyle = "#333"; g.lineWidth = 1;
-  for (let s = Math.ceil(now - WINDOW_S); s <= now; s++) { g.beginPath(); g.moveTo(x(s), 0); g.lineTo(x(s), h); g.stroke(); }
-  if (opts.zero) { g.beginPath(); g.moveTo(0, y(0)); g.lineTo(w, y(0)); g.stroke(); }
+  // The grid (a line a second, and zero) as one path.
+  g.strokeStyle = "#333"; g.lineWidth = 1; g.beginPath();
+  for (let s = Math.ceil(now - WINDOW_S); s <= now; s++) { g.moveTo(x(s), 0); g.lineTo(x(s), h); }
+  if (opts.zero) { g.moveTo(0, y(0)); g.lineTo(w, y(0)); }
+  g.stroke();
+  // Each series as one path of at most two points (its lowest and highest) per pixel column, so
+  // a redraw costs the plot's width, not its samples (the ECG at 360 Hz has 1,800 in the
+  // window). Width 1: Skia strokes a one-pixel line on its fast path and a wider one as a filled
+  // outline, which costs several times the CPU without a GPU.
   for (const s of series) {
-    g.strokeStyle = s.color; g.lineWidth = 1.5; g.beginPath();
-    let first = true;
+    g.strokeStyle = s.color; g.lineWidth = 1; g.beginPath();
+    let first = true, column = -1, lo = 0, hi = 0, last = 0;
+    const flush = () => {
+      if (column < 0) return;
+      if (first) { g.moveTo(column, y(lo)); first = false; } else g.lineTo(column, y(lo));
+      if (hi !== lo) g.lineTo(column, y(hi));
+      if (last !== hi) g.lineTo(column, y(last));
+    };
     for (const [t, v] of s.data) {
-      if (t < now - WINDOW_S - 0.1 || v === null) { first = true; continue; }
-      if (first) g.moveTo(x(t), y(v)); else g.lineTo(x(t), y(v));
-      first = false;
+      if (t < now - WINDOW_S - 0.1 || v === null) { flush(); column = -1; first = true; continue; }
+      const px = Math.round(x(t));
+      if (px !== column) { flush(); column = px; lo = hi = v; }
+      else { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+      last = v;
     }
+    flush();
     g.stroke();
   }
   g.fillStyle = "#888"; g.font = "11px sans-serif";
@@ -263,12 +279,8 @@ function drawEcg(now) {
   }
 }
 
-function redraw() {
-  state.redraws++;
-  if (!state.dirty) return;
-  const started = performance.now();
-  state.dirty = false;
-  state.updates++;
+// The banner and the cardiac state: they change rarely, and when they do the page shows it at once.
+function updateBanner() {
   const banner = document.getElementById("banner");
   const mode = state.mode || "NONE";
   if (banner.dataset.mode !== mode) {
@@ -283,12 +295,28 @@ function redraw() {
       `${state.heart.heart_rate_bpm ? state.heart.heart_rate_bpm.toFixed(0) : "-"} bpm, RR ${fmt(state.heart.rr_s, "s")}` +
       (state.heart.reason ? ` · ${state.heart.reason}` : ""));
   }
+}
+
+function updateFigures() {
   const last = (l) => (l.length ? l[l.length - 1][1] : null);
   setText("poi-measured", fmt(last(state.poiMeasured), "mm"));
   setText("poi-predicted", fmt(last(state.poiPredicted), "mm"));
   setText("poi-true", fmt(last(state.poiTrue), "mm"));
   setText("tool-position", fmt(last(state.tool), "mm"));
   setText("tracking-error", fmt(last(state.errors), "mm"));
+}
+
+function redraw() {
+  state.redraws++;
+  if (!state.dirty) return;
+  const started = performance.now();
+  state.dirty = false;
+  state.updates++;
+  updateBanner();
+  // The figures as text at FIGURES_HZ: a number that changes 25 times a second cannot be read,
+  // and each change of text costs the browser a style, layout and paint of its panel.
+  const figures = performance.now() - (state.figuresAt || 0) >= 1000 / FIGURES_HZ;
+  if (figures) { state.figuresAt = performance.now(); updateFigures(); }
   paintFrame();
   const now = latestTime();
   if (now > 0) {
