@@ -19,13 +19,9 @@ beatsync_add_test(console_integration_tests SOURCES console_test.cpp
 add_dependencies(console_integration_tests beatsync-console beatsync-simulator beatsync-recorder)
 
 # The console's page in headless Chromium over a drill of the whole system, alone on the machine.
-# Built, not in ctest: on this 2-core host it failed in 2 of the last fresh-clone runs (the
-# system never tracked beside the browser, once the page got no data for seconds), and a test
-# that fails with the host's load blocks every landing. Run it alone:
-# build/bin/console_browser_tests (docs/console.md).
-add_executable(console_browser_tests console_page_test.cpp)
-target_link_libraries(console_browser_tests PRIVATE beatsync_warnings beatsync_test_support GTest::gtest_main
-  beatsync_browser_test_support)
+# Skipped, saying so, where this machine has no Chromium (scripts/install-deps.sh installs it).
+beatsync_add_test(console_browser_tests SOURCES console_page_test.cpp DEPS beatsync_browser_test_support
+  LABELS integration SERIAL)
 add_dependencies(console_browser_tests beatsync-console beatsync-drill beatsync-robot beatsync-simulator beatsync-imaging
   beatsync-ecg-detector beatsync-motion-predictor beatsync-controller beatsync-haptic-master beatsync-safety-monitor
   beatsync-recorder)
