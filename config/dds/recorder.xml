@@ -107,7 +107,12 @@
       </qos>
     </data_reader>
     <data_reader profile_name="recorder/health">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <!-- One instance per node (health is keyed by node), up to 64 nodes: Fast DDS keeps 10 by
+             default, and an eleventh node's health was never taken. -->
+        <resourceLimitsQos><max_samples>4096</max_samples><max_instances>64</max_instances><max_samples_per_instance>64</max_samples_per_instance></resourceLimitsQos>
+      </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

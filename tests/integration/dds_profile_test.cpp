@@ -9,8 +9,12 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <map>
+#include <memory>
 #include <mutex>
+#include <set>
 #include <thread>
+#include <vector>
 
 #include "beatsync/common/clock.hpp"
 #include "beatsync/common/dds/participant.hpp"
@@ -25,6 +29,7 @@
 #include "beatsync/idl/SafetyPubSubTypes.h"
 #include "beatsync/idl/SimPubSubTypes.h"
 #include "beatsync/idl/TeleopPubSubTypes.h"
+#include "beatsync/idl/topics.hpp"
 #include "test_support.hpp"
 #include "dds_test_participant.hpp"
 
@@ -44,6 +49,7 @@ constexpr int kDomainAllTopics = 143;
 constexpr int kDomainMissing = 144;
 constexpr int kDomainFlow = 145;
 constexpr int kDomainThrows = 146;
+constexpr int kDomainHealthNodes = 147;
 
 ParticipantOptions SingleHost(int domain, const std::string& name) {
   return testing::TestParticipantOptions(domain, name, "single_host");
@@ -294,6 +300,52 @@ TEST(DdsProfile, SampleAndEventsFlowInProcess) {
   bool deadline = false;
   for (const auto& e : events.Drain()) deadline = deadline || e.kind == StreamEventKind::kDeadlineMissed;
   EXPECT_TRUE(deadline);
+}
+
+// health is keyed by node: every reader of it keeps one instance per node. Fast DDS's default
+// resource limits keep 10 instances, so with 11 nodes (the system and its console) one node's
+// health never reached the recorder, the console or the nodes' clock sync, a different node
+// each run. Each health reader profile must take a whole system's nodes.
+TEST(DdsProfile, EveryHealthReaderTakesEveryNodesHealth) {
+  constexpr int kNodes = 40;
+  RealClock clock;
+  auto p = Participant::Create(SingleHost(kDomainHealthNodes, "health-nodes"));
+  std::mutex mutex;
+  std::map<std::string, std::set<std::string>> nodes_seen;  // reader profile -> nodes
+  std::vector<std::unique_ptr<Reader<idl::HealthPubSubType>>> readers;
+  for (const std::string profile : {"health", "recorder/health", "console/health"}) {
+    ReaderOptions<idl::HealthPubSubType> ro;
+    ro.profile = profile;
+    ro.on_sample = [&, profile](const idl::Health& h, const ReceiveInfo&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      nodes_seen[profile].insert(h.node());
+    };
+    readers.push_back(std::make_unique<Reader<idl::HealthPubSubType>>(*p, topics::kHealth, ro));
+  }
+  std::vector<std::unique_ptr<Writer<idl::HealthPubSubType>>> writers;
+  for (int i = 0; i < kNodes; ++i)
+    writers.push_back(std::make_unique<Writer<idl::HealthPubSubType>>(*p, topics::kHealth, clock,
+                                                                       WriterOptions{"node-" + std::to_string(i), "", {}}));
+  for (int i = 0; i < 200 && readers.back()->matched() < kNodes; ++i) std::this_thread::sleep_for(10ms);
+  for (const auto& r : readers) ASSERT_EQ(r->matched(), kNodes);
+  // Two reports from each node, as its 2 Hz health would send them.
+  for (int round = 0; round < 2; ++round)
+    for (int i = 0; i < kNodes; ++i) {
+      idl::Health h;
+      h.node("node-" + std::to_string(i));
+      h.header().stamp_acquired_ns(clock.SystemNowNs());
+      ASSERT_TRUE(writers[static_cast<std::size_t>(i)]->Write(h));
+    }
+  const auto all_seen = [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const std::string profile : {"health", "recorder/health", "console/health"})
+      if (nodes_seen[profile].size() < static_cast<std::size_t>(kNodes)) return false;
+    return true;
+  };
+  for (int i = 0; i < 300 && !all_seen(); ++i) std::this_thread::sleep_for(10ms);
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const std::string profile : {"health", "recorder/health", "console/health"})
+    EXPECT_EQ(nodes_seen[profile].size(), static_cast<std::size_t>(kNodes)) << "reader profile '" << profile << "'";
 }
 
 // A sample Fast DDS refuses is reported on its topic as a writer's event; its number stays used,
