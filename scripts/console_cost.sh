@@ -21,10 +21,10 @@ probe_s=$((duration - 18))
 [ "$probe_s" -ge 5 ] || { echo "console_cost.sh: DURATION_S must be at least 23" >&2; exit 1; }
 for round in $(seq 1 "$rounds"); do
   build/bin/beatsync-live --duration "$duration" --output-dir "$out/alone$round" --json "$out/alone$round.json" \
-    --no-plots --no-bench >"$out/alone$round.log" 2>&1 || true
+    --json-hop-samples --no-plots --no-bench >"$out/alone$round.log" 2>&1 || true
   build/bin/beatsync-live --manifest deploy/manifests/single-host.yaml --manifest deploy/manifests/console.yaml \
     --var "CONSOLE_PORT=$port" --duration "$duration" --output-dir "$out/console$round" --json "$out/console$round.json" \
-    --no-plots --no-bench >"$out/console$round.log" 2>&1 &
+    --json-hop-samples --no-plots --no-bench >"$out/console$round.log" 2>&1 &
   live=$!
   # The probe once the system is up (with Chromium started before it, imaging fell behind for
   # most of the run in 3 of 5 rounds: docs/results.md, "Console"); the page is measured from
@@ -82,6 +82,24 @@ for i in range(1, rounds + 1):
         print(f"  Chromium's processes: {g('chromium_cpu_percent'):.1f} % of a core (the page's script: "
               f"{g('page_handle_ms_per_s'):.1f} ms/s on messages, {g('page_redraw_ms_per_s'):.1f} ms/s redrawing)")
         print(f"  console: {json.dumps(p.get('console'))}")
+# Every round's intervals pooled, per hop: one run's p99 is its 1 % slowest intervals, which the
+# host's stalls in that run move by more than 10 % from one run to the next (docs/results.md,
+# "Console"); the pooled p99 weighs every round alike.
+pooled = {}
+for i in range(1, rounds + 1):
+    for side in ("alone", "console"):
+        x = load(f"{out}/{side}{i}.json")
+        for h in (x or {}).get("hops", []):
+            pooled.setdefault(h["hop"], {"alone": [], "console": []})[side].extend(h.get("samples_ms", []))
+def p99(v):
+    v = sorted(v)
+    return v[min(len(v) - 1, int(0.99 * len(v)))] if v else None
+if rounds > 1 and pooled:
+    print(f"pooled over {rounds} rounds, hop p99 ms (intervals alone / with):")
+    for hop, sides in pooled.items():
+        a, c = p99(sides["alone"]), p99(sides["console"])
+        if a and c:
+            print(f"  {hop:12s}{a:10.3f}{c:10.3f}{c / a:8.2f}   ({len(sides['alone'])} / {len(sides['console'])})")
 if memory_minutes:
     m = load(f"{out}/memory-probe.json")
     if m is None or not m.get("console_rss_kb"):

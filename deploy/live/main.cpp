@@ -35,6 +35,7 @@ struct LiveOptions {
   std::vector<std::string> clock_offsets;  // ROLE=MS: the role's nodes' clocks MS ahead (tests; a fault plan)
   std::string output_dir;
   std::string json_path;
+  bool json_hop_samples = false;
   bool plots = true;
   bool bench = true;
   std::vector<std::string> vars;
@@ -179,6 +180,10 @@ int Run(const LiveOptions& o) {
   for (const auto& h : report.hops)
     j["hops"].push_back({{"hop", h.hop}, {"p50_ms", h.ms.p50}, {"p99_ms", h.ms.p99}, {"max_ms", h.ms.max},
                          {"n", h.ms.count}, {"spans", h.measures}});
+  // Each interval, for pooling several runs' hops (scripts/console_cost.sh): a run's p99 is its
+  // 1 % slowest, which one host stall can move more than the cost being measured.
+  if (o.json_hop_samples)
+    for (std::size_t i = 0; i < report.hops.size(); ++i) j["hops"][i]["samples_ms"] = report.hops[i].samples_ms;
   j["deadline_misses"] = nlohmann::json::object();
   j["topics"] = nlohmann::json::array();
   j["deadline_misses_in_host_stalls"] = nlohmann::json::object();
@@ -259,6 +264,7 @@ int main(int argc, char** argv) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--json", o.json_path, "Also write the summary as JSON here")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_flag("--json-hop-samples", o.json_hop_samples, "With --json: every hop's intervals too, not only their summary");
   app.add_flag("!--no-plots", o.plots, "Do not write PNG plots");
   app.add_flag("!--no-bench", o.bench, "Do not run the bench for comparison");
   app.add_option("--var", o.vars, "Set a manifest variable NAME=value (repeatable)");

@@ -128,7 +128,8 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
 
   // The pipeline's stages, from the stamps.
   auto hop = [&](std::string name, std::string what, std::vector<double> v) {
-    r.hops.push_back({std::move(name), std::move(what), Ms(v)});
+    std::vector<double> samples = v;
+    r.hops.push_back({std::move(name), std::move(what), Ms(v), std::move(samples)});
   };
   if (db.HasTable("us_frame") && db.HasTable("us_poi")) {
     std::unordered_map<std::int64_t, std::int64_t> frame_pub;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <tuple>
 #include <vector>
 
@@ -269,6 +270,20 @@ TEST(RunReport, TheApproachAfterARetractionIsNeitherRetractingNorFollowing) {
   EXPECT_NEAR(r.tracking_following.mae, 0.0, 1e-9);
   EXPECT_EQ(r.tracking_following.count, 1001u - 120u);
   EXPECT_NE(FormatReport(r).find("the law closing in after a re-engagement in 50"), std::string::npos) << FormatReport(r);
+  // The hops, each interval kept beside its summary: command k answers state k, both published
+  // 50 us after t (controller: 0 ms); the robot took each command the controller sent 300 us
+  // after t (robot: 0.25 ms), all but the 70 states under its own command.
+  std::map<std::string, const HopLatency*> hops;
+  for (const auto& h : r.hops) hops[h.hop] = &h;
+  ASSERT_EQ(hops.count("controller"), 1u);
+  ASSERT_EQ(hops.count("robot"), 1u);
+  EXPECT_EQ(hops["controller"]->samples_ms.size(), 1001u);
+  EXPECT_EQ(hops["controller"]->ms.count, hops["controller"]->samples_ms.size());
+  for (double ms : hops["controller"]->samples_ms) ASSERT_NEAR(ms, 0.0, 1e-9);
+  EXPECT_EQ(hops["robot"]->samples_ms.size(), 1001u - 70u);
+  EXPECT_EQ(hops["robot"]->ms.count, hops["robot"]->samples_ms.size());
+  for (double ms : hops["robot"]->samples_ms) ASSERT_NEAR(ms, 0.25, 1e-9);
+  EXPECT_NEAR(hops["robot"]->ms.p99, 0.25, 1e-9);
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ struct HopLatency {
   std::string hop;       // imaging, predictor, controller, robot
   std::string measures;  // what the interval spans
   Summary ms;            // milliseconds
+  std::vector<double> samples_ms;  // each interval, ms, in the recording's order (to pool runs)
 };
 
 struct TopicSummary {
