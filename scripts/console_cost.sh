@@ -82,24 +82,6 @@ for i in range(1, rounds + 1):
         print(f"  Chromium's processes: {g('chromium_cpu_percent'):.1f} % of a core (the page's script: "
               f"{g('page_handle_ms_per_s'):.1f} ms/s on messages, {g('page_redraw_ms_per_s'):.1f} ms/s redrawing)")
         print(f"  console: {json.dumps(p.get('console'))}")
-# Every round's intervals pooled, per hop: one run's p99 is its 1 % slowest intervals, which the
-# host's stalls in that run move by more than 10 % from one run to the next (docs/results.md,
-# "Console"); the pooled p99 weighs every round alike.
-pooled = {}
-for i in range(1, rounds + 1):
-    for side in ("alone", "console"):
-        x = load(f"{out}/{side}{i}.json")
-        for h in (x or {}).get("hops", []):
-            pooled.setdefault(h["hop"], {"alone": [], "console": []})[side].extend(h.get("samples_ms", []))
-def p99(v):
-    v = sorted(v)
-    return v[min(len(v) - 1, int(0.99 * len(v)))] if v else None
-if rounds > 1 and pooled:
-    print(f"pooled over {rounds} rounds, hop p99 ms (intervals alone / with):")
-    for hop, sides in pooled.items():
-        a, c = p99(sides["alone"]), p99(sides["console"])
-        if a and c:
-            print(f"  {hop:12s}{a:10.3f}{c:10.3f}{c / a:8.2f}   ({len(sides['alone'])} / {len(sides['console'])})")
 if memory_minutes:
     m = load(f"{out}/memory-probe.json")
     if m is None or not m.get("console_rss_kb"):
@@ -109,3 +91,9 @@ if memory_minutes:
         print(f"memory, {memory_minutes} min with a stalled client: console RSS first {m['console_rss_kb_first'] / 1024:.1f} MiB, "
               f"last {m['console_rss_kb_last'] / 1024:.1f}, max {r['max'] / 1024:.1f}; {json.dumps(m.get('console'))}")
 PY
+if [ "$rounds" -gt 0 ]; then
+  echo "every round's hop intervals pooled (scripts/pooled_hops.py):"
+  alone=() console=()
+  for round in $(seq 1 "$rounds"); do alone+=("$out/alone$round.json"); console+=("$out/console$round.json"); done
+  scripts/pooled_hops.py --runs alone "${alone[@]}" --runs console "${console[@]}" || true
+fi

@@ -4,7 +4,8 @@
 # 2.9.1 does by itself), one after the other, on the same scenario, seed and duration, all at
 # normal scheduling (single-host-normal-scheduling.yaml and single-host-secure.yaml, which runs
 # so). Prints tracking, per-hop and per-topic latency, deadline misses, CPU per node and discovery
-# time side by side, per round and over the rounds (docs/results.md, "Security").
+# time side by side, per round and over the rounds, and every round's hop intervals pooled
+# (scripts/pooled_hops.py; docs/results.md, "Security").
 #
 #   scripts/security_cost.sh OUT_DIR [DURATION_S] [ROUNDS] [KEYSTORE_OPTION ...]
 # KEYSTORE_OPTION: make-keystore.sh init's --rtps, --command, --frames, --others KIND. With
@@ -22,13 +23,13 @@ mkdir -p "$out"
 deploy/security/make-keystore.sh init "$out/keystore" "${keystore_options[@]}" >"$out/keystore.txt"
 for round in $(seq 1 "$rounds"); do
   build/bin/beatsync-live --manifest deploy/manifests/single-host-normal-scheduling.yaml --duration "$duration" \
-    --output-dir "$out/open$round" --json "$out/open$round.json" --no-plots >"$out/open$round.log" 2>&1 || true
+    --output-dir "$out/open$round" --json "$out/open$round.json" --json-hop-samples --no-plots >"$out/open$round.log" 2>&1 || true
   build/bin/beatsync-live --manifest deploy/manifests/single-host-secure.yaml --var "KEYSTORE=$out/keystore" \
-    --duration "$duration" --output-dir "$out/secure$round" --json "$out/secure$round.json" --no-plots \
+    --duration "$duration" --output-dir "$out/secure$round" --json "$out/secure$round.json" --json-hop-samples --no-plots \
     >"$out/secure$round.log" 2>&1 || true
   BEATSYNC_SESSION_KEY_MEMO=off build/bin/beatsync-live --manifest deploy/manifests/single-host-secure.yaml \
     --var "KEYSTORE=$out/keystore" --duration "$duration" --output-dir "$out/nomemo$round" \
-    --json "$out/nomemo$round.json" --no-plots >"$out/nomemo$round.log" 2>&1 || true
+    --json "$out/nomemo$round.json" --json-hop-samples --no-plots >"$out/nomemo$round.log" 2>&1 || true
   for run in open secure nomemo; do
     scripts/discovery_time.py "$out/$run$round/recording.sqlite" --json >"$out/$run$round-discovery.json" 2>/dev/null || true
   done
@@ -103,3 +104,9 @@ disc = lambda x: x["discovery_s"] if x else float("nan")
 row("discovery, s", disc(d["open"]), disc(d["secure"]), disc(d["nomemo"]))
 print(f"nodes died: open {o['nodes_died']}, secure {s['nodes_died']}, memo off {n['nodes_died']}")
 PY
+echo "every round's hop intervals pooled (scripts/pooled_hops.py):"
+open_runs=() secure_runs=() nomemo_runs=()
+for round in $(seq 1 "$rounds"); do
+  open_runs+=("$out/open$round.json"); secure_runs+=("$out/secure$round.json"); nomemo_runs+=("$out/nomemo$round.json")
+done
+scripts/pooled_hops.py --runs open "${open_runs[@]}" --runs secure "${secure_runs[@]}" --runs "memo off" "${nomemo_runs[@]}" || true
