@@ -49,14 +49,48 @@ DrillRun RunDrill(const std::string& script, const std::string& domain, const st
   return r;
 }
 
+// A line of NodeProcess::AllOutput() without the stream it came on ("out: ", "err: ").
+void WithoutStream(std::string& line) {
+  for (const std::string stream : {"out: ", "err: "})
+    if (line.compare(0, stream.size(), stream) == 0) {
+      line.erase(0, stream.size());
+      return;
+    }
+}
+
 // The launcher's own lines of a drill's output ("launch: node X died (...)", the stop's
 // outcomes): what a failed verdict or a node that died needs to be understood.
 std::string LaunchLines(const std::string& output) {
   std::string lines = "\nthe drill's launch: lines:\n";
   std::istringstream in(output);
-  for (std::string line; std::getline(in, line);)
+  for (std::string line; std::getline(in, line);) {
+    WithoutStream(line);
     if (line.rfind("launch:", 0) == 0) lines += line + "\n";
+  }
   return lines;
+}
+
+// The last lines each node that died on its own wrote (the launcher forwards them as
+// "[node] ..."): its error, or the last it said before a crash.
+std::string DiedNodesLastLines(const DrillRun& r) {
+  std::string text;
+  if (!r.report.contains("nodes_died")) return text;
+  for (const auto& node : r.report["nodes_died"]) {
+    std::string prefix = "[";
+    prefix += node.get<std::string>();
+    prefix += "]";
+    std::vector<std::string> last;
+    std::istringstream in(r.output);
+    for (std::string line; std::getline(in, line);) {
+      WithoutStream(line);
+      if (line.rfind(prefix, 0) != 0) continue;
+      last.push_back(line);
+      if (last.size() > 15) last.erase(last.begin());
+    }
+    text += "the last lines of " + node.get<std::string>() + ", which died:\n";
+    for (const auto& l : last) text += "  " + l + "\n";
+  }
+  return text;
 }
 
 // What a failed verdict needs, compact enough to survive a CI log's cut: each failed criterion
@@ -83,7 +117,7 @@ std::string Summary(const DrillRun& r) {
     std::snprintf(t, sizeof t, "%8.3f", m["t_s"].get<double>());
     out << "  " << t << " " << mode << ": " << m["reason"].get<std::string>().substr(0, 160) << "\n";
   }
-  return out.str() + LaunchLines(r.output);
+  return out.str() + LaunchLines(r.output) + DiedNodesLastLines(r);
 }
 
 // The criterion `name` of the step whose name starts with `step`.
