@@ -3,7 +3,8 @@
 // then never read again (a browser that froze), and, with --page, the console's own page in
 // headless Chromium. For --seconds it samples, once a second, the page's redraws with new data
 // and its messages, and the console's own health (its memory, from console/nodes) and send
-// statistics, and Chromium's CPU; then prints one JSON object. scripts/console_cost.sh runs it beside the system.
+// statistics, and Chromium's CPU; then prints one JSON object. scripts/console_cost.sh runs it
+// beside the system.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 

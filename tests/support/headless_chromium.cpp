@@ -3,11 +3,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
-#include <cstdlib>
-#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
