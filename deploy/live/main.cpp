@@ -208,6 +208,10 @@ int Run(const LiveOptions& o) {
   j["approaching_states"] = report.approaching_states;
   j["holding_states"] = report.holding_states;
   j["states_without_truth"] = report.states_without_truth;
+  j["command_sources"] = report.command_sources;
+  j["security_events"] = nlohmann::json::array();
+  for (const auto& e : report.security_events)
+    j["security_events"].push_back({{"t_s", e.t_s}, {"source", e.source}, {"kind", e.kind}, {"topic", e.topic}, {"detail", e.detail}});
   j["tool_past_tissue"] = {{"max_mm", report.max_past_tissue_mm}, {"t_s", report.max_past_tissue_t_s}};
   j["deadline_misses_unexplained"] = report.deadline_misses_unexplained();
   j["safety_retractions"] = report.safety_retractions;

@@ -59,8 +59,12 @@ bool AnyBeatsyncNodeRunning() {
 // `reported_apart`: topics whose deadline misses at the recorder are printed, not judged (on two
 // carts, us/frame reaches the recorder only across the link, where a repaired frame can hold
 // the next ones past the 100 ms deadline; the loop reads it inside the imaging cart).
+// `real_time`: false for a run at normal scheduling, whose deadline misses outside host stalls,
+// and the retractions they cause, are printed rather than judged (a node may wait for a CPU
+// past a deadline with no stall of the whole host); its tracking is then judged while following.
 void ExpectACleanRunThatTracksLikeTheBench(const std::string& json_path, const std::set<std::string>& shm_before,
-                                           const std::string& output, const std::set<std::string>& reported_apart = {}) {
+                                           const std::string& output, const std::set<std::string>& reported_apart = {},
+                                           bool real_time = true) {
   std::ifstream in(json_path);
   ASSERT_TRUE(in.good()) << "no " << json_path << "\n" << output;
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -82,7 +86,7 @@ void ExpectACleanRunThatTracksLikeTheBench(const std::string& json_path, const s
   long misses_total = 0, misses_apart = 0;
   for (const auto& [topic, misses] : j["deadline_misses"].items()) {
     const long in_stalls = j["deadline_misses_in_host_stalls"][topic].get<long>();
-    if (reported_apart.count(topic)) {
+    if (reported_apart.count(topic) || !real_time) {
       if (misses.get<long>() > in_stalls)
         std::cerr << topic << ": " << misses.get<long>() - in_stalls << " deadline misses at the recorder outside host stalls (reported apart)\n";
       misses_apart += misses.get<long>() - in_stalls;
@@ -96,9 +100,14 @@ void ExpectACleanRunThatTracksLikeTheBench(const std::string& json_path, const s
   // The safety monitor's own readers may see a stall the recorder's did not miss (and the
   // other way round): each of its retractions must be the answer to a host stall.
   const long retractions = j["safety_retractions"].get<long>();
-  EXPECT_EQ(retractions - j["safety_retractions_in_host_stalls"].get<long>(), 0)
-      << "safety retractions not within a host stall: " << j["safety_changes"].dump() << "\nhost stalls "
-      << j["host_stalls"].dump();
+  const long retractions_apart = retractions - j["safety_retractions_in_host_stalls"].get<long>();
+  if (!real_time && retractions_apart > 0)
+    std::cerr << retractions_apart << " safety retractions outside host stalls at normal scheduling (reported apart): "
+              << j["safety_changes"].dump() << "\n";
+  if (real_time) {
+    EXPECT_EQ(retractions_apart, 0) << "safety retractions not within a host stall: " << j["safety_changes"].dump()
+                                    << "\nhost stalls " << j["host_stalls"].dump();
+  }
   // The safety monitor went to TRACKING, and said why at every change.
   ASSERT_FALSE(j["safety_changes"].empty());
   bool tracking = false;
@@ -215,6 +224,69 @@ TEST(LiveSystem, TwoCartsOverTheCartLinkTrackLikeTheBenchAlsoWithTheirClocksApar
   else
     std::cerr << "a host stall retracted the robot, or put off its first engagement, in a run; MAE clocks apart " << mae_apart << " mm, together " << mae_same
               << " mm, not compared\n";
+}
+
+// The secure system (deploy/manifests/single-host-secure.yaml with a keystore that
+// deploy/security/make-keystore.sh makes for the test) against the open one at the same
+// scheduling (single-host-normal-scheduling.yaml: the secure manifest runs at normal
+// scheduling), one after the other on the same scenario and seed: both run and end as cleanly
+// as the real-time system above, the secure one tracks within 5 % of the open one, and in the
+// secure run no unauthorised sample was accepted (the robot applied only the controllers'
+// commands and its own, and no node reported a refusal). At normal scheduling a node may wait
+// for a CPU past a deadline with no host stall to show for it: such misses, and a retraction
+// they cause, are reported, and a run they interrupted is judged while the robot followed.
+TEST(LiveSystem, TheSecureSystemTracksLikeTheOpenOneAndAcceptsNoOtherWriter) {
+  const std::string keep = testing::WriteTempFile("keep-secure", "");
+  const std::string dir = keep.substr(0, keep.rfind('/'));
+  const std::string keystore = dir + "/keystore";
+  const std::string make_keystore =
+      testing::SourceDir() + "/deploy/security/make-keystore.sh init " + keystore + " > " + dir + "/keystore.txt 2>&1";
+  ASSERT_EQ(std::system(make_keystore.c_str()), 0) << make_keystore;
+  auto run = [&](const std::string& name, const std::string& manifest, std::vector<std::string> extra) -> nlohmann::json {
+    testing::CleanSharedMemory();
+    const auto shm_before = ShmSegments();
+    const std::string out = dir + "/" + name;
+    const std::string json_path = out + "/summary.json";
+    std::vector<std::string> args = {"--manifest", testing::SourceDir() + "/deploy/manifests/" + manifest, "--duration", "25",
+                                     "--output-dir", out, "--json", json_path, "--no-plots"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    NodeProcess live("beatsync-live", args, {{"BEATSYNC_DOMAIN", "186"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
+    auto st = live.WaitExit(240s);
+    EXPECT_TRUE(st.has_value()) << live.AllOutput();
+    if (!st) return {};
+    EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
+    ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput(), {}, /*real_time=*/false);
+    std::ifstream in(json_path);
+    return in.good() ? nlohmann::json::parse(in) : nlohmann::json{};
+  };
+  const nlohmann::json open = run("open", "single-host-normal-scheduling.yaml", {});
+  const nlohmann::json secure = run("secure", "single-host-secure.yaml", {"--var", "KEYSTORE=" + keystore});
+  ASSERT_FALSE(open.empty());
+  ASSERT_FALSE(secure.empty());
+  // Zero unauthorised samples accepted: the robot applied the controllers' commands and its
+  // own (holding, retracting), nobody else's; no node refused a participant or a writer.
+  EXPECT_TRUE(secure["security_events"].empty()) << secure["security_events"].dump();
+  ASSERT_FALSE(secure["command_sources"].empty());
+  for (const auto& [source, states] : secure["command_sources"].items())
+    EXPECT_TRUE(source == "controller-primary" || source == "controller-backup" || source == "robot")
+        << states << " robot states under a command of '" << source << "'";
+  EXPECT_GT(secure["command_sources"].value("controller-primary", 0L), 1000) << secure["command_sources"].dump();
+  // Tracking within 5 % of the open system's: over the whole window when the robot followed
+  // through it in both runs, else while it followed.
+  auto interrupted = [](const nlohmann::json& r) {
+    return r["safety_retractions"].get<long>() > 0 || r["retracting_states"].get<long>() > 0 ||
+           r["holding_states"].get<long>() > 0 || r["approaching_states"].get<long>() > 0;
+  };
+  const char* metric = interrupted(open) || interrupted(secure) ? "tracking_following" : "tracking";
+  const double mae_open = open[metric]["mae_mm"].get<double>(), mae_secure = secure[metric]["mae_mm"].get<double>();
+  auto cpu = [](const nlohmann::json& r) {
+    double sum = 0;
+    for (const auto& [node, c] : r["cpu_percent"].items()) sum += c["mean"].get<double>();
+    return sum;
+  };
+  std::cerr << "MAE (" << metric << ") open " << mae_open << " mm, secure " << mae_secure << " mm ("
+            << mae_secure / mae_open << "x); the nodes' CPU open " << cpu(open) << " %, secure " << cpu(secure) << " %\n";
+  EXPECT_LT(mae_secure, 1.05 * mae_open) << metric << ": secure " << mae_secure << " mm vs open " << mae_open << " mm";
 }
 
 // A system-identification experiment over DDS (deploy/manifests/sysid.yaml): the real-time

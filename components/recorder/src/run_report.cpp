@@ -83,6 +83,7 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
              const bool approaching = !retracting && v.size() > 4 && approach_commands.count({S(v[4]), I(v[5])}) > 0;
              const bool holding = !retracting && v.size() > 4 && controllers.count(S(v[4])) == 0;
              states.push_back({run_s(local(v[3], v[0])), D(v[1]), retracting, approaching, holding});
+             if (v.size() > 4) ++r.command_sources[S(v[4])];
            });
   if (states.empty()) throw InputError(path + ": robot_state is empty");
   r.first_s = states.front().t;
@@ -244,6 +245,12 @@ RunReport AnalyseRecording(const std::string& path, const ReportOptions& options
   if (db.HasTable(TableName(beatsync::topics::kHealth.name)))
     db.Query("SELECT node, avg(cpu_percent), max(cpu_percent), max(rss_kb) FROM health WHERE status != 'STOPPING' GROUP BY node ORDER BY node",
              [&](const std::vector<Value>& v) { r.cpu.push_back({S(v[0]), D(v[1]), D(v[2]), I(v[3])}); });
+  if (db.HasTable(TableName(beatsync::topics::kSecurityEvent.name)))
+    db.Query("SELECT stamp_published_ns, source_id, kind, topic, detail FROM " + TableName(beatsync::topics::kSecurityEvent.name) +
+                 " ORDER BY stamp_published_ns",
+             [&](const std::vector<Value>& v) {
+               r.security_events.push_back({run_s(local(v[1], v[0])), S(v[1]), S(v[2]), S(v[3]), S(v[4])});
+             });
   if (db.HasTable("safety_mode")) {
     std::string last_mode, last_reason;
     db.Query("SELECT stamp_published_ns, mode, reason, source_id FROM safety_mode ORDER BY stamp_published_ns", [&](const std::vector<Value>& v) {
@@ -298,6 +305,17 @@ std::string FormatReport(const RunReport& r) {
         t.transport_ms.p50, t.transport_ms.p99, static_cast<long long>(t.deadline_misses), lost);
   }
   add("  (* robot/command has exclusive ownership: the recorder sees only the owner's samples)\n");
+  if (!r.command_sources.empty()) {
+    add("  robot states by the command they applied (command_source):");
+    for (const auto& [source, n] : r.command_sources) add(" %s %lld", source.c_str(), static_cast<long long>(n));
+    add("\n");
+  }
+  add("  security events (security/event): %zu\n", r.security_events.size());
+  std::size_t shown_events = 0;
+  for (const auto& e : r.security_events)
+    if (shown_events++ < 12)
+      add("    t = %.2f s %s: %s %s %s\n", e.t_s, e.source.c_str(), e.kind.c_str(), e.topic.c_str(), e.detail.c_str());
+  if (r.security_events.size() > 12) add("    ...\n");
   for (const auto& [host, o] : r.clock_offsets)
     add("  host %s: its clock %+.3f ms from the recorder's (median of %zu estimates); its stamps corrected by it\n", host.c_str(),
         1e-6 * static_cast<double>(o.first), o.second);

@@ -229,7 +229,8 @@ TEST(SequenceCount, LostIsWhatIsMissingBetweenTheFirstAndTheLastSeen) {
 // Ten seconds of states tracking the truth exactly but for the robot holding the tool before
 // the first engagement (0-0.2 s), a retraction (5.0-5.5 s, the tool
 // 10 mm back) and the law's approach after it (5.5-6.0 s, under commands with a standoff, the
-// tool that far short): "while following" leaves out all three.
+// tool that far short): "while following" leaves out all three. Whose commands the robot
+// applied are counted, and a security event is kept.
 TEST(RunReport, TheApproachAfterARetractionIsNeitherRetractingNorFollowing) {
   testing::SyntheticRecording rec("approach.sqlite");
   idl::SurgeonCommand surgeon;
@@ -259,10 +260,25 @@ TEST(RunReport, TheApproachAfterARetractionIsNeitherRetractingNorFollowing) {
     state.command_received_ns(rec.Ns(t) + 300'000);
     rec.Add(state_topic, state, "robot", t);
   }
+  // One refusal the safety monitor published, at t = 5.0 s.
+  idl::SecurityEvent refused;
+  refused.kind("unauthorised_writer");
+  refused.topic("robot/command");
+  refused.detail("intruder");
+  rec.Add(SecurityEventTopic(), refused, "safety-monitor", 5.0);
   const std::string path = rec.Finish();
   ReportOptions options;
   options.tracking_start_s = 0.0;
   const RunReport r = AnalyseRecording(path, options);
+  EXPECT_EQ(r.command_sources, (std::map<std::string, std::int64_t>{{"controller-primary", 931}, {"robot", 70}}));
+  ASSERT_EQ(r.security_events.size(), 1u);
+  EXPECT_NEAR(r.security_events[0].t_s, 5.00005, 1e-9) << "published 50 us after its t";
+  EXPECT_EQ(r.security_events[0].source, "safety-monitor");
+  EXPECT_EQ(r.security_events[0].kind, "unauthorised_writer");
+  EXPECT_EQ(r.security_events[0].topic, "robot/command");
+  EXPECT_EQ(r.security_events[0].detail, "intruder");
+  EXPECT_NE(FormatReport(r).find("command_source): controller-primary 931 robot 70"), std::string::npos) << FormatReport(r);
+  EXPECT_NE(FormatReport(r).find("security events (security/event): 1"), std::string::npos);
   EXPECT_EQ(r.retracting_states, 50);
   EXPECT_EQ(r.approaching_states, 50);
   EXPECT_EQ(r.holding_states, 20) << "under the robot's own command, not retracting";

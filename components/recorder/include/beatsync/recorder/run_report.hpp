@@ -49,6 +49,13 @@ struct SafetyChange {
   std::string mode, reason;
 };
 
+// A security/event sample: a refusal the safety monitor published (an unauthorised writer of
+// robot/command, a participant whose authentication failed).
+struct SecurityEventSeen {
+  double t_s = 0;  // published, run time
+  std::string source, kind, topic, detail;
+};
+
 struct HostStallSeen {
   double t_s = 0;   // when the probe's wake-up was due, run time
   double ms = 0;    // how late it came
@@ -86,6 +93,10 @@ struct RunReport {
   // (before the first engagement, or after a retraction until a controller's command comes),
   // its command_source not a writer of robot/command
   int holding_states = 0;
+  // Whose commands the robot applied: robot/state samples (the whole recording) per
+  // command_source, the robot's own ("robot": holding or retracting) among them.
+  std::map<std::string, std::int64_t> command_sources;
+  std::vector<SecurityEventSeen> security_events;  // the whole recording, in order
   int states_without_truth = 0;            // robot states in the window left out: no sim/truth around them
   std::string host_probe;                  // how the recorder's stall probe ran ("": no probe)
   std::vector<HostStallSeen> host_stalls;  // the whole recording
