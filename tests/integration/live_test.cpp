@@ -1,11 +1,10 @@
 // The whole system live (deploy/manifests/single-host.yaml through beatsync-live) for 10 s on
 // its own DDS domain: every topic flows, no deadline is missed and the safety monitor never
 // retracts (but where the host froze, as the recorder's stall probe shows), no sample is lost,
-// the tracking error is within 2x of the
-// bench's for the same scenario and seed, and everything ends
-// cleanly (every node exits 0, no process and no shared-memory segment left behind). The same
-// for the two carts in two network namespaces over the cart link (skipped where this machine
-// cannot make namespaces).
+// the tracking error is within 2x of the bench's for the same scenario and seed, and everything
+// ends cleanly (every node exits 0, no process and no shared-memory segment left behind). The
+// same for the two carts in two network namespaces over the cart link (skipped where this
+// machine cannot make namespaces), and for the secure system against the open one.
 #include <gtest/gtest.h>
 
 #include <dirent.h>
