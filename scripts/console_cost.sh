@@ -5,15 +5,21 @@
 # on the same scenario, seed and duration, ROUNDS times. Prints the control hops' p99 and the
 # deadline misses side by side, and the page's redraw rate (docs/results.md, "Console").
 # With MEMORY_MINUTES > 0 it then runs the simulator and the console alone that long with a
-# stalled client and prints the console's memory over the run.
+# stalled client and prints the console's memory over the run. With PAGE "no-page" the rounds
+# run the console and the stalled client without the page (no browser on this host).
 #
-#   scripts/console_cost.sh OUT_DIR [DURATION_S] [ROUNDS] [MEMORY_MINUTES]
+#   scripts/console_cost.sh OUT_DIR [DURATION_S] [ROUNDS] [MEMORY_MINUTES] [PAGE: page | no-page]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out="${1:?usage: console_cost.sh OUT_DIR [DURATION_S] [ROUNDS] [MEMORY_MINUTES]}"
+out="${1:?usage: console_cost.sh OUT_DIR [DURATION_S] [ROUNDS] [MEMORY_MINUTES] [page | no-page]}"
 duration="${2:-30}"
 rounds="${3:-1}"
 memory_minutes="${4:-0}"
+case "${5:-page}" in
+  page) page=(--page --chromium-profile "$out/chromium") ;;
+  no-page) page=() ;;
+  *) echo "console_cost.sh: PAGE must be 'page' or 'no-page', not '$5'" >&2; exit 1 ;;
+esac
 [ ! -e "$out" ] || { echo "console_cost.sh: '$out' exists; give a new folder" >&2; exit 1; }
 mkdir -p "$out"
 port=18765
@@ -30,8 +36,8 @@ for round in $(seq 1 "$rounds"); do
   # most of the run in 3 of 5 rounds: docs/results.md, "Console"); the page is measured from
   # about 12 s in to 6 s before the end.
   sleep 4
-  build/bin/beatsync-console-probe --port "$port" --stalled 1 --page --seconds "$probe_s" --wait 20 \
-    --chromium-profile "$out/chromium" >"$out/probe$round.json" 2>"$out/probe$round.log" || true
+  build/bin/beatsync-console-probe --port "$port" --stalled 1 "${page[@]}" --seconds "$probe_s" --wait 20 \
+    >"$out/probe$round.json" 2>"$out/probe$round.log" || true
   wait "$live" || true
   rm -f "$out"/*"$round"/recording.sqlite*
 done
