@@ -52,9 +52,9 @@ if [ "$memory_minutes" -gt 0 ]; then
   kill -INT "$con" "$sim" 2>/dev/null || true
   wait "$con" "$sim" 2>/dev/null || true
 fi
-python3 - "$out" "$rounds" "$memory_minutes" <<'PY'
+python3 - "$out" "$rounds" "$memory_minutes" "${5:-page}" <<'PY'
 import json, sys
-out, rounds, memory_minutes = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+out, rounds, memory_minutes, page = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4] == "page"
 def load(path):
     try:
         return json.load(open(path))
@@ -79,6 +79,8 @@ for i in range(1, rounds + 1):
     row("CPU, all nodes, % of a core", cpu(a), cpu(c), "{:10.1f}")
     if p is None:
         print("  probe: no result (see probe log)")
+    elif not page:
+        print(f"  no page (no-page); console: {json.dumps(p.get('console'))}")
     else:
         u = p.get("page_update_hz") or {}
         print(f"  page redraws with new data: mean {u.get('mean', 0):.1f} Hz, median {u.get('median', 0):.1f}, "
