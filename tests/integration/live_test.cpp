@@ -4,7 +4,8 @@
 // the tracking error is within 2x of the bench's for the same scenario and seed, and everything
 // ends cleanly (every node exits 0, no process and no shared-memory segment left behind). The
 // same for the two carts in two network namespaces over the cart link (skipped where this
-// machine cannot make namespaces), and for the secure system against the open one.
+// machine cannot make namespaces), and for the secure system: one host against the open one, and
+// the two carts.
 #include <gtest/gtest.h>
 
 #include <dirent.h>
@@ -225,6 +226,31 @@ TEST(LiveSystem, TwoCartsOverTheCartLinkTrackLikeTheBenchAlsoWithTheirClocksApar
               << " mm, not compared\n";
 }
 
+// A keystore for the secure manifests' nodes in DIR/keystore (deploy/security/make-keystore.sh
+// init); its path, or "" (with a failure) if the script failed.
+std::string MakeKeystore(const std::string& dir) {
+  const std::string keystore = dir + "/keystore";
+  const std::string command =
+      testing::SourceDir() + "/deploy/security/make-keystore.sh init " + keystore + " > " + dir + "/keystore.txt 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    ADD_FAILURE() << command << " failed; its output is in " << dir << "/keystore.txt";
+    return "";
+  }
+  return keystore;
+}
+
+// Zero unauthorised samples accepted in a run (beatsync-live's --json summary): the robot applied
+// the controllers' commands and its own (holding, retracting), nobody else's, and no node
+// refused a participant or a writer (security/event).
+void ExpectNoUnauthorisedSampleAccepted(const nlohmann::json& run) {
+  EXPECT_TRUE(run["security_events"].empty()) << run["security_events"].dump();
+  ASSERT_FALSE(run["command_sources"].empty());
+  for (const auto& [source, states] : run["command_sources"].items())
+    EXPECT_TRUE(source == "controller-primary" || source == "controller-backup" || source == "robot")
+        << states << " robot states under a command of '" << source << "'";
+  EXPECT_GT(run["command_sources"].value("controller-primary", 0L), 1000) << run["command_sources"].dump();
+}
+
 // The secure system (deploy/manifests/single-host-secure.yaml with a keystore that
 // deploy/security/make-keystore.sh makes for the test) against the open one at the same
 // scheduling (single-host-normal-scheduling.yaml: the secure manifest runs at normal
@@ -237,10 +263,8 @@ TEST(LiveSystem, TwoCartsOverTheCartLinkTrackLikeTheBenchAlsoWithTheirClocksApar
 TEST(LiveSystem, TheSecureSystemTracksLikeTheOpenOneAndAcceptsNoOtherWriter) {
   const std::string keep = testing::WriteTempFile("keep-secure", "");
   const std::string dir = keep.substr(0, keep.rfind('/'));
-  const std::string keystore = dir + "/keystore";
-  const std::string make_keystore =
-      testing::SourceDir() + "/deploy/security/make-keystore.sh init " + keystore + " > " + dir + "/keystore.txt 2>&1";
-  ASSERT_EQ(std::system(make_keystore.c_str()), 0) << make_keystore;
+  const std::string keystore = MakeKeystore(dir);
+  ASSERT_FALSE(keystore.empty());
   auto run = [&](const std::string& name, const std::string& manifest, std::vector<std::string> extra) -> nlohmann::json {
     testing::CleanSharedMemory();
     const auto shm_before = ShmSegments();
@@ -262,14 +286,7 @@ TEST(LiveSystem, TheSecureSystemTracksLikeTheOpenOneAndAcceptsNoOtherWriter) {
   const nlohmann::json secure = run("secure", "single-host-secure.yaml", {"--var", "KEYSTORE=" + keystore});
   ASSERT_FALSE(open.empty());
   ASSERT_FALSE(secure.empty());
-  // Zero unauthorised samples accepted: the robot applied the controllers' commands and its
-  // own (holding, retracting), nobody else's; no node refused a participant or a writer.
-  EXPECT_TRUE(secure["security_events"].empty()) << secure["security_events"].dump();
-  ASSERT_FALSE(secure["command_sources"].empty());
-  for (const auto& [source, states] : secure["command_sources"].items())
-    EXPECT_TRUE(source == "controller-primary" || source == "controller-backup" || source == "robot")
-        << states << " robot states under a command of '" << source << "'";
-  EXPECT_GT(secure["command_sources"].value("controller-primary", 0L), 1000) << secure["command_sources"].dump();
+  ExpectNoUnauthorisedSampleAccepted(secure);
   // Tracking within 5 % of the open system's: over the whole window when the robot followed
   // through it in both runs, else while it followed.
   auto interrupted = [](const nlohmann::json& r) {
@@ -286,6 +303,44 @@ TEST(LiveSystem, TheSecureSystemTracksLikeTheOpenOneAndAcceptsNoOtherWriter) {
   std::cerr << "MAE (" << metric << ") open " << mae_open << " mm, secure " << mae_secure << " mm ("
             << mae_secure / mae_open << "x); the nodes' CPU open " << cpu(open) << " %, secure " << cpu(secure) << " %\n";
   EXPECT_LT(mae_secure, 1.05 * mae_open) << metric << ": secure " << mae_secure << " mm vs open " << mae_open << " mm";
+}
+
+// The two carts with DDS-Security (deploy/manifests/imaging-cart-secure.yaml and
+// robot-cart-secure.yaml, a keystore made for the test), each in its network namespace, joined by
+// the cart link: the imaging cart's streams reach the robot cart over UDP, encrypted, and the
+// run is as clean as the open carts' (at normal scheduling, as the secure manifests run: its
+// deadline misses outside host stalls are reported), tracks within 2x of the bench, and accepts
+// no unauthorised sample.
+TEST(LiveSystem, TheTwoCartsSecureOverTheCartLinkTrackAndAcceptNoOtherWriter) {
+  testing::TwoCartLink link("bssec" + std::to_string(getpid() % 100000));
+  if (!link.available()) GTEST_SKIP() << link.unavailable_reason();
+  const std::string keep = testing::WriteTempFile("keep-secure-carts", "");
+  const std::string dir = keep.substr(0, keep.rfind('/'));
+  const std::string keystore = MakeKeystore(dir);
+  ASSERT_FALSE(keystore.empty());
+  testing::CleanSharedMemory();
+  const auto shm_before = ShmSegments();
+  const std::string out = dir + "/carts-secure";
+  const std::string json_path = out + "/summary.json";
+  const long sent_before = link.TxPackets("imaging");
+  std::vector<std::string> args = {"--manifest", testing::SourceDir() + "/deploy/manifests/imaging-cart-secure.yaml",
+                                   "--manifest", testing::SourceDir() + "/deploy/manifests/robot-cart-secure.yaml",
+                                   "--var", "KEYSTORE=" + keystore, "--scenario", "bowthorpe2016-us", "--duration", "15",
+                                   "--output-dir", out, "--json", json_path, "--no-plots"};
+  for (const auto& a : link.RoleCommandArgs()) args.push_back(a);
+  NodeProcess live("beatsync-live", args, {{"BEATSYNC_DOMAIN", "187"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}, link.Env()});
+  auto st = live.WaitExit(240s);
+  ASSERT_TRUE(st.has_value()) << live.AllOutput();
+  EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
+  ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput(), {"us/frame"}, /*real_time=*/false);
+  // The imaging cart's streams crossed the link: at least a packet per frame (34 Hz, 15 s).
+  EXPECT_GT(link.TxPackets("imaging") - sent_before, 510) << link.Run("stats").second;
+  std::ifstream in(json_path);
+  ASSERT_TRUE(in.good());
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ExpectNoUnauthorisedSampleAccepted(j);
+  std::cerr << "two carts, secure: MAE " << j["tracking"]["mae_mm"] << " mm, bench " << j["bench_same_seed"]["mae_mm"]
+            << " mm\n";
 }
 
 // A system-identification experiment over DDS (deploy/manifests/sysid.yaml): the real-time
