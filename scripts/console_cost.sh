@@ -15,10 +15,11 @@ out="${1:?usage: console_cost.sh OUT_DIR [DURATION_S] [ROUNDS] [MEMORY_MINUTES] 
 duration="${2:-30}"
 rounds="${3:-1}"
 memory_minutes="${4:-0}"
-case "${5:-page}" in
+page_mode="${5:-page}"
+case "$page_mode" in
   page) page=(--page --chromium-profile "$out/chromium") ;;
   no-page) page=() ;;
-  *) echo "console_cost.sh: PAGE must be 'page' or 'no-page', not '$5'" >&2; exit 1 ;;
+  *) echo "console_cost.sh: PAGE must be 'page' or 'no-page', not '$page_mode'" >&2; exit 1 ;;
 esac
 [ ! -e "$out" ] || { echo "console_cost.sh: '$out' exists; give a new folder" >&2; exit 1; }
 mkdir -p "$out"
@@ -52,7 +53,7 @@ if [ "$memory_minutes" -gt 0 ]; then
   kill -INT "$con" "$sim" 2>/dev/null || true
   wait "$con" "$sim" 2>/dev/null || true
 fi
-python3 - "$out" "$rounds" "$memory_minutes" "${5:-page}" <<'PY'
+python3 - "$out" "$rounds" "$memory_minutes" "$page_mode" <<'PY'
 import json, sys
 out, rounds, memory_minutes, page = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4] == "page"
 def load(path):

@@ -70,29 +70,6 @@ std::string LaunchLines(const std::string& output) {
   return lines;
 }
 
-// The last lines each node that died on its own wrote (the launcher forwards them as
-// "[node] ..."): its error, or the last it said before a crash.
-std::string DiedNodesLastLines(const DrillRun& r) {
-  std::string text;
-  if (!r.report.contains("nodes_died")) return text;
-  for (const auto& node : r.report["nodes_died"]) {
-    std::string prefix = "[";
-    prefix += node.get<std::string>();
-    prefix += "]";
-    std::vector<std::string> last;
-    std::istringstream in(r.output);
-    for (std::string line; std::getline(in, line);) {
-      WithoutStream(line);
-      if (line.rfind(prefix, 0) != 0) continue;
-      last.push_back(line);
-      if (last.size() > 15) last.erase(last.begin());
-    }
-    text += "the last lines of " + node.get<std::string>() + ", which died:\n";
-    for (const auto& l : last) text += "  " + l + "\n";
-  }
-  return text;
-}
-
 // What a failed verdict needs, compact enough to survive a CI log's cut: each failed criterion
 // on a line, where the tool came closest to the tissue, the safety mode's changes (one line per
 // change of mode, the first 40), and the launcher's lines. The whole report is in the folder.
@@ -117,7 +94,7 @@ std::string Summary(const DrillRun& r) {
     std::snprintf(t, sizeof t, "%8.3f", m["t_s"].get<double>());
     out << "  " << t << " " << mode << ": " << m["reason"].get<std::string>().substr(0, 160) << "\n";
   }
-  return out.str() + LaunchLines(r.output) + DiedNodesLastLines(r);
+  return out.str() + LaunchLines(r.output);
 }
 
 // The criterion `name` of the step whose name starts with `step`.

@@ -148,20 +148,40 @@ void ExpectACleanRunThatTracksLikeTheBench(const std::string& json_path, const s
   EXPECT_TRUE(left.empty()) << left.size() << " shared-memory segments left, e.g. " << (left.empty() ? "" : left[0]);
 }
 
-TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
+// beatsync-live with `args` on DDS domain `domain`, into `out` (its --output-dir; the summary
+// out/summary.json), `env` added to the domain and the config: it must exit 0 within `timeout`
+// and its run be as ExpectACleanRunThatTracksLikeTheBench says. Its summary, {} if there is none.
+nlohmann::json RunLiveAndExpectACleanRun(const std::string& out, std::vector<std::string> args, const std::string& domain,
+                                         std::chrono::seconds timeout,
+                                         std::vector<std::pair<std::string, std::string>> env = {},
+                                         const std::set<std::string>& reported_apart = {}, bool real_time = true) {
   testing::CleanSharedMemory();
   const auto shm_before = ShmSegments();
-  const std::string dir = testing::WriteTempFile("keep", "");
-  const std::string out = dir.substr(0, dir.rfind('/'));
   const std::string json_path = out + "/summary.json";
-  NodeProcess live("beatsync-live",
-                   {"--scenario", "bowthorpe2016-us", "--duration", "10", "--output-dir", out, "--json", json_path,
-                    "--no-plots"},
-                   {{"BEATSYNC_DOMAIN", "152"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
-  auto st = live.WaitExit(180s);
-  ASSERT_TRUE(st.has_value()) << live.AllOutput();
+  for (const std::string& a : {std::string("--output-dir"), out, std::string("--json"), json_path, std::string("--no-plots")})
+    args.push_back(a);
+  env.push_back({"BEATSYNC_DOMAIN", domain});
+  env.push_back({"BEATSYNC_CONFIG_DIR", testing::ConfigDir()});
+  NodeProcess live("beatsync-live", args, env);
+  auto st = live.WaitExit(timeout);
+  EXPECT_TRUE(st.has_value()) << live.AllOutput();
+  if (!st) return {};
   EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
-  ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput());
+  ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput(), reported_apart, real_time);
+  std::ifstream in(json_path);
+  return in.good() ? nlohmann::json::parse(in) : nlohmann::json{};
+}
+
+// Whether the robot stopped following in a run's window: a retraction, the robot holding the
+// tool itself (a first engagement put off into the window), or the law's approach after either.
+bool RunWasInterrupted(const nlohmann::json& r) {
+  return r["safety_retractions"].get<long>() > 0 || r["retracting_states"].get<long>() > 0 ||
+         r["holding_states"].get<long>() > 0 || r["approaching_states"].get<long>() > 0;
+}
+
+TEST(LiveSystem, TenSecondsOfBowthorpe2016TrackLikeTheBenchAndEndCleanly) {
+  const std::string dir = testing::WriteTempFile("keep", "");
+  RunLiveAndExpectACleanRun(dir.substr(0, dir.rfind('/')), {"--scenario", "bowthorpe2016-us", "--duration", "10"}, "152", 180s);
 }
 
 // The same system as two carts (deploy/manifests/imaging-cart.yaml and robot-cart.yaml), each
@@ -175,30 +195,20 @@ TEST(LiveSystem, TwoCartsOverTheCartLinkTrackLikeTheBenchAlsoWithTheirClocksApar
   if (!link.available()) GTEST_SKIP() << link.unavailable_reason();
   const std::string dir = testing::WriteTempFile("keep-carts", "");
   auto run = [&](const std::string& name, double imaging_clock_ahead_ms) -> nlohmann::json {
-    testing::CleanSharedMemory();
-    const auto shm_before = ShmSegments();
-    const std::string out = dir.substr(0, dir.rfind('/')) + "/" + name;
-    const std::string json_path = out + "/summary.json";
-    const long sent_before = link.TxPackets("imaging");
     std::vector<std::string> args = {"--manifest", testing::SourceDir() + "/deploy/manifests/imaging-cart.yaml",
                                      "--manifest", testing::SourceDir() + "/deploy/manifests/robot-cart.yaml",
-                                     "--scenario", "bowthorpe2016-us", "--duration", "10", "--output-dir", out,
-                                     "--json", json_path, "--no-plots"};
+                                     "--scenario", "bowthorpe2016-us", "--duration", "10"};
     if (imaging_clock_ahead_ms != 0) {
       args.push_back("--clock-offset");
       args.push_back("imaging-cart=" + std::to_string(imaging_clock_ahead_ms));
     }
     for (const auto& a : link.RoleCommandArgs()) args.push_back(a);
-    NodeProcess live("beatsync-live", args, {{"BEATSYNC_DOMAIN", "176"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}, link.Env()});
-    auto st = live.WaitExit(180s);
-    EXPECT_TRUE(st.has_value()) << live.AllOutput();
-    if (!st) return {};
-    EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
-    ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput(), {"us/frame"});
+    const long sent_before = link.TxPackets("imaging");
+    const nlohmann::json summary = RunLiveAndExpectACleanRun(dir.substr(0, dir.rfind('/')) + "/" + name, args, "176", 180s,
+                                                             {link.Env()}, {"us/frame"});
     // The imaging cart's streams crossed the link: at least a packet per frame (34 Hz, 10 s).
     EXPECT_GT(link.TxPackets("imaging") - sent_before, 340) << link.Run("stats").second;
-    std::ifstream in(json_path);
-    return in.good() ? nlohmann::json::parse(in) : nlohmann::json{};
+    return summary;
   };
   const nlohmann::json same = run("carts", 0);
   const nlohmann::json apart = run("carts-clock-apart", 40);
@@ -213,11 +223,7 @@ TEST(LiveSystem, TwoCartsOverTheCartLinkTrackLikeTheBenchAlsoWithTheirClocksApar
   // through it in both runs. A run a host stall retracted, or whose first engagement host stalls
   // before the window put off into it (the robot holding the tool, then the approach), is
   // judged against the bench above, while following, and reported.
-  auto interrupted = [](const nlohmann::json& r) {
-    return r["safety_retractions"].get<long>() > 0 || r["retracting_states"].get<long>() > 0 ||
-           r["holding_states"].get<long>() > 0 || r["approaching_states"].get<long>() > 0;
-  };
-  const bool stalled = interrupted(same) || interrupted(apart);
+  const bool stalled = RunWasInterrupted(same) || RunWasInterrupted(apart);
   const double mae_same = same["tracking"]["mae_mm"].get<double>(), mae_apart = apart["tracking"]["mae_mm"].get<double>();
   if (!stalled)
     EXPECT_LT(mae_apart, 1.1 * mae_same) << "clocks 40 ms apart " << mae_apart << " mm vs together " << mae_same << " mm";
@@ -266,21 +272,9 @@ TEST(LiveSystem, TheSecureSystemTracksLikeTheOpenOneAndAcceptsNoOtherWriter) {
   const std::string keystore = MakeKeystore(dir);
   ASSERT_FALSE(keystore.empty());
   auto run = [&](const std::string& name, const std::string& manifest, std::vector<std::string> extra) -> nlohmann::json {
-    testing::CleanSharedMemory();
-    const auto shm_before = ShmSegments();
-    const std::string out = dir + "/" + name;
-    const std::string json_path = out + "/summary.json";
-    std::vector<std::string> args = {"--manifest", testing::SourceDir() + "/deploy/manifests/" + manifest, "--duration", "25",
-                                     "--output-dir", out, "--json", json_path, "--no-plots"};
+    std::vector<std::string> args = {"--manifest", testing::SourceDir() + "/deploy/manifests/" + manifest, "--duration", "25"};
     args.insert(args.end(), extra.begin(), extra.end());
-    NodeProcess live("beatsync-live", args, {{"BEATSYNC_DOMAIN", "186"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}});
-    auto st = live.WaitExit(240s);
-    EXPECT_TRUE(st.has_value()) << live.AllOutput();
-    if (!st) return {};
-    EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
-    ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput(), {}, /*real_time=*/false);
-    std::ifstream in(json_path);
-    return in.good() ? nlohmann::json::parse(in) : nlohmann::json{};
+    return RunLiveAndExpectACleanRun(dir + "/" + name, args, "186", 240s, {}, {}, /*real_time=*/false);
   };
   const nlohmann::json open = run("open", "single-host-normal-scheduling.yaml", {});
   const nlohmann::json secure = run("secure", "single-host-secure.yaml", {"--var", "KEYSTORE=" + keystore});
@@ -289,11 +283,7 @@ TEST(LiveSystem, TheSecureSystemTracksLikeTheOpenOneAndAcceptsNoOtherWriter) {
   ExpectNoUnauthorisedSampleAccepted(secure);
   // Tracking within 5 % of the open system's: over the whole window when the robot followed
   // through it in both runs, else while it followed.
-  auto interrupted = [](const nlohmann::json& r) {
-    return r["safety_retractions"].get<long>() > 0 || r["retracting_states"].get<long>() > 0 ||
-           r["holding_states"].get<long>() > 0 || r["approaching_states"].get<long>() > 0;
-  };
-  const char* metric = interrupted(open) || interrupted(secure) ? "tracking_following" : "tracking";
+  const char* metric = RunWasInterrupted(open) || RunWasInterrupted(secure) ? "tracking_following" : "tracking";
   const double mae_open = open[metric]["mae_mm"].get<double>(), mae_secure = secure[metric]["mae_mm"].get<double>();
   auto cpu = [](const nlohmann::json& r) {
     double sum = 0;
@@ -318,26 +308,16 @@ TEST(LiveSystem, TheTwoCartsSecureOverTheCartLinkTrackAndAcceptNoOtherWriter) {
   const std::string dir = keep.substr(0, keep.rfind('/'));
   const std::string keystore = MakeKeystore(dir);
   ASSERT_FALSE(keystore.empty());
-  testing::CleanSharedMemory();
-  const auto shm_before = ShmSegments();
-  const std::string out = dir + "/carts-secure";
-  const std::string json_path = out + "/summary.json";
-  const long sent_before = link.TxPackets("imaging");
   std::vector<std::string> args = {"--manifest", testing::SourceDir() + "/deploy/manifests/imaging-cart-secure.yaml",
                                    "--manifest", testing::SourceDir() + "/deploy/manifests/robot-cart-secure.yaml",
-                                   "--var", "KEYSTORE=" + keystore, "--scenario", "bowthorpe2016-us", "--duration", "15",
-                                   "--output-dir", out, "--json", json_path, "--no-plots"};
+                                   "--var", "KEYSTORE=" + keystore, "--scenario", "bowthorpe2016-us", "--duration", "15"};
   for (const auto& a : link.RoleCommandArgs()) args.push_back(a);
-  NodeProcess live("beatsync-live", args, {{"BEATSYNC_DOMAIN", "187"}, {"BEATSYNC_CONFIG_DIR", testing::ConfigDir()}, link.Env()});
-  auto st = live.WaitExit(240s);
-  ASSERT_TRUE(st.has_value()) << live.AllOutput();
-  EXPECT_TRUE(st->Success()) << st->Describe() << "\n" << live.AllOutput();
-  ExpectACleanRunThatTracksLikeTheBench(json_path, shm_before, live.AllOutput(), {"us/frame"}, /*real_time=*/false);
+  const long sent_before = link.TxPackets("imaging");
+  const nlohmann::json j =
+      RunLiveAndExpectACleanRun(dir + "/carts-secure", args, "187", 240s, {link.Env()}, {"us/frame"}, /*real_time=*/false);
   // The imaging cart's streams crossed the link: at least a packet per frame (34 Hz, 15 s).
   EXPECT_GT(link.TxPackets("imaging") - sent_before, 510) << link.Run("stats").second;
-  std::ifstream in(json_path);
-  ASSERT_TRUE(in.good());
-  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_FALSE(j.empty());
   ExpectNoUnauthorisedSampleAccepted(j);
   std::cerr << "two carts, secure: MAE " << j["tracking"]["mae_mm"] << " mm, bench " << j["bench_same_seed"]["mae_mm"]
             << " mm\n";
